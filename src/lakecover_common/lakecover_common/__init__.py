@@ -1,0 +1,1 @@
+"""Code shared by every lakecover package: messages, bags, geodesy, parameters, CLI plumbing."""

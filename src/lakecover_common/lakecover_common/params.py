@@ -1,0 +1,88 @@
+"""Parameter tables: one declaration serves the ROS node (descriptors), the CLI and validation."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from lakecover_common.errors import LakecoverError
+
+
+@dataclass(frozen=True)
+class ParamSpec:
+    """One parameter: name, default (its type is the parameter's type), text and limits.
+
+    ``low``/``high`` bound numbers (``open_low``/``open_high`` exclude the bound itself);
+    ``choices`` lists the allowed strings.
+    """
+
+    name: str
+    default: bool | int | float | str
+    description: str
+    low: float | None = None
+    high: float | None = None
+    open_low: bool = False
+    open_high: bool = False
+    choices: tuple[str, ...] = ()
+
+    def check(self, value: Any) -> Any:
+        """``value`` converted to this parameter's type, or LakecoverError saying why not."""
+        kind = type(self.default)
+        if kind is bool:
+            if not isinstance(value, bool):
+                raise LakecoverError(f'{self.name} must be true or false, got {value!r}')
+        elif kind is int:
+            if isinstance(value, bool) or not isinstance(value, int):
+                raise LakecoverError(f'{self.name} must be an integer, got {value!r}')
+        elif kind is float:
+            if isinstance(value, bool) or not isinstance(value, (int, float)):
+                raise LakecoverError(f'{self.name} must be a number, got {value!r}')
+            value = float(value)
+        elif not isinstance(value, str):
+            raise LakecoverError(f'{self.name} must be a string, got {value!r}')
+        if self.choices and value not in self.choices:
+            raise LakecoverError(f'{self.name} must be one of {", ".join(self.choices)}, got {value!r}')
+        if kind in (int, float) and not (isinstance(value, float) and math.isnan(value)):
+            if self.low is not None and (value < self.low or (self.open_low and value == self.low)):
+                raise LakecoverError(f'{self.name} must be {">" if self.open_low else ">="} {self.low}, got {value}')
+            if self.high is not None and (value > self.high or (self.open_high and value == self.high)):
+                raise LakecoverError(f'{self.name} must be {"<" if self.open_high else "<="} {self.high}, got {value}')
+        return value
+
+
+def validate(specs: Sequence[ParamSpec], values: Mapping[str, Any]) -> dict[str, Any]:
+    """Defaults overlaid with checked ``values``; unknown names are an error."""
+    by_name = {s.name: s for s in specs}
+    unknown = sorted(set(values) - set(by_name))
+    if unknown:
+        raise LakecoverError(f'unknown parameter(s): {", ".join(unknown)}')
+    out = {s.name: s.default for s in specs}
+    out.update({k: by_name[k].check(v) for k, v in values.items()})
+    return out
+
+
+def load_ros_params(path: str | Path, node_name: str) -> dict[str, Any]:
+    """The ``ros__parameters`` of ``node_name`` in a ROS 2 parameters YAML file.
+
+    Accepts the node name with or without a leading slash and the ``/**`` wildcard, as
+    ``--params-file`` does.
+    """
+    try:
+        data = yaml.safe_load(Path(path).read_text())
+    except (OSError, yaml.YAMLError) as exc:
+        raise LakecoverError(f'cannot read parameters file {path}: {exc}') from exc
+    if not isinstance(data, dict):
+        raise LakecoverError(f'{path} is not a ROS 2 parameters file')
+    merged: dict[str, Any] = {}
+    for key in ('/**', '**', node_name, '/' + node_name.lstrip('/')):
+        section = data.get(key)
+        if isinstance(section, dict):
+            merged.update(section.get('ros__parameters') or {})
+    if not merged and not any(k in data for k in ('/**', '**', node_name, '/' + node_name)):
+        raise LakecoverError(f'{path} has no section for node {node_name}')
+    return merged

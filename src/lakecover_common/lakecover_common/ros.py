@@ -1,0 +1,103 @@
+"""rclpy glue shared by the nodes: parameter declaration from tables, QoS, the main loop.
+
+Imports rclpy, so only the ``node`` modules import this (never a core or a CLI).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import rclpy
+from rcl_interfaces.msg import (
+    FloatingPointRange,
+    IntegerRange,
+    ParameterDescriptor,
+    SetParametersResult,
+)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import (
+    DurabilityPolicy,
+    HistoryPolicy,
+    QoSProfile,
+    ReliabilityPolicy,
+    qos_profile_sensor_data,
+)
+
+from lakecover_common.errors import LakecoverError
+from lakecover_common.params import ParamSpec
+
+LATCHED_QOS = QoSProfile(
+    history=HistoryPolicy.KEEP_LAST,
+    depth=1,
+    reliability=ReliabilityPolicy.RELIABLE,
+    durability=DurabilityPolicy.TRANSIENT_LOCAL,
+)
+SENSOR_QOS = qos_profile_sensor_data
+DEFAULT_QOS = 10
+
+
+def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
+    text = spec.description
+    if spec.choices:
+        text += f' (one of: {", ".join(spec.choices)})'
+    desc = ParameterDescriptor(name=spec.name, description=text)
+    bounded = spec.low is not None and spec.high is not None
+    if type(spec.default) is float and bounded:
+        desc.floating_point_range = [
+            FloatingPointRange(from_value=float(spec.low), to_value=float(spec.high), step=0.0)
+        ]
+    elif type(spec.default) is int and bounded and all(math.isfinite(v) for v in (spec.low, spec.high)):
+        desc.integer_range = [IntegerRange(from_value=int(spec.low), to_value=int(spec.high), step=1)]
+    if spec.low is not None or spec.high is not None:
+        lo = '' if spec.low is None else f'{"(" if spec.open_low else "["}{spec.low}'
+        hi = '' if spec.high is None else f'{spec.high}{")" if spec.open_high else "]"}'
+        desc.additional_constraints = f'range {lo or "(-inf"}, {hi or "inf)"}'
+    return desc
+
+
+def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """Declare every parameter with its descriptor; return the checked values.
+
+    Also installs an on-set callback that rejects values the table does not allow, so
+    ``ros2 param set`` gets the same one-line reason the CLI prints.
+    """
+    by_name = {s.name: s for s in specs}
+    for spec in specs:
+        node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+
+    def on_set(params: list[Any]) -> SetParametersResult:
+        for p in params:
+            spec = by_name.get(p.name)
+            if spec is None:
+                continue
+            try:
+                spec.check(p.value)
+            except LakecoverError as exc:
+                return SetParametersResult(successful=False, reason=str(exc))
+        return SetParametersResult(successful=True)
+
+    node.add_on_set_parameters_callback(on_set)
+    return {s.name: s.check(node.get_parameter(s.name).value) for s in specs}
+
+
+def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
+    """The node's current values of the table's parameters."""
+    return {s.name: node.get_parameter(s.name).value for s in specs}
+
+
+def spin(make_node: Callable[[], Node], args: list[str] | None = None) -> None:
+    """Initialise rclpy, spin the node, shut down cleanly on Ctrl-C or external shutdown."""
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = make_node()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,1 @@
+"""Depth-sensitive lakebed coverage planning for an autonomous surface vehicle."""

@@ -1,0 +1,1 @@
+"""ROS-free planning core: bathymetry in, sensing stations and a tour out."""

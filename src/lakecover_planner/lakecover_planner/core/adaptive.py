@@ -1,0 +1,200 @@
+"""``adaptive``: our best station set, near the thinnest covering.
+
+Two constructions are tried and the smallest full covering kept:
+
+* a hexagonal lattice in the depth-warped plane (:mod:`lattice`), exact where depth is
+  constant;
+* a centroidal Voronoi relaxation (Lloyd) with weight r⁻⁴: in 2-D a CVT puts points at
+  density ∝ weight^½ = r⁻², so each station's cell gets an area ∝ r², as in a thinnest
+  covering. It is then refined: every station is pulled by the cells of its Voronoi region
+  that lie beyond τ·r, and stations are added at the largest unseen patches until all are
+  seen.
+
+Both end with an exact repair (a station on every remaining unseen patch; a station over a
+cell always sees it) and a prune (stations whose every seen cell is seen by another one are
+dropped, smallest footprints first).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+from scipy.spatial import cKDTree
+
+from lakecover_planner.core.coverage import footprints, n_star, seen_by
+from lakecover_planner.core.lattice import warped_hex
+from lakecover_planner.core.survey import Survey
+
+Say = Callable[[str], None]
+
+LATTICE_SCALES = (1.0, 0.97)
+CVT_FACTORS = (1.0, 1.05)
+LLOYD_ITERATIONS = 60
+REFINE_ITERATIONS = 40
+REFINE_TAU = 0.97
+GROW_ROUNDS = 25
+CELLS_PER_STATION = 40
+
+
+def plan_adaptive(survey: Survey, *, seed: int = 0, progress: Say | None = None) -> NDArray[np.float64]:
+    """Stations (K×2, grid units) that see every surveyed cell, K close to N*."""
+    say = progress or (lambda _text: None)
+    bound = n_star(survey)
+    best: NDArray[np.float64] | None = None
+    candidates: list[tuple[str, Callable[[], NDArray[np.float64]]]] = [
+        (f'lattice x{c}', lambda c=c: warped_hex(survey, c)) for c in LATTICE_SCALES
+    ] + [
+        (f'cvt x{f}', lambda f=f: grow(survey, relax(survey, max(1, round(bound * f)), seed=seed)))
+        for f in CVT_FACTORS
+    ]
+    for label, build in candidates:
+        stations = prune(survey, repair(survey, build()))
+        say(f'adaptive: {label}: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
+        if best is None or len(stations) < len(best):
+            best = stations
+    assert best is not None
+    return best
+
+
+def _sample_cells(survey: Survey, count: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Surveyed cell centres and radii, strided to about 40 cells per station."""
+    stride = max(1, int(np.sqrt(survey.surveyed.sum() / (CELLS_PER_STATION * count))))
+    mask = np.zeros_like(survey.surveyed)
+    mask[stride // 2::stride, stride // 2::stride] = True
+    mask &= survey.surveyed
+    if mask.sum() < count:
+        mask = survey.surveyed
+    rows, cols = np.nonzero(mask)
+    b = survey.bathy
+    return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy]), survey.radius[rows, cols]
+
+
+def relax(survey: Survey, count: int, *, seed: int = 0, iterations: int = LLOYD_ITERATIONS) -> NDArray[np.float64]:
+    """``count`` stations by weighted Lloyd iterations (weight r⁻⁴) over the surveyed cells."""
+    pts, r = _sample_cells(survey, count)
+    weight = r**-4.0
+    rng = np.random.default_rng(seed)
+    pick = rng.choice(len(pts), size=count, replace=False, p=(r**-2.0) / np.sum(r**-2.0))
+    stations = pts[pick].copy()
+    wx, wy = weight * pts[:, 0], weight * pts[:, 1]
+    for _ in range(iterations):
+        _, label = cKDTree(stations).query(pts, workers=-1)
+        mass = np.bincount(label, weight, minlength=count)
+        alive = mass > 0
+        new = stations.copy()
+        new[alive, 0] = np.bincount(label, wx, minlength=count)[alive] / mass[alive]
+        new[alive, 1] = np.bincount(label, wy, minlength=count)[alive] / mass[alive]
+        new = survey.snap_to_navigable(new)
+        shift = float(np.max(np.hypot(*(new - stations).T)))
+        stations = new
+        if shift < 0.01 * survey.r_min:
+            break
+    return stations
+
+
+def refine(survey: Survey, stations: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64],
+           *, iterations: int = REFINE_ITERATIONS, tau: float = REFINE_TAU) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Stations moved toward the cells of their Voronoi regions lying beyond ``tau``·r.
+
+    Each step moves a station by half the mean shortfall (d − τr) along the directions of
+    its far cells, so far cells on opposite sides balance. Returns the stations and every
+    cell's distance to its nearest station in radii.
+    """
+    k = len(stations)
+    e = np.zeros(len(pts))
+    for _ in range(iterations):
+        d, lab = cKDTree(stations).query(pts, workers=-1)
+        e = d / r
+        far = np.flatnonzero(e > tau)
+        if far.size == 0:
+            break
+        owner = lab[far]
+        unit = (pts[far] - stations[owner]) / np.maximum(d[far], 1e-300)[:, None]
+        short = d[far] - tau * r[far]
+        n = np.bincount(owner, minlength=k)
+        moving = n > 0
+        step = np.column_stack([np.bincount(owner, short * unit[:, 0], minlength=k),
+                                np.bincount(owner, short * unit[:, 1], minlength=k)])
+        stations = stations.copy()
+        stations[moving] += 0.5 * step[moving] / n[moving, None]
+        stations = survey.snap_to_navigable(stations)
+    d, _ = cKDTree(stations).query(pts, workers=-1)
+    return stations, d / r
+
+
+def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_ROUNDS) -> NDArray[np.float64]:
+    """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen."""
+    _, pts, r = survey.surveyed_points()
+    for _ in range(rounds):
+        stations, e = refine(survey, stations, pts, r)
+        centres = _patch_centres(survey, pts, e > 1.0)
+        if len(centres) == 0:
+            break
+        stations = np.vstack([stations, survey.snap_to_navigable(centres[: max(1, len(centres) * 3 // 10)])])
+    return stations
+
+
+def _patch_centres(survey: Survey, pts: NDArray[np.float64], unseen: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Centres of the connected unseen patches, largest first."""
+    b = survey.bathy
+    rows, cols = b.cell_of(pts[unseen, 0], pts[unseen, 1])
+    grid = np.zeros(survey.surveyed.shape, dtype=bool)
+    grid[rows, cols] = True
+    labels, n = ndimage.label(grid, structure=np.ones((3, 3), dtype=bool))
+    if n == 0:
+        return np.zeros((0, 2))
+    index = np.arange(1, n + 1)
+    sizes = ndimage.sum_labels(grid, labels, index)
+    centre = np.asarray(ndimage.center_of_mass(grid, labels, index)).reshape(-1, 2)[np.argsort(-sizes)]
+    return np.column_stack([b.x0 + centre[:, 1] * b.dx, b.y0 + centre[:, 0] * b.dy])
+
+
+def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``stations`` plus one station per unseen patch, repeated until every cell is seen."""
+    shape = survey.surveyed.shape
+    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
+    for cells in footprints(survey, stations):
+        counts[cells] += 1
+    added: list[tuple[float, float]] = []
+    b = survey.bathy
+    structure = np.ones((3, 3), dtype=bool)
+    while True:
+        unseen = survey.surveyed & (counts.reshape(shape) == 0)
+        if not unseen.any():
+            break
+        labels, n = ndimage.label(unseen, structure=structure)
+        flat = np.flatnonzero(labels)
+        lab = labels.ravel()[flat]
+        rows, cols = np.unravel_index(flat, shape)
+        xy = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+        w = survey.radius.ravel()[flat] ** -2.0
+        mass = np.bincount(lab, w, minlength=n + 1)
+        cx = np.bincount(lab, w * xy[:, 0], minlength=n + 1) / np.maximum(mass, 1e-300)
+        cy = np.bincount(lab, w * xy[:, 1], minlength=n + 1) / np.maximum(mass, 1e-300)
+        d = np.hypot(xy[:, 0] - cx[lab], xy[:, 1] - cy[lab])
+        order = np.lexsort((d, lab))
+        first = order[np.r_[True, lab[order][1:] != lab[order][:-1]]]
+        for x, y in xy[first]:
+            counts[seen_by(survey, float(x), float(y))] += 1
+            added.append((float(x), float(y)))
+    if not added:
+        return stations
+    return np.vstack([stations, np.asarray(added)])
+
+
+def prune(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``stations`` without those whose seen cells are all seen by some other station."""
+    fps = list(footprints(survey, stations))
+    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
+    for cells in fps:
+        counts[cells] += 1
+    keep = np.ones(len(stations), dtype=bool)
+    for i in np.argsort([len(c) for c in fps], kind='stable'):
+        cells = fps[i]
+        if cells.size == 0 or counts[cells].min() >= 2:
+            counts[cells] -= 1
+            keep[i] = False
+    return stations[keep]

@@ -1,0 +1,313 @@
+"""Bathymetry grids: loading (GeoTIFF, ESRI ASCII, CSV/XYZ soundings, .npy/.npz) and masks.
+
+Depths are metres, positive down. A cell is water where its depth is finite and > 0; land
+and nodata are NaN. Grid coordinates are the file's own (CRS units, metres once metric):
+``x = x0 + col * dx``, ``y = y0 + row * dy`` at cell centres (``dy < 0`` for north-up).
+"""
+
+from __future__ import annotations
+
+import json
+import re
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_common.errors import LakecoverError
+
+RASTER_SUFFIXES = {'.tif', '.tiff', '.gtiff', '.asc'}
+POINT_SUFFIXES = {'.csv', '.xyz', '.txt'}
+ARRAY_SUFFIXES = {'.npy', '.npz'}
+
+
+@dataclass(frozen=True)
+class Bathymetry:
+    """A depth raster (m, positive down; NaN = not water) on a regular axis-aligned grid."""
+
+    depth: NDArray[np.float64]
+    x0: float
+    y0: float
+    dx: float
+    dy: float
+    crs: str | None = None
+    name: str = 'bathymetry'
+    units: str = 'm'  # of x, y and depth: metres, or 'unit square' for the analytic sample
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.depth.shape  # type: ignore[return-value]
+
+    @property
+    def cell_area(self) -> float:
+        """Area of one cell in grid units squared (m² when metric)."""
+        return abs(self.dx * self.dy)
+
+    @property
+    def water(self) -> NDArray[np.bool_]:
+        return np.isfinite(self.depth) & (self.depth > 0)
+
+    def xs(self) -> NDArray[np.float64]:
+        """Cell-centre x of every column."""
+        return self.x0 + self.dx * np.arange(self.depth.shape[1])
+
+    def ys(self) -> NDArray[np.float64]:
+        """Cell-centre y of every row."""
+        return self.y0 + self.dy * np.arange(self.depth.shape[0])
+
+    def cell_of(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+        """(row, col) of the cells containing points, clipped to the grid."""
+        rows, cols = self.depth.shape
+        c = np.clip(np.rint((np.asarray(x) - self.x0) / self.dx).astype(np.intp), 0, cols - 1)
+        r = np.clip(np.rint((np.asarray(y) - self.y0) / self.dy).astype(np.intp), 0, rows - 1)
+        return r, c
+
+    def bounds(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of the cell edges."""
+        xs, ys = self.xs(), self.ys()
+        hx, hy = abs(self.dx) / 2, abs(self.dy) / 2
+        return xs.min() - hx, ys.min() - hy, xs.max() + hx, ys.max() + hy
+
+
+def load_bathymetry(
+    path: str | Path,
+    *,
+    elevation: bool = False,
+    water_level: float = 0.0,
+    crs: str | None = None,
+    cell_size: float | None = None,
+    all_water: bool = False,
+) -> Bathymetry:
+    """Read a bathymetry file into depths (m, positive down), land and nodata masked.
+
+    ``elevation``: the file holds elevations; depth = ``water_level`` - elevation.
+    ``crs``: the CRS of a file that carries none. ``cell_size``: grid step for soundings and
+    plain arrays. ``all_water``: accept a grid with no land and no nodata at all (otherwise
+    refused, since it is usually an elevation grid read as depths).
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise LakecoverError(f'bathymetry file {path} does not exist')
+    suffix = path.suffix.lower()
+    if suffix in RASTER_SUFFIXES:
+        values, bathy = _read_raster(path)
+    elif suffix in POINT_SUFFIXES:
+        values, bathy = _read_soundings(path, cell_size)
+    elif suffix in ARRAY_SUFFIXES:
+        values, bathy, elevation = _read_array(path, cell_size, elevation)
+    else:
+        known = ', '.join(sorted(RASTER_SUFFIXES | POINT_SUFFIXES | ARRAY_SUFFIXES))
+        raise LakecoverError(f'{path.name}: unknown bathymetry format {suffix!r} (known: {known})')
+    if crs is not None:
+        if bathy.crs is not None:
+            raise LakecoverError(f'{path.name} already has a CRS; drop --crs')
+        bathy = replace(bathy, crs=_parse_crs(crs))
+    depth = water_level - values if elevation else values
+    no_land = bool(np.all(np.isfinite(depth) & (depth > 0)))
+    depth = np.where(np.isfinite(depth) & (depth > 0), depth, np.nan)
+    if not np.any(np.isfinite(depth)):
+        what = f'below the water level {water_level} m' if elevation else 'with a positive depth'
+        raise LakecoverError(f'{path.name}: no water cells (no cell {what})')
+    if no_land and not elevation and not all_water:
+        raise LakecoverError(
+            f'{path.name}: every cell is water and none is land or nodata; this looks like an '
+            'elevation grid read as depths (use --elevation --water-level Z, or --all-water '
+            'if the grid really is all water)'
+        )
+    bathy = replace(bathy, depth=depth, name=path.stem)
+    if bathy.crs is not None:
+        bathy = _to_metric(bathy)
+    return bathy
+
+
+def _parse_crs(text: str) -> str:
+    from pyproj import CRS
+    from pyproj.exceptions import CRSError
+
+    try:
+        return CRS.from_user_input(text).to_wkt()
+    except CRSError as exc:
+        raise LakecoverError(f'unknown CRS {text!r}: {exc}') from exc
+
+
+def _read_raster(path: Path) -> tuple[NDArray[np.float64], Bathymetry]:
+    import rasterio
+    from rasterio.errors import RasterioIOError
+
+    try:
+        with rasterio.open(path) as ds:
+            band = ds.read(1, masked=True)
+            t = ds.transform
+            crs = ds.crs.to_wkt() if ds.crs else None
+            nodata = ds.nodata
+    except RasterioIOError as exc:
+        raise LakecoverError(f'cannot read raster {path.name}: {exc}') from exc
+    if t.b != 0 or t.d != 0:
+        raise LakecoverError(f'{path.name}: rotated rasters are not supported; warp it north-up first')
+    values = band.astype(np.float64).filled(np.nan)
+    raw = np.asarray(band.data, dtype=np.float64)
+    if np.isnan(raw).any() and not (nodata is not None and np.isnan(nodata)):
+        raise LakecoverError(f'{path.name}: holds NaN values but declares no NaN nodata')
+    grid = Bathymetry(values, t.c + t.a / 2, t.f + t.e / 2, t.a, t.e, crs)
+    return values, grid
+
+
+def _split_row(line: str) -> list[str]:
+    return [f for f in re.split(r'[,;\s]+', line.strip()) if f]
+
+
+def _read_soundings(path: Path, cell_size: float | None) -> tuple[NDArray[np.float64], Bathymetry]:
+    """Grid x, y, z soundings by linear interpolation; cells far from any sounding are nodata."""
+    from scipy.interpolate import griddata
+    from scipy.spatial import cKDTree
+
+    rows: list[list[float]] = []
+    for number, line in enumerate(path.read_text().splitlines(), start=1):
+        fields = _split_row(line)
+        if not fields or fields[0].startswith('#'):
+            continue
+        try:
+            rows.append([float(f) for f in fields[:3]])
+        except ValueError:
+            if rows:
+                raise LakecoverError(f'{path.name}:{number}: not a number in {line.strip()!r}') from None
+            continue  # a header line
+        if len(rows[-1]) < 3:
+            raise LakecoverError(f'{path.name}:{number}: need x, y, depth columns')
+    pts = np.asarray(rows, dtype=np.float64)
+    if len(pts) < 3:
+        raise LakecoverError(f'{path.name}: fewer than 3 soundings')
+    if not np.all(np.isfinite(pts)):
+        raise LakecoverError(f'{path.name}: soundings contain NaN or infinite values')
+    tree = cKDTree(pts[:, :2])
+    spacing = float(np.median(tree.query(pts[:, :2], k=2)[0][:, 1]))
+    step = float(cell_size) if cell_size else spacing
+    if not step > 0:
+        raise LakecoverError(f'{path.name}: duplicate soundings; give --cell-size')
+    xmin, ymin = pts[:, :2].min(axis=0)
+    xmax, ymax = pts[:, :2].max(axis=0)
+    xs = np.arange(xmin, xmax + step / 2, step)
+    ys = np.arange(ymax, ymin - step / 2, -step)
+    gx, gy = np.meshgrid(xs, ys)
+    values = griddata(pts[:, :2], pts[:, 2], (gx, gy), method='linear')
+    far = tree.query(np.column_stack([gx.ravel(), gy.ravel()]))[0].reshape(gx.shape) > 2.0 * max(spacing, step)
+    values[far] = np.nan
+    return values, Bathymetry(values, float(xs[0]), float(ys[0]), step, -step, None)
+
+
+def _read_array(
+    path: Path, cell_size: float | None, elevation: bool
+) -> tuple[NDArray[np.float64], Bathymetry, bool]:
+    """A 2-D array, row 0 north. ``.npz`` keys: depth or elevation; optional x0, y0, dx, dy,
+    crs, nodata."""
+    try:
+        data = np.load(path, allow_pickle=False)
+    except (ValueError, OSError) as exc:
+        raise LakecoverError(f'cannot read array file {path.name}: {exc}') from exc
+    meta: dict[str, object] = {}
+    if isinstance(data, np.ndarray):
+        values = data
+    else:
+        with data:
+            keys = set(data.files)
+            if 'depth' in keys:
+                values = data['depth']
+            elif 'elevation' in keys:
+                values, elevation = data['elevation'], True
+            else:
+                raise LakecoverError(f'{path.name}: needs a "depth" or "elevation" array')
+            meta = {k: data[k].item() if data[k].ndim == 0 else data[k] for k in keys & {'x0', 'y0', 'dx', 'dy', 'crs', 'nodata'}}
+    if values.ndim != 2 or not np.issubdtype(values.dtype, np.number):
+        raise LakecoverError(f'{path.name}: expected a 2-D numeric array, got shape {values.shape}')
+    values = values.astype(np.float64)
+    nodata = meta.get('nodata')
+    if nodata is not None:
+        values = np.where(np.isnan(values) if np.isnan(float(nodata)) else values == float(nodata), np.nan, values)
+    elif np.isnan(values).any():
+        raise LakecoverError(f'{path.name}: holds NaN values but declares no nodata')
+    step = float(cell_size) if cell_size else 1.0
+    dx = float(meta.get('dx', step))
+    dy = float(meta.get('dy', -step))
+    x0 = float(meta.get('x0', dx / 2))
+    y0 = float(meta.get('y0', -dy * (values.shape[0] - 0.5)))
+    crs = meta.get('crs')
+    return values, Bathymetry(values, x0, y0, dx, dy, _parse_crs(str(crs)) if crs else None), elevation
+
+
+def _to_metric(bathy: Bathymetry) -> Bathymetry:
+    """A geographic (degree) grid warped onto its UTM zone; metric grids pass through."""
+    from pyproj import CRS
+
+    crs = CRS.from_wkt(bathy.crs or '')
+    if not crs.is_geographic:
+        unit = crs.axis_info[0].unit_name if crs.axis_info else 'metre'
+        if unit not in ('metre', 'meter'):
+            raise LakecoverError(f'{bathy.name}: CRS units are {unit}; reproject to metres first')
+        return bathy
+    import rasterio.warp
+    from pyproj.aoi import AreaOfInterest
+    from pyproj.database import query_utm_crs_info
+    from rasterio.transform import Affine
+
+    xmin, ymin, xmax, ymax = bathy.bounds()
+    zones = query_utm_crs_info(datum_name='WGS 84', area_of_interest=AreaOfInterest(xmin, ymin, xmax, ymax))
+    if not zones:
+        raise LakecoverError(f'{bathy.name}: no UTM zone covers the grid')
+    dst_crs = CRS.from_epsg(zones[0].code)
+    src_t = Affine(bathy.dx, 0, bathy.x0 - bathy.dx / 2, 0, bathy.dy, bathy.y0 - bathy.dy / 2)
+    rows, cols = bathy.shape
+    dst_t, w, h = rasterio.warp.calculate_default_transform(crs, dst_crs, cols, rows, xmin, ymin, xmax, ymax)
+    out = np.full((h, w), np.nan)
+    rasterio.warp.reproject(
+        bathy.depth, out, src_transform=src_t, src_crs=crs, dst_transform=dst_t, dst_crs=dst_crs,
+        src_nodata=np.nan, dst_nodata=np.nan, resampling=rasterio.warp.Resampling.bilinear,
+    )
+    return Bathymetry(out, dst_t.c + dst_t.a / 2, dst_t.f + dst_t.e / 2, dst_t.a, dst_t.e, dst_crs.to_wkt(), bathy.name)
+
+
+def boundary_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
+    """Cells whose centres lie inside the GeoJSON polygons of ``path``.
+
+    Coordinates are WGS 84 lon/lat (RFC 7946) for georeferenced grids, grid units otherwise.
+    """
+    from matplotlib.path import Path as MplPath
+
+    try:
+        doc = json.loads(Path(path).read_text())
+    except (OSError, ValueError) as exc:
+        raise LakecoverError(f'cannot read boundary {path}: {exc}') from exc
+    polygons = list(_polygons(doc))
+    if not polygons:
+        raise LakecoverError(f'boundary {path} holds no Polygon or MultiPolygon')
+    to_grid = None
+    if bathy.crs is not None:
+        from pyproj import Transformer
+
+        to_grid = Transformer.from_crs('EPSG:4326', bathy.crs, always_xy=True)
+    gx, gy = np.meshgrid(bathy.xs(), bathy.ys())
+    centres = np.column_stack([gx.ravel(), gy.ravel()])
+    inside = np.zeros(len(centres), dtype=bool)
+    for rings in polygons:
+        part = None
+        for k, ring in enumerate(rings):
+            xy = np.asarray(ring, dtype=float)[:, :2]
+            if to_grid is not None:
+                xy = np.column_stack(to_grid.transform(xy[:, 0], xy[:, 1]))
+            hit = MplPath(xy).contains_points(centres)
+            part = hit if k == 0 else part & ~hit
+        inside |= part
+    return inside.reshape(bathy.shape)
+
+
+def _polygons(doc: dict) -> list[list[list[list[float]]]]:
+    kind = doc.get('type')
+    if kind == 'FeatureCollection':
+        return [p for f in doc.get('features', []) for p in _polygons(f)]
+    if kind == 'Feature':
+        return _polygons(doc.get('geometry') or {})
+    if kind == 'Polygon':
+        return [doc['coordinates']]
+    if kind == 'MultiPolygon':
+        return list(doc['coordinates'])
+    return []

@@ -1,0 +1,101 @@
+"""Coverage evaluation on the raster: which surveyed cells each station sees, and the report.
+
+A surveyed cell counts as seen from a station when its centre is within the cell's footprint
+radius of the station. N* is the thinnest-covering bound (hexagonal discs, density 2π/√27):
+N* = (2π/√27)·Σ cell_area / (π r²) over surveyed cells.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterator
+from dataclasses import asdict, dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_planner.core.survey import Survey
+
+THINNEST_COVERING_DENSITY = 2.0 * math.pi / math.sqrt(27.0)
+
+
+@dataclass(frozen=True)
+class CoverageReport:
+    """How well a station set covers the surveyed lakebed (fractions of surveyed cells)."""
+
+    surveyed_cells: int
+    surveyed_area: float
+    coverage: float  # seen at least once
+    overlap: float  # seen at least twice
+    redundancy: float  # mean times seen − 1
+    unseen_cells: int
+    stations: int
+    n_star: float
+    stations_per_n_star: float
+
+    def as_dict(self) -> dict[str, float | int]:
+        return asdict(self)
+
+
+def _window(survey: Survey, x: float, y: float, reach: float) -> tuple[slice, slice]:
+    b = survey.bathy
+    rows, cols = survey.surveyed.shape
+    ci, ri = (x - b.x0) / b.dx, (y - b.y0) / b.dy
+    hc, hr = reach / abs(b.dx) + 1, reach / abs(b.dy) + 1
+    c0, c1 = max(int(math.floor(ci - hc)), 0), min(int(math.ceil(ci + hc)) + 1, cols)
+    r0, r1 = max(int(math.floor(ri - hr)), 0), min(int(math.ceil(ri + hr)) + 1, rows)
+    return slice(r0, max(r0, r1)), slice(c0, max(c0, c1))
+
+
+def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
+    """Flat indices of the surveyed cells seen from a station at (x, y)."""
+    rs, cs = _window(survey, x, y, survey.r_max)
+    b = survey.bathy
+    ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
+    xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
+    d2 = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2
+    r = survey.radius[rs, cs]
+    hit = d2 <= np.where(np.isnan(r), -1.0, r * r)
+    rr, cc = np.nonzero(hit)
+    return (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
+
+
+def footprints(survey: Survey, stations: NDArray[np.float64]) -> Iterator[NDArray[np.intp]]:
+    """The seen cells of every station, in order."""
+    for x, y in np.asarray(stations, dtype=np.float64).reshape(-1, 2):
+        yield seen_by(survey, float(x), float(y))
+
+
+def seen_counts(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.int32]:
+    """How many stations see each cell (grid-shaped; 0 off the surveyed cells)."""
+    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
+    for cells in footprints(survey, stations):
+        counts[cells] += 1
+    return counts.reshape(survey.surveyed.shape)
+
+
+def n_star(survey: Survey) -> float:
+    """Thinnest-covering lower bound on the number of stations (hexagonal discs)."""
+    r = survey.radius[survey.surveyed]
+    return float(THINNEST_COVERING_DENSITY * np.sum(survey.bathy.cell_area / (math.pi * r * r)))
+
+
+def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int32] | None = None) -> CoverageReport:
+    """The coverage report of ``stations`` (counts may be passed in when already computed)."""
+    if counts is None:
+        counts = seen_counts(survey, stations)
+    c = counts[survey.surveyed]
+    total = int(c.size)
+    bound = n_star(survey)
+    k = int(np.asarray(stations).reshape(-1, 2).shape[0])
+    return CoverageReport(
+        surveyed_cells=total,
+        surveyed_area=float(total * survey.bathy.cell_area),
+        coverage=float(np.count_nonzero(c) / total),
+        overlap=float(np.count_nonzero(c >= 2) / total),
+        redundancy=float(c.mean() - 1.0),
+        unseen_cells=int(np.count_nonzero(c == 0)),
+        stations=k,
+        n_star=bound,
+        stations_per_n_star=float(k / bound),
+    )

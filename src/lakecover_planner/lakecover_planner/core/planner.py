@@ -1,0 +1,173 @@
+"""The planning pipeline: options → bathymetry → survey → stations → tour → :class:`Plan`."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_common.errors import LakecoverError
+from lakecover_common.geodesy import Datum, EnuFrame
+from lakecover_common.params import ParamSpec, validate
+from lakecover_planner.core import adaptive, sigma, uniform
+from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
+from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.route import SOLVERS, order_stations
+from lakecover_planner.core.samples import SAMPLES, load_sample
+from lakecover_planner.core.survey import Survey, make_survey
+
+METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
+NAN = float('nan')
+
+PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec('bathymetry', '', 'bathymetry file: GeoTIFF, ESRI .asc, CSV/XYZ soundings, .npy/.npz'),
+    ParamSpec('sample', '', 'bundled sample lakebed instead of a file', choices=('', *SAMPLES)),
+    ParamSpec('elevation', False, 'the file holds elevations (m, up), not depths'),
+    ParamSpec('water_level', 0.0, 'water surface elevation (m) when reading elevations'),
+    ParamSpec('all_water', False, 'accept a grid with no land or nodata cell at all'),
+    ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
+    ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
+    ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
+    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
+    ParamSpec('half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True),
+    ParamSpec('draft', 0.0, 'transducer depth below the surface (m)', low=0.0),
+    ParamSpec('method', 'adaptive', 'station placement method', choices=METHODS),
+    ParamSpec('points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0),
+    ParamSpec('start_x', NAN, 'start (dock) x in grid units; NaN = start at the first station'),
+    ParamSpec('start_y', NAN, 'start (dock) y in grid units; NaN = start at the first station'),
+    ParamSpec('closed', False, 'return to the start at the end of the tour'),
+    ParamSpec('speed', 1.5, 'survey speed between stations (m/s)', low=0.0, open_low=True),
+    ParamSpec('dwell', 10.0, 'time spent at each station (s)', low=0.0),
+    ParamSpec('route_solver', 'fast-tsp', 'tour solver', choices=SOLVERS),
+    ParamSpec('route_budget', 0.0, 'tour solver time budget (s); 0 = automatic', low=0.0),
+    ParamSpec('seed', 0, 'random seed of the adaptive relaxation', low=0),
+    ParamSpec('frame_id', 'map', 'frame of the published path (ENU at the datum)'),
+)
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A coverage plan: stations in tour order and everything needed to report and publish it."""
+
+    options: dict[str, Any]
+    survey: Survey
+    stations: NDArray[np.float64]  # tour order, grid units
+    start: tuple[float, float] | None
+    closed: bool
+    coverage: CoverageReport
+    counts: NDArray[np.int32]
+    tour_length: float
+    planning_time_s: float
+    datum: Datum | None
+    map_xy: NDArray[np.float64]  # stations in the map frame (ENU m at the datum; grid units without one)
+    map_start: tuple[float, float] | None
+    lonlat: NDArray[np.float64] | None
+
+    @property
+    def survey_time_s(self) -> float:
+        """Estimated boat time: route length / speed + dwell per station."""
+        return self.tour_length / self.options['speed'] + self.options['dwell'] * len(self.stations)
+
+    def report(self) -> dict[str, Any]:
+        """Everything a person or a script wants to know about the plan."""
+        o = self.options
+        return {
+            'method': o['method'],
+            'half_angle_deg': o['half_angle_deg'],
+            'draft': o['draft'],
+            'min_depth': o['min_depth'],
+            'excluded_shallow_area': self.survey.excluded_area,
+            **self.coverage.as_dict(),
+            'tour_length': self.tour_length,
+            'closed': self.closed,
+            'speed': o['speed'],
+            'dwell': o['dwell'],
+            'survey_time_s': self.survey_time_s,
+            'planning_time_s': self.planning_time_s,
+            'units': self.survey.bathy.units,
+        }
+
+
+def resolve_options(values: Mapping[str, Any]) -> dict[str, Any]:
+    """Checked options: table defaults, overlaid with ``values``."""
+    opts = validate(PARAMS, values)
+    if bool(opts['bathymetry']) == bool(opts['sample']):
+        raise LakecoverError('give exactly one of a bathymetry file or a sample')
+    if math.isnan(opts['start_x']) != math.isnan(opts['start_y']):
+        raise LakecoverError('start needs both x and y')
+    return opts
+
+
+def load_input(opts: Mapping[str, Any]) -> Bathymetry:
+    """The bathymetry the options name."""
+    if opts['sample']:
+        return load_sample(opts['sample'])
+    return load_bathymetry(
+        opts['bathymetry'], elevation=opts['elevation'], water_level=opts['water_level'],
+        crs=opts['crs'] or None, cell_size=opts['cell_size'] or None, all_water=opts['all_water'],
+    )
+
+
+def place_stations(survey: Survey, method: str, points: int, seed: int, say: Callable[[str], None]) -> NDArray[np.float64]:
+    """Unordered stations (K×2, grid units) by the named method."""
+    if method == 'adaptive':
+        return adaptive.plan_adaptive(survey, seed=seed, progress=say)
+    if method == 'uniform':
+        return uniform.plan_uniform(survey)
+    if method == 'sigma1d':
+        return sigma.plan_sigma1d(survey, slices=points)
+    if method == 'sigma2d':
+        return sigma.plan_sigma2d(survey, points=points)
+    return sigma.plan_sigma2d_sqrt(survey, points=points)
+
+
+def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = None) -> Plan:
+    """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines."""
+    say = say or (lambda _text: None)
+    t0 = time.perf_counter()
+    opts = resolve_options(values)
+    bathy = load_input(opts)
+    mask = boundary_mask(bathy, opts['boundary']) if opts['boundary'] else None
+    survey = make_survey(bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'],
+                         min_depth=opts['min_depth'], boundary=mask)
+    say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
+    stations = place_stations(survey, opts['method'], opts['points'], opts['seed'], say)
+    if len(stations) == 0:
+        raise LakecoverError('the method placed no station')
+    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
+    say(f'ordering {len(stations)} stations')
+    tour = order_stations(stations, start=start, closed=opts['closed'], solver=opts['route_solver'],
+                          budget_s=opts['route_budget'] or None)
+    stations = stations[tour.order]
+    counts = seen_counts(survey, stations)
+    datum, map_xy, map_start, lonlat = _georeference(bathy, stations, start)
+    return Plan(opts, survey, stations, start, opts['closed'], report(survey, stations, counts), counts,
+                tour.length, time.perf_counter() - t0, datum, map_xy, map_start, lonlat)
+
+
+def _georeference(
+    bathy: Bathymetry, stations: NDArray[np.float64], start: tuple[float, float] | None
+) -> tuple[Datum | None, NDArray[np.float64], tuple[float, float] | None, NDArray[np.float64] | None]:
+    """Datum (centre of the grid), stations and start in the map frame, stations in lon/lat."""
+    if bathy.crs is None:
+        return None, stations.copy(), start, None
+    from pyproj import Transformer
+
+    to_geo = Transformer.from_crs(bathy.crs, 'EPSG:4326', always_xy=True)
+    xmin, ymin, xmax, ymax = bathy.bounds()
+    lon0, lat0 = to_geo.transform(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
+    datum = Datum(round(float(lat0), 7), round(float(lon0), 7), 0.0)
+    enu = EnuFrame(datum)
+    pts = stations if start is None else np.vstack([np.asarray(start)[None, :], stations])
+    lon, lat = to_geo.transform(pts[:, 0], pts[:, 1])
+    e, n, _ = enu.to_enu(lon, lat, 0.0)
+    xy = np.column_stack([e, n])
+    lonlat = np.column_stack([lon, lat])
+    if start is None:
+        return datum, xy, None, lonlat
+    return datum, xy[1:], (float(xy[0, 0]), float(xy[0, 1])), lonlat[1:]

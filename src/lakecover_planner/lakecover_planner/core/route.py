@@ -1,0 +1,103 @@
+"""Ordering stations into a tour from a start (dock) position, open or closed.
+
+fast-tsp (a Lin–Kernighan style local search in C++) does the ordering; python-tsp, which
+the thesis used, is kept as ``solver='python-tsp'`` for comparison. Distances are Euclidean,
+quantised to the uint16 fast-tsp takes (the tour length is recomputed in float64).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial.distance import cdist
+
+from lakecover_common.errors import LakecoverError
+
+SOLVERS = ('fast-tsp', 'python-tsp')
+_UINT16_MAX = 65535
+
+
+@dataclass(frozen=True)
+class Tour:
+    """Station visiting order and the length of the boat's route (grid units)."""
+
+    order: NDArray[np.intp]
+    length: float
+
+
+def route_length(points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool) -> float:
+    """Length of the route start → points in order (→ start when closed)."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    if start is not None:
+        pts = np.vstack([np.asarray(start, dtype=np.float64)[None, :], pts])
+    if closed and len(pts) > 1:
+        pts = np.vstack([pts, pts[:1]])
+    return float(np.sum(np.hypot(*np.diff(pts, axis=0).T))) if len(pts) > 1 else 0.0
+
+
+def default_budget(n: int) -> float:
+    """Solver time budget (s): grows with the station count, 0.5 s to 8 s."""
+    return float(min(8.0, max(0.5, n / 2000.0)))
+
+
+def _matrix(points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool) -> tuple[NDArray[np.uint16], int]:
+    """Quantised distance matrix with the start and, for open routes, a dummy end node."""
+    pts = points if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], points])
+    n = len(pts)
+    extra = 0 if closed else 1
+    m = np.zeros((n + extra, n + extra), dtype=np.float64)
+    m[:n, :n] = cdist(pts, pts)
+    big = float(m.max()) or 1.0
+    m *= (_UINT16_MAX - 1) / (2.0 * big)
+    if not closed:
+        # The dummy closes an open route for free: 0 to the start, the same constant to
+        # every other node (so it joins the start to whichever node the route ends at).
+        m[n, :n] = m[:n, n] = 0.0 if start is None else (_UINT16_MAX - 1) / 2.0
+        m[n, 0] = m[0, n] = 0.0
+    np.rint(m, out=m)
+    return m.astype(np.uint16), n
+
+
+def order_stations(
+    points: NDArray[np.float64],
+    *,
+    start: tuple[float, float] | None = None,
+    closed: bool = False,
+    solver: str = 'fast-tsp',
+    budget_s: float | None = None,
+) -> Tour:
+    """Visit order of ``points`` (K×2) from ``start``; open (ends anywhere) unless ``closed``."""
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    k = len(pts)
+    if solver not in SOLVERS:
+        raise LakecoverError(f'unknown route solver {solver!r} (known: {", ".join(SOLVERS)})')
+    if k <= 1:
+        order = np.arange(k, dtype=np.intp)
+        return Tour(order, route_length(pts, start, closed))
+    matrix, n = _matrix(pts, start, closed)
+    budget = default_budget(k) if budget_s is None else float(budget_s)
+    if solver == 'fast-tsp':
+        import fast_tsp
+
+        cycle = list(fast_tsp.find_tour(matrix, budget, stop_when_converged=True)) if len(matrix) > 3 else list(range(len(matrix)))
+    else:
+        from python_tsp.heuristics import solve_tsp_local_search
+
+        cycle, _ = solve_tsp_local_search(matrix.astype(np.float64), max_processing_time=budget)
+    order = _cycle_to_route(np.asarray(cycle, dtype=np.intp), n, start is not None, closed)
+    return Tour(order, route_length(pts[order], start, closed))
+
+
+def _cycle_to_route(cycle: NDArray[np.intp], n: int, has_start: bool, closed: bool) -> NDArray[np.intp]:
+    """Station indices in route order from a solver's cycle over [start?, stations, dummy?]."""
+    cycle = np.asarray(cycle, dtype=np.intp)
+    if not closed:
+        cycle = np.roll(cycle, -int(np.flatnonzero(cycle == n)[0]))[1:]  # drop the dummy
+        if has_start and cycle[-1] == 0:
+            cycle = cycle[::-1]
+    if has_start:
+        cycle = np.roll(cycle, -int(np.flatnonzero(cycle == 0)[0]))[1:] - 1
+    return cycle

@@ -1,0 +1,116 @@
+"""The sensor model over a bathymetry grid: which cells are surveyed, navigable, and how far
+each lakebed cell can be seen from.
+
+A lakebed point p is seen from a station s iff their horizontal distance is at most
+``(depth(p) − draft)·tanθ`` (thesis eq. 2.1, with the transducer ``draft`` below the surface).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from lakecover_common.errors import LakecoverError
+from lakecover_planner.core.bathymetry import Bathymetry
+
+
+@dataclass(frozen=True)
+class Survey:
+    """A bathymetry grid prepared for coverage: radii (grid units) and masks."""
+
+    bathy: Bathymetry
+    half_angle_deg: float
+    draft: float
+    min_depth: float
+    radius: NDArray[np.float64]  # footprint radius where surveyed, NaN elsewhere
+    surveyed: NDArray[np.bool_]  # cells that must be seen
+    navigable: NDArray[np.bool_]  # cells a station may sit over
+    excluded_area: float  # water area left out as shallower than min_depth or the draft
+
+    @property
+    def r_max(self) -> float:
+        return float(np.nanmax(self.radius))
+
+    @property
+    def r_min(self) -> float:
+        return float(np.nanmin(self.radius))
+
+    def surveyed_points(self) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]]:
+        """Flat indices, cell-centre coordinates (N×2) and radii of the surveyed cells."""
+        flat = np.flatnonzero(self.surveyed)
+        rows, cols = np.unravel_index(flat, self.surveyed.shape)
+        b = self.bathy
+        xy = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+        return flat, xy, self.radius.ravel()[flat]
+
+    def snap_to_navigable(self, pts: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Points moved to the nearest navigable cell centre where not over navigable water."""
+        pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
+        if len(pts) == 0:
+            return pts
+        rows, cols = self.bathy.cell_of(pts[:, 0], pts[:, 1])
+        inside = self._in_grid(pts)
+        ok = inside & self.navigable[rows, cols]
+        if ok.all():
+            return pts
+        centres, tree = self._navigable_tree
+        _, idx = tree.query(pts[~ok])
+        out = pts.copy()
+        out[~ok] = centres[idx]
+        return out
+
+    @cached_property
+    def _navigable_tree(self) -> tuple[NDArray[np.float64], cKDTree]:
+        nav = np.flatnonzero(self.navigable)
+        nr, nc = np.unravel_index(nav, self.navigable.shape)
+        b = self.bathy
+        centres = np.column_stack([b.x0 + nc * b.dx, b.y0 + nr * b.dy])
+        return centres, cKDTree(centres)
+
+    def _in_grid(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+        xmin, ymin, xmax, ymax = self.bathy.bounds()
+        return (pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)
+
+
+def make_survey(
+    bathy: Bathymetry,
+    *,
+    half_angle_deg: float,
+    draft: float = 0.0,
+    min_depth: float = 0.0,
+    boundary: NDArray[np.bool_] | None = None,
+) -> Survey:
+    """Validate the sensor options and build the survey masks and footprint radii."""
+    if not (0.0 < half_angle_deg < 89.0):
+        raise LakecoverError(f'half angle must be inside (0, 89) degrees, got {half_angle_deg}')
+    if draft < 0 or not math.isfinite(draft):
+        raise LakecoverError(f'draft must be a finite depth >= 0 m, got {draft}')
+    if min_depth < 0 or not math.isfinite(min_depth):
+        raise LakecoverError(f'min depth must be >= 0 m, got {min_depth}')
+    depth = bathy.depth
+    water = bathy.water
+    deepest = float(np.nanmax(depth))
+    if draft >= deepest:
+        raise LakecoverError(f'draft {draft} m is as deep as or deeper than the deepest water ({deepest:.3g} m)')
+    navigable = water & (depth >= min_depth) & (depth > draft)
+    surveyed = navigable.copy()
+    if boundary is not None:
+        surveyed &= boundary
+    if not surveyed.any():
+        raise LakecoverError(
+            f'no water to survey: no cell is deeper than min depth {min_depth} m and draft {draft} m'
+            + (' inside the boundary' if boundary is not None else '')
+        )
+    excluded = water & ~navigable
+    if boundary is not None:
+        excluded &= boundary
+    radius = np.where(surveyed, (depth - draft) * math.tan(math.radians(half_angle_deg)), np.nan)
+    return Survey(
+        bathy, float(half_angle_deg), float(draft), float(min_depth), radius, surveyed, navigable,
+        float(excluded.sum() * bathy.cell_area),
+    )

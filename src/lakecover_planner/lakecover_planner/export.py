@@ -1,0 +1,147 @@
+"""Writing a plan: plan.json, plan.geojson, plan.png, plan_bag/ (rosbag2 MCAP), mission.waypoints.
+
+Everything is written into a scratch directory beside ``DIR`` and moved into ``DIR`` only
+when all files are complete, so a failure never leaves a half-written plan.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_common.backend import RosbagsBackend
+from lakecover_common.bag import BagWriter
+from lakecover_common.types import typestore
+from lakecover_planner.core.planner import Plan
+from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_path
+
+PATH_TOPIC = '/lakecover/path'
+DATUM_TOPIC = '/lakecover/datum'
+DIAGNOSTICS_TOPIC = '/diagnostics'
+MAV_CMD_NAV_WAYPOINT = 16
+MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
+FOOTPRINT_VERTICES = 24
+
+
+def plan_document(plan: Plan) -> dict[str, Any]:
+    """The content of plan.json."""
+    doc: dict[str, Any] = {
+        'report': plan.report(),
+        'datum': None if plan.datum is None else {
+            'latitude': plan.datum.latitude, 'longitude': plan.datum.longitude, 'altitude': plan.datum.altitude},
+        'crs': plan.survey.bathy.crs,
+        'frame_id': plan.options['frame_id'],
+        'start': None if plan.start is None else list(plan.start),
+        'stations': plan.stations.round(6).tolist(),
+    }
+    if plan.lonlat is not None:
+        doc['stations_lonlat'] = plan.lonlat.round(8).tolist()
+    return doc
+
+
+def station_radii(plan: Plan) -> NDArray[np.float64]:
+    """Footprint radius (grid units) of the lakebed straight below each station."""
+    b = plan.survey.bathy
+    rows, cols = b.cell_of(plan.stations[:, 0], plan.stations[:, 1])
+    depth = np.nan_to_num(b.depth[rows, cols] - plan.survey.draft, nan=0.0)
+    return np.maximum(depth, 0.0) * math.tan(math.radians(plan.survey.half_angle_deg))
+
+
+def geojson_document(plan: Plan) -> dict[str, Any]:
+    """Stations, footprints and the tour as a GeoJSON FeatureCollection (lon/lat when georeferenced)."""
+    to_geo = None
+    if plan.survey.bathy.crs is not None:
+        from pyproj import Transformer
+
+        to_geo = Transformer.from_crs(plan.survey.bathy.crs, 'EPSG:4326', always_xy=True)
+
+    def coords(xy: NDArray[np.float64]) -> list[list[float]]:
+        if to_geo is not None:
+            lon, lat = to_geo.transform(xy[:, 0], xy[:, 1])
+            return np.column_stack([lon, lat]).round(8).tolist()
+        return np.asarray(xy).round(6).tolist()
+
+    features: list[dict[str, Any]] = []
+    angles = np.linspace(0.0, 2.0 * math.pi, FOOTPRINT_VERTICES + 1)
+    for i, ((x, y), r) in enumerate(zip(plan.stations, station_radii(plan))):
+        point = coords(np.array([[x, y]]))[0]
+        features.append({'type': 'Feature', 'geometry': {'type': 'Point', 'coordinates': point},
+                         'properties': {'kind': 'station', 'order': i, 'footprint_radius': float(r)}})
+        ring = np.column_stack([x + r * np.cos(angles), y + r * np.sin(angles)])
+        ring[-1] = ring[0]
+        features.append({'type': 'Feature', 'geometry': {'type': 'Polygon', 'coordinates': [coords(ring)]},
+                         'properties': {'kind': 'footprint', 'order': i}})
+    route = plan.stations if plan.start is None else np.vstack([np.asarray(plan.start)[None, :], plan.stations])
+    if plan.closed and plan.start is not None:
+        route = np.vstack([route, route[:1]])
+    if len(route) >= 2:
+        features.append({'type': 'Feature', 'geometry': {'type': 'LineString', 'coordinates': coords(route)},
+                         'properties': {'kind': 'tour', 'length': plan.tour_length}})
+    return {'type': 'FeatureCollection', 'features': features}
+
+
+def waypoints_text(plan: Plan) -> str:
+    """QGroundControl WPL 110 mission: home, then one waypoint per station (hold = dwell)."""
+    assert plan.lonlat is not None
+    lines = ['QGC WPL 110']
+    if plan.start is not None:
+        from pyproj import Transformer
+
+        to_geo = Transformer.from_crs(plan.survey.bathy.crs, 'EPSG:4326', always_xy=True)
+        home_lon, home_lat = to_geo.transform(*plan.start)
+    else:
+        home_lon, home_lat = plan.lonlat[0]
+    fields = [0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0, 0, 0, 0]
+    lines.append('\t'.join(map(str, fields)) + f'\t{home_lat:.8f}\t{home_lon:.8f}\t0.000000\t1')
+    for i, (lon, lat) in enumerate(plan.lonlat, start=1):
+        fields = [i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV_CMD_NAV_WAYPOINT, f'{plan.options["dwell"]:.6f}', 0, 0, 0]
+        lines.append('\t'.join(map(str, fields)) + f'\t{lat:.8f}\t{lon:.8f}\t0.000000\t1')
+    return '\n'.join(lines) + '\n'
+
+
+def write_bag(plan: Plan, path: Path, stamp: int) -> None:
+    """A rosbag2 MCAP bag with the path and datum (transient-local) and the diagnostics."""
+    backend = RosbagsBackend(typestore())
+    with BagWriter(path) as bag:
+        bag.write(PATH_TOPIC, plan_path(backend, plan, stamp), stamp, qos='latched')
+        datum = plan_datum(backend, plan, stamp)
+        if datum is not None:
+            bag.write(DATUM_TOPIC, datum, stamp, qos='latched')
+        bag.write(DIAGNOSTICS_TOPIC, plan_diagnostics(backend, plan, stamp), stamp)
+
+
+def write_outputs(plan: Plan, out_dir: str | Path, *, stamp: int | None = None, plot: bool = True) -> list[Path]:
+    """Write every output into ``out_dir`` (created if needed); return the written paths."""
+    out = Path(out_dir)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    stamp = time.time_ns() if stamp is None else stamp
+    scratch = Path(tempfile.mkdtemp(prefix=f'.{out.name}.', dir=out.parent))
+    try:
+        (scratch / 'plan.json').write_text(json.dumps(plan_document(plan), indent=1) + '\n')
+        (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan)) + '\n')
+        if plan.lonlat is not None:
+            (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
+        write_bag(plan, scratch / 'plan_bag', stamp)
+        if plot:
+            from lakecover_planner.plot import plot_plan
+
+            plot_plan(plan, scratch / 'plan.png')
+        out.mkdir(exist_ok=True)
+        written = []
+        for item in sorted(scratch.iterdir()):
+            target = out / item.name
+            if target.is_dir():
+                shutil.rmtree(target)
+            item.replace(target)
+            written.append(target)
+        return written
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)

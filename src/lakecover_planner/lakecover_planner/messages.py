@@ -1,0 +1,57 @@
+"""Plan → ROS messages (nav_msgs/Path, the datum as NavSatFix, diagnostics), for both runtimes."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from lakecover_common.backend import MessageBackend
+from lakecover_common.messages import (
+    DIAG_OK,
+    DIAG_WARN,
+    STATUS_FIX,
+    Pose2D,
+    diagnostic_array_msg,
+    navsatfix_msg,
+    path_msg,
+)
+from lakecover_planner.core.planner import Plan
+
+DIAGNOSTIC_NAME = 'lakecover_planner: coverage plan'
+
+
+def plan_poses(plan: Plan) -> list[Pose2D]:
+    """Start (if any), stations in order (and the start again if closed), each pose facing
+    along the leg it starts; the last one keeps the heading of the leg that reached it."""
+    xy = [(float(x), float(y)) for x, y in plan.map_xy]
+    if plan.map_start is not None:
+        xy.insert(0, plan.map_start)
+        if plan.closed:
+            xy.append(plan.map_start)
+    yaws = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in zip(xy, xy[1:])]
+    yaws.append(yaws[-1] if yaws else 0.0)
+    return [Pose2D(x, y, yaw) for (x, y), yaw in zip(xy, yaws)]
+
+
+def plan_path(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+    """The tour as nav_msgs/Path in the plan's frame."""
+    return path_msg(backend, stamp, plan.options['frame_id'], plan_poses(plan))
+
+
+def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
+    """The geodetic origin of the map frame as sensor_msgs/NavSatFix (None if unreferenced)."""
+    if plan.datum is None:
+        return None
+    d = plan.datum
+    return navsatfix_msg(backend, stamp, plan.options['frame_id'], latitude=d.latitude,
+                         longitude=d.longitude, altitude=d.altitude, status=STATUS_FIX)
+
+
+def plan_diagnostics(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+    """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen)."""
+    rep = plan.report()
+    level = DIAG_OK if plan.coverage.unseen_cells == 0 else DIAG_WARN
+    text = (f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, '
+            f'overlap {100 * rep["overlap"]:.1f} %')
+    values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
+    return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

@@ -1,0 +1,35 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'lakecover_planner'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    package_data={package_name: ['data/*.tif']},
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ],
+    install_requires=[
+        'setuptools', 'lakecover_common', 'numpy', 'scipy', 'rasterio', 'pyproj', 'matplotlib',
+        'python-tsp', 'fast-tsp>=0.2',
+    ],
+    extras_require={'test': ['pytest']},
+    zip_safe=False,
+    maintainer='lakecover developers',
+    maintainer_email='lakecover@users.noreply.github.com',
+    description='Depth-sensitive lakebed coverage planning for an autonomous surface vehicle.',
+    license='Apache-2.0',
+    python_requires='>=3.10',
+    entry_points={
+        'console_scripts': [
+            'plan = lakecover_planner.node:main',
+            'lakecover-plan = lakecover_planner.cli:main',
+        ],
+    },
+)

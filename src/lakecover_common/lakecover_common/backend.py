@@ -76,7 +76,7 @@ class RosbagsBackend:
         for name, desc in fielddefs:
             if name in fields:
                 if self.strict:
-                    _check_field(msgtype, name, desc, fields[name], self.typestore)
+                    _check_field(msgtype, name, desc, fields[name])
                 values[name] = fields[name]
             else:
                 values[name] = self._default(desc)
@@ -108,23 +108,16 @@ class RosbagsBackend:
         return []
 
 
-def _check_field(msgtype: str, name: str, desc: tuple[Any, Any], value: Any, ts: Typestore) -> None:
+def _check_field(msgtype: str, name: str, desc: tuple[Any, Any], value: Any) -> None:
     """Raise TypeError where rclpy (ROS_PYTHON_CHECK_FIELDS=1) would reject ``value``."""
     nodetype, detail = desc
     kind = int(nodetype)
     where = f'{msgtype}.{name}'
     if kind == 1:
         typename = detail[0]
-        ok = {
-            'string': lambda v: type(v) is str,
-            'bool': lambda v: type(v) is bool,
-        }.get(typename)
-        if ok is None:
-            if typename in _FLOATS:
-                ok = lambda v: type(v) is float  # noqa: E731
-            else:  # integers and byte (the backend's byte() already gave an int)
-                ok = lambda v: type(v) is int  # noqa: E731
-        if not ok(value):
+        # integers and byte (the backend's byte() already gave an int) take a plain int
+        expected = {'string': str, 'bool': bool}.get(typename, float if typename in _FLOATS else int)
+        if type(value) is not expected:
             raise TypeError(f'{where} must be a plain {typename}, got {type(value).__name__}')
     elif kind == 2:
         if getattr(value, '__msgtype__', None) != detail:

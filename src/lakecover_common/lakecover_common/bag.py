@@ -35,8 +35,15 @@ _UNSET = QosTime(0, 0)
 
 def _qos(reliability: QosReliability, durability: QosDurability, depth: int) -> Qos:
     return Qos(
-        QosHistory.KEEP_LAST, depth, reliability, durability, _UNSET, _UNSET,
-        QosLiveliness.AUTOMATIC, _UNSET, False,
+        QosHistory.KEEP_LAST,
+        depth,
+        reliability,
+        durability,
+        _UNSET,
+        _UNSET,
+        QosLiveliness.AUTOMATIC,
+        _UNSET,
+        False,
     )
 
 
@@ -79,9 +86,7 @@ class BagWriter:
         self._writer.open()
         return self
 
-    def __exit__(
-        self, etype: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None
-    ) -> None:
+    def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> None:
         self._writer.close()
         if etype is None:
             self._partial.rename(self.path)
@@ -93,9 +98,7 @@ class BagWriter:
         msgtype = msg.__msgtype__
         conn = self._connections.get(topic)
         if conn is None:
-            conn = self._writer.add_connection(
-                topic, msgtype, typestore=self._store, offered_qos_profiles=[QOS[qos]]
-            )
+            conn = self._writer.add_connection(topic, msgtype, typestore=self._store, offered_qos_profiles=[QOS[qos]])
             self._connections[topic] = conn
         elif conn.msgtype != msgtype:
             raise LakecoverError(f'topic {topic} already carries {conn.msgtype}, not {msgtype}')

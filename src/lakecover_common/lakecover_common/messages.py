@@ -43,9 +43,7 @@ def header(backend: MessageBackend, stamp: int, frame_id: str) -> Any:
 def yaw_quaternion(backend: MessageBackend, yaw: float) -> Any:
     """geometry_msgs/Quaternion for a rotation of ``yaw`` rad about +z (ENU, CCW from east)."""
     half = 0.5 * float(yaw)
-    return backend.new(
-        'geometry_msgs/msg/Quaternion', x=0.0, y=0.0, z=math.sin(half), w=math.cos(half)
-    )
+    return backend.new('geometry_msgs/msg/Quaternion', x=0.0, y=0.0, z=math.sin(half), w=math.cos(half))
 
 
 def quaternion_yaw(q: Any) -> float:
@@ -105,9 +103,7 @@ def navsatfix_msg(
     return backend.new(
         'sensor_msgs/msg/NavSatFix',
         header=header(backend, stamp, frame_id),
-        status=backend.new(
-            'sensor_msgs/msg/NavSatStatus', status=int(status), service=int(service)
-        ),
+        status=backend.new('sensor_msgs/msg/NavSatStatus', status=int(status), service=int(service)),
         latitude=float(latitude),
         longitude=float(longitude),
         altitude=float(altitude),
@@ -129,13 +125,8 @@ def diagnostic_array_msg(
             name=str(name),
             message=str(message),
             hardware_id=str(hardware_id),
-            values=[
-                backend.new('diagnostic_msgs/msg/KeyValue', key=str(k), value=str(v))
-                for k, v in values.items()
-            ],
+            values=[backend.new('diagnostic_msgs/msg/KeyValue', key=str(k), value=str(v)) for k, v in values.items()],
         )
         for name, hardware_id, level, message, values in statuses
     ]
-    return backend.new(
-        'diagnostic_msgs/msg/DiagnosticArray', header=header(backend, stamp, ''), status=items
-    )
+    return backend.new('diagnostic_msgs/msg/DiagnosticArray', header=header(backend, stamp, ''), status=items)

@@ -10,8 +10,9 @@ from typing import TextIO
 class Progress:
     """Reports ``label: done/total`` at most every ``interval`` seconds (and at the end)."""
 
-    def __init__(self, label: str, total: int, *, stream: TextIO | None = None,
-                 interval: float = 1.0, enabled: bool = True) -> None:
+    def __init__(
+        self, label: str, total: int, *, stream: TextIO | None = None, interval: float = 1.0, enabled: bool = True
+    ) -> None:
         self.label, self.total, self.interval, self.enabled = label, max(int(total), 1), interval, enabled
         self.stream = stream if stream is not None else sys.stderr
         self._last = 0.0

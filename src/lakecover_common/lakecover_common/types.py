@@ -11,13 +11,11 @@ from rosbags.typesys.store import Typestore
 # (Jazzy binaries ros-jazzy-radar-msgs, ros-jazzy-can-msgs), absent from rosbags' Jazzy store.
 EXTRA_MSG_DEFINITIONS: dict[str, str] = {
     'radar_msgs/msg/RadarReturn': (
-        'float32 range\nfloat32 azimuth\nfloat32 elevation\n'
-        'float32 doppler_velocity\nfloat32 amplitude\n'
+        'float32 range\nfloat32 azimuth\nfloat32 elevation\nfloat32 doppler_velocity\nfloat32 amplitude\n'
     ),
     'radar_msgs/msg/RadarScan': 'std_msgs/Header header\nradar_msgs/RadarReturn[] returns\n',
     'can_msgs/msg/Frame': (
-        'std_msgs/Header header\nuint32 id\nbool is_rtr\nbool is_extended\nbool is_error\n'
-        'uint8 dlc\nuint8[8] data\n'
+        'std_msgs/Header header\nuint32 id\nbool is_rtr\nbool is_extended\nbool is_error\nuint8 dlc\nuint8[8] data\n'
     ),
 }
 

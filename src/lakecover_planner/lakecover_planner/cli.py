@@ -25,8 +25,11 @@ _SPECIAL = {'bathymetry', 'sample', 'start_x', 'start_y'}
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog='lakecover-plan', description=__doc__.splitlines()[0].split(': ', 1)[1])
     p.add_argument('bathymetry', nargs='?', help=PARAMS[0].description)
-    p.add_argument('--sample', choices=sorted(SAMPLES), help='plan a bundled sample lakebed: '
-                   + '; '.join(f'{s.name}: {s.description}' for s in SAMPLES.values()))
+    p.add_argument(
+        '--sample',
+        choices=sorted(SAMPLES),
+        help='plan a bundled sample lakebed: ' + '; '.join(f'{s.name}: {s.description}' for s in SAMPLES.values()),
+    )
     p.add_argument('--out', required=True, metavar='DIR', help='output directory')
     p.add_argument('--start', nargs=2, type=float, metavar=('X', 'Y'), help='start (dock) position, grid units')
     p.add_argument('--params-file', metavar='YAML', help=f'ROS 2 parameters file (node {NODE_NAME})')
@@ -78,10 +81,14 @@ def _main(argv: Sequence[str] | None) -> int:
     written = write_outputs(plan, args.out, plot=not args.no_plot)
     rep = plan.report()
     u = rep['units']
-    print(f'{rep["stations"]} stations ({rep["stations_per_n_star"]:.3f} N*), coverage {100 * rep["coverage"]:.2f} %, '
-          f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %')
-    print(f'tour {rep["tour_length"]:.1f} {u}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
-          f'planned in {rep["planning_time_s"]:.1f} s')
+    print(
+        f'{rep["stations"]} stations ({rep["stations_per_n_star"]:.3f} N*), coverage {100 * rep["coverage"]:.2f} %, '
+        f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'
+    )
+    print(
+        f'tour {rep["tour_length"]:.1f} {u}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
+        f'planned in {rep["planning_time_s"]:.1f} s'
+    )
     for path in written:
         print(path)
     return 0

@@ -35,8 +35,9 @@ def plan_document(plan: Plan) -> dict[str, Any]:
     """The content of plan.json."""
     doc: dict[str, Any] = {
         'report': plan.report(),
-        'datum': None if plan.datum is None else {
-            'latitude': plan.datum.latitude, 'longitude': plan.datum.longitude, 'altitude': plan.datum.altitude},
+        'datum': None
+        if plan.datum is None
+        else {'latitude': plan.datum.latitude, 'longitude': plan.datum.longitude, 'altitude': plan.datum.altitude},
         'crs': plan.survey.bathy.crs,
         'frame_id': plan.options['frame_id'],
         'start': None if plan.start is None else list(plan.start),
@@ -71,20 +72,35 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
 
     features: list[dict[str, Any]] = []
     angles = np.linspace(0.0, 2.0 * math.pi, FOOTPRINT_VERTICES + 1)
-    for i, ((x, y), r) in enumerate(zip(plan.stations, station_radii(plan))):
+    for i, ((x, y), r) in enumerate(zip(plan.stations, station_radii(plan), strict=False)):
         point = coords(np.array([[x, y]]))[0]
-        features.append({'type': 'Feature', 'geometry': {'type': 'Point', 'coordinates': point},
-                         'properties': {'kind': 'station', 'order': i, 'footprint_radius': float(r)}})
+        features.append(
+            {
+                'type': 'Feature',
+                'geometry': {'type': 'Point', 'coordinates': point},
+                'properties': {'kind': 'station', 'order': i, 'footprint_radius': float(r)},
+            }
+        )
         ring = np.column_stack([x + r * np.cos(angles), y + r * np.sin(angles)])
         ring[-1] = ring[0]
-        features.append({'type': 'Feature', 'geometry': {'type': 'Polygon', 'coordinates': [coords(ring)]},
-                         'properties': {'kind': 'footprint', 'order': i}})
+        features.append(
+            {
+                'type': 'Feature',
+                'geometry': {'type': 'Polygon', 'coordinates': [coords(ring)]},
+                'properties': {'kind': 'footprint', 'order': i},
+            }
+        )
     route = plan.stations if plan.start is None else np.vstack([np.asarray(plan.start)[None, :], plan.stations])
     if plan.closed and plan.start is not None:
         route = np.vstack([route, route[:1]])
     if len(route) >= 2:
-        features.append({'type': 'Feature', 'geometry': {'type': 'LineString', 'coordinates': coords(route)},
-                         'properties': {'kind': 'tour', 'length': plan.tour_length}})
+        features.append(
+            {
+                'type': 'Feature',
+                'geometry': {'type': 'LineString', 'coordinates': coords(route)},
+                'properties': {'kind': 'tour', 'length': plan.tour_length},
+            }
+        )
     return {'type': 'FeatureCollection', 'features': features}
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any
 
@@ -28,9 +29,9 @@ def plan_poses(plan: Plan) -> list[Pose2D]:
         xy.insert(0, plan.map_start)
         if plan.closed:
             xy.append(plan.map_start)
-    yaws = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in zip(xy, xy[1:])]
+    yaws = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(xy)]
     yaws.append(yaws[-1] if yaws else 0.0)
-    return [Pose2D(x, y, yaw) for (x, y), yaw in zip(xy, yaws)]
+    return [Pose2D(x, y, yaw) for (x, y), yaw in zip(xy, yaws, strict=False)]
 
 
 def plan_path(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
@@ -43,15 +44,21 @@ def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
     if plan.datum is None:
         return None
     d = plan.datum
-    return navsatfix_msg(backend, stamp, plan.options['frame_id'], latitude=d.latitude,
-                         longitude=d.longitude, altitude=d.altitude, status=STATUS_FIX)
+    return navsatfix_msg(
+        backend,
+        stamp,
+        plan.options['frame_id'],
+        latitude=d.latitude,
+        longitude=d.longitude,
+        altitude=d.altitude,
+        status=STATUS_FIX,
+    )
 
 
 def plan_diagnostics(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
     """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen)."""
     rep = plan.report()
     level = DIAG_OK if plan.coverage.unseen_cells == 0 else DIAG_WARN
-    text = (f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, '
-            f'overlap {100 * rep["overlap"]:.1f} %')
+    text = f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
     return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

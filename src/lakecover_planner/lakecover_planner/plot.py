@@ -26,7 +26,7 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     depth = np.ma.masked_invalid(b.depth)
     img = ax.imshow(depth, extent=extent, origin='upper', cmap='Blues', interpolation='nearest')
     fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
-    circles = [Circle((x, y), r) for (x, y), r in zip(plan.stations, station_radii(plan))]
+    circles = [Circle((x, y), r) for (x, y), r in zip(plan.stations, station_radii(plan), strict=False)]
     ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor='darkorange', linewidth=0.4, alpha=0.8))
     route = plan.stations if plan.start is None else np.vstack([np.asarray(plan.start)[None, :], plan.stations])
     if plan.closed and plan.start is not None:
@@ -43,7 +43,9 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     ax.set_title(
         f'{b.name}: {plan.options["method"]}, θ = {plan.survey.half_angle_deg:g}°, {rep.stations} stations '
         f'({rep.stations_per_n_star:.2f} N*)\ncoverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %, '
-        f'tour {plan.tour_length:.0f} {b.units}', fontsize=10)
+        f'tour {plan.tour_length:.0f} {b.units}',
+        fontsize=10,
+    )
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect('equal')

@@ -47,8 +47,7 @@ def plan_adaptive(survey: Survey, *, seed: int = 0, progress: Say | None = None)
     candidates: list[tuple[str, Callable[[], NDArray[np.float64]]]] = [
         (f'lattice x{c}', lambda c=c: warped_hex(survey, c)) for c in LATTICE_SCALES
     ] + [
-        (f'cvt x{f}', lambda f=f: grow(survey, relax(survey, max(1, round(bound * f)), seed=seed)))
-        for f in CVT_FACTORS
+        (f'cvt x{f}', lambda f=f: grow(survey, relax(survey, max(1, round(bound * f)), seed=seed))) for f in CVT_FACTORS
     ]
     for label, build in candidates:
         stations = prune(survey, repair(survey, build()))
@@ -63,7 +62,7 @@ def _sample_cells(survey: Survey, count: int) -> tuple[NDArray[np.float64], NDAr
     """Surveyed cell centres and radii, strided to about 40 cells per station."""
     stride = max(1, int(np.sqrt(survey.surveyed.sum() / (CELLS_PER_STATION * count))))
     mask = np.zeros_like(survey.surveyed)
-    mask[stride // 2::stride, stride // 2::stride] = True
+    mask[stride // 2 :: stride, stride // 2 :: stride] = True
     mask &= survey.surveyed
     if mask.sum() < count:
         mask = survey.surveyed
@@ -95,8 +94,15 @@ def relax(survey: Survey, count: int, *, seed: int = 0, iterations: int = LLOYD_
     return stations
 
 
-def refine(survey: Survey, stations: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64],
-           *, iterations: int = REFINE_ITERATIONS, tau: float = REFINE_TAU) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def refine(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    pts: NDArray[np.float64],
+    r: NDArray[np.float64],
+    *,
+    iterations: int = REFINE_ITERATIONS,
+    tau: float = REFINE_TAU,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Stations moved toward the cells of their Voronoi regions lying beyond ``tau``·r.
 
     Each step moves a station by half the mean shortfall (d − τr) along the directions of
@@ -116,8 +122,9 @@ def refine(survey: Survey, stations: NDArray[np.float64], pts: NDArray[np.float6
         short = d[far] - tau * r[far]
         n = np.bincount(owner, minlength=k)
         moving = n > 0
-        step = np.column_stack([np.bincount(owner, short * unit[:, 0], minlength=k),
-                                np.bincount(owner, short * unit[:, 1], minlength=k)])
+        step = np.column_stack(
+            [np.bincount(owner, short * unit[:, 0], minlength=k), np.bincount(owner, short * unit[:, 1], minlength=k)]
+        )
         stations = stations.copy()
         stations[moving] += 0.5 * step[moving] / n[moving, None]
         stations = survey.snap_to_navigable(stations)
@@ -126,8 +133,9 @@ def refine(survey: Survey, stations: NDArray[np.float64], pts: NDArray[np.float6
 
 
 def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_ROUNDS) -> NDArray[np.float64]:
-    """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen."""
-    _, pts, r = survey.surveyed_points()
+    """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen
+    (the exact repair afterwards sees to the cells between samples)."""
+    pts, r = _sample_cells(survey, len(stations))
     for _ in range(rounds):
         stations, e = refine(survey, stations, pts, r)
         centres = _patch_centres(survey, pts, e > 1.0)

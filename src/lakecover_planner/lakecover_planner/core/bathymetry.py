@@ -196,9 +196,7 @@ def _read_soundings(path: Path, cell_size: float | None) -> tuple[NDArray[np.flo
     return values, Bathymetry(values, float(xs[0]), float(ys[0]), step, -step, None)
 
 
-def _read_array(
-    path: Path, cell_size: float | None, elevation: bool
-) -> tuple[NDArray[np.float64], Bathymetry, bool]:
+def _read_array(path: Path, cell_size: float | None, elevation: bool) -> tuple[NDArray[np.float64], Bathymetry, bool]:
     """A 2-D array, row 0 north. ``.npz`` keys: depth or elevation; optional x0, y0, dx, dy,
     crs, nodata."""
     try:
@@ -217,7 +215,10 @@ def _read_array(
                 values, elevation = data['elevation'], True
             else:
                 raise LakecoverError(f'{path.name}: needs a "depth" or "elevation" array')
-            meta = {k: data[k].item() if data[k].ndim == 0 else data[k] for k in keys & {'x0', 'y0', 'dx', 'dy', 'crs', 'nodata'}}
+            meta = {
+                k: data[k].item() if data[k].ndim == 0 else data[k]
+                for k in keys & {'x0', 'y0', 'dx', 'dy', 'crs', 'nodata'}
+            }
     if values.ndim != 2 or not np.issubdtype(values.dtype, np.number):
         raise LakecoverError(f'{path.name}: expected a 2-D numeric array, got shape {values.shape}')
     values = values.astype(np.float64)
@@ -260,8 +261,15 @@ def _to_metric(bathy: Bathymetry) -> Bathymetry:
     dst_t, w, h = rasterio.warp.calculate_default_transform(crs, dst_crs, cols, rows, xmin, ymin, xmax, ymax)
     out = np.full((h, w), np.nan)
     rasterio.warp.reproject(
-        bathy.depth, out, src_transform=src_t, src_crs=crs, dst_transform=dst_t, dst_crs=dst_crs,
-        src_nodata=np.nan, dst_nodata=np.nan, resampling=rasterio.warp.Resampling.bilinear,
+        bathy.depth,
+        out,
+        src_transform=src_t,
+        src_crs=crs,
+        dst_transform=dst_t,
+        dst_crs=dst_crs,
+        src_nodata=np.nan,
+        dst_nodata=np.nan,
+        resampling=rasterio.warp.Resampling.bilinear,
     )
     return Bathymetry(out, dst_t.c + dst_t.a / 2, dst_t.f + dst_t.e / 2, dst_t.a, dst_t.e, dst_crs.to_wkt(), bathy.name)
 

@@ -42,8 +42,8 @@ def _window(survey: Survey, x: float, y: float, reach: float) -> tuple[slice, sl
     rows, cols = survey.surveyed.shape
     ci, ri = (x - b.x0) / b.dx, (y - b.y0) / b.dy
     hc, hr = reach / abs(b.dx) + 1, reach / abs(b.dy) + 1
-    c0, c1 = max(int(math.floor(ci - hc)), 0), min(int(math.ceil(ci + hc)) + 1, cols)
-    r0, r1 = max(int(math.floor(ri - hr)), 0), min(int(math.ceil(ri + hr)) + 1, rows)
+    c0, c1 = max(math.floor(ci - hc), 0), min(math.ceil(ci + hc) + 1, cols)
+    r0, r1 = max(math.floor(ri - hr), 0), min(math.ceil(ri + hr) + 1, rows)
     return slice(r0, max(r0, r1)), slice(c0, max(c0, c1))
 
 
@@ -55,7 +55,7 @@ def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
     d2 = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2
     r = survey.radius[rs, cs]
-    hit = d2 <= np.where(np.isnan(r), -1.0, r * r)
+    hit = d2 <= np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))  # points exactly on the rim count
     rr, cc = np.nonzero(hit)
     return (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
 

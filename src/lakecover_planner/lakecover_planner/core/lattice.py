@@ -45,7 +45,7 @@ def warped_hex(survey: Survey, scale: float, radius: NDArray[np.float64] | None 
     for k, v in enumerate(np.arange(0.5 * scale, v_max + scale, step_v)):
         us = np.arange((k % 2) * step_u / 2, u_max + step_u, step_u)
         j = np.minimum(np.searchsorted(u_grid, us), len(u_grid) - 1)
-        for u, jj in zip(us, j):
+        for u, jj in zip(us, j, strict=False):
             column = v_cols[:, jj]
             if v > column[-1]:
                 continue

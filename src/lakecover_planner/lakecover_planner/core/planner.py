@@ -34,10 +34,14 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
     ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
-    ParamSpec('half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True),
+    ParamSpec(
+        'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
+    ),
     ParamSpec('draft', 0.0, 'transducer depth below the surface (m)', low=0.0),
     ParamSpec('method', 'adaptive', 'station placement method', choices=METHODS),
-    ParamSpec('points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0),
+    ParamSpec(
+        'points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0
+    ),
     ParamSpec('start_x', NAN, 'start (dock) x in grid units; NaN = start at the first station'),
     ParamSpec('start_y', NAN, 'start (dock) y in grid units; NaN = start at the first station'),
     ParamSpec('closed', False, 'return to the start at the end of the tour'),
@@ -108,12 +112,18 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
     if opts['sample']:
         return load_sample(opts['sample'])
     return load_bathymetry(
-        opts['bathymetry'], elevation=opts['elevation'], water_level=opts['water_level'],
-        crs=opts['crs'] or None, cell_size=opts['cell_size'] or None, all_water=opts['all_water'],
+        opts['bathymetry'],
+        elevation=opts['elevation'],
+        water_level=opts['water_level'],
+        crs=opts['crs'] or None,
+        cell_size=opts['cell_size'] or None,
+        all_water=opts['all_water'],
     )
 
 
-def place_stations(survey: Survey, method: str, points: int, seed: int, say: Callable[[str], None]) -> NDArray[np.float64]:
+def place_stations(
+    survey: Survey, method: str, points: int, seed: int, say: Callable[[str], None]
+) -> NDArray[np.float64]:
     """Unordered stations (K×2, grid units) by the named method."""
     if method == 'adaptive':
         return adaptive.plan_adaptive(survey, seed=seed, progress=say)
@@ -133,21 +143,36 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     opts = resolve_options(values)
     bathy = load_input(opts)
     mask = boundary_mask(bathy, opts['boundary']) if opts['boundary'] else None
-    survey = make_survey(bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'],
-                         min_depth=opts['min_depth'], boundary=mask)
+    survey = make_survey(
+        bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
+    )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
     stations = place_stations(survey, opts['method'], opts['points'], opts['seed'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
     start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     say(f'ordering {len(stations)} stations')
-    tour = order_stations(stations, start=start, closed=opts['closed'], solver=opts['route_solver'],
-                          budget_s=opts['route_budget'] or None)
+    tour = order_stations(
+        stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None
+    )
     stations = stations[tour.order]
     counts = seen_counts(survey, stations)
     datum, map_xy, map_start, lonlat = _georeference(bathy, stations, start)
-    return Plan(opts, survey, stations, start, opts['closed'], report(survey, stations, counts), counts,
-                tour.length, time.perf_counter() - t0, datum, map_xy, map_start, lonlat)
+    return Plan(
+        opts,
+        survey,
+        stations,
+        start,
+        opts['closed'],
+        report(survey, stations, counts),
+        counts,
+        tour.length,
+        time.perf_counter() - t0,
+        datum,
+        map_xy,
+        map_start,
+        lonlat,
+    )
 
 
 def _georeference(

@@ -7,7 +7,6 @@ quantised to the uint16 fast-tsp takes (the tour length is recomputed in float64
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,7 +42,9 @@ def default_budget(n: int) -> float:
     return float(min(8.0, max(0.5, n / 2000.0)))
 
 
-def _matrix(points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool) -> tuple[NDArray[np.uint16], int]:
+def _matrix(
+    points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool
+) -> tuple[NDArray[np.uint16], int]:
     """Quantised distance matrix with the start and, for open routes, a dummy end node."""
     pts = points if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], points])
     n = len(pts)
@@ -82,7 +83,11 @@ def order_stations(
     if solver == 'fast-tsp':
         import fast_tsp
 
-        cycle = list(fast_tsp.find_tour(matrix, budget, stop_when_converged=True)) if len(matrix) > 3 else list(range(len(matrix)))
+        cycle = (
+            list(fast_tsp.find_tour(matrix, budget, stop_when_converged=True))
+            if len(matrix) > 3
+            else list(range(len(matrix)))
+        )
     else:
         from python_tsp.heuristics import solve_tsp_local_search
 

@@ -34,11 +34,13 @@ class Sample:
 
 SAMPLES: dict[str, Sample] = {
     'thesis': Sample(
-        'thesis', 'f(x,y) = 1/2 sin(5x+8y) - 1 on the unit square (thesis 2.2)',
+        'thesis',
+        'f(x,y) = 1/2 sin(5x+8y) - 1 on the unit square (thesis 2.2)',
         {'half_angle_deg': 2.3, 'min_depth': 0.0},
     ),
     'lake': Sample(
-        'lake', '480 m x 360 m georeferenced lake with islands, a shoal and a 24 m basin',
+        'lake',
+        '480 m x 360 m georeferenced lake with islands, a shoal and a 24 m basin',
         {'half_angle_deg': 30.0, 'min_depth': 3.0},
     ),
 }
@@ -84,8 +86,16 @@ def write_sample_lake(path: str | Path) -> None:
     ox, oy = SAMPLE_LAKE_ORIGIN
     transform = from_origin(ox, oy + depth.shape[0] * step, step, step)
     with rasterio.open(
-        path, 'w', driver='GTiff', width=depth.shape[1], height=depth.shape[0], count=1,
-        dtype='float32', crs=SAMPLE_LAKE_CRS, transform=transform, nodata=np.nan,
+        path,
+        'w',
+        driver='GTiff',
+        width=depth.shape[1],
+        height=depth.shape[0],
+        count=1,
+        dtype='float32',
+        crs=SAMPLE_LAKE_CRS,
+        transform=transform,
+        nodata=np.nan,
         compress='deflate',
     ) as ds:
         ds.write(depth.astype(np.float32), 1)

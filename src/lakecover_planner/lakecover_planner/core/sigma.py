@@ -52,7 +52,7 @@ def _grid_view(survey: Survey) -> tuple[NDArray[np.float64], NDArray[np.float64]
 def plan_sigma1d(survey: Survey, *, slices: int = 0) -> NDArray[np.float64]:
     """σ-transform per horizontal slice; ``slices`` = 0 searches the minimal slice count."""
     b = survey.bathy
-    _, xs, ys = _grid_view(survey)
+    _, _xs, ys = _grid_view(survey)
     height = float(ys[-1] - ys[0] + abs(b.dy))
 
     def plan(m: int) -> NDArray[np.float64] | None:
@@ -147,7 +147,7 @@ def sigma2d_map(survey: Survey, pts: NDArray[np.float64]) -> NDArray[np.float64]
     v_tab = _column_cdf(r)  # ∫₀ʸ r/h₁ dt per column, at row edges
     col = np.clip((pts[:, 0] * r.shape[1]).astype(np.intp), 0, r.shape[1] - 1)
     u = np.interp(pts[:, 0], xe, u_edges)
-    v = np.array([np.interp(y, ye, v_tab[:, c]) for y, c in zip(pts[:, 1], col)])
+    v = np.array([np.interp(y, ye, v_tab[:, c]) for y, c in zip(pts[:, 1], col, strict=False)])
     return np.column_stack([u, v])
 
 
@@ -157,7 +157,7 @@ def sigma2d_sqrt_map(survey: Survey, pts: NDArray[np.float64]) -> NDArray[np.flo
     s = np.sqrt(r)
     u_tab = _column_cdf(s.T).T  # per row, normalised ∫₀ˣ √r, at column edges
     row = np.clip((pts[:, 1] * r.shape[0]).astype(np.intp), 0, r.shape[0] - 1)
-    u = np.array([np.interp(x, xe, u_tab[i]) for x, i in zip(pts[:, 0], row)])
+    u = np.array([np.interp(x, xe, u_tab[i]) for x, i in zip(pts[:, 0], row, strict=False)])
     # √r seen along a σ₁-column: at each row, the x whose σ₁ image is u.
     u_grid = (np.arange(r.shape[1]) + 0.5) / r.shape[1]
     x_back = np.stack([np.interp(u_grid, u_tab[i], xe) for i in range(r.shape[0])])
@@ -165,11 +165,11 @@ def sigma2d_sqrt_map(survey: Survey, pts: NDArray[np.float64]) -> NDArray[np.flo
     s_back = s[np.arange(r.shape[0])[:, None], cols]
     v_tab = _column_cdf(s_back)
     ucol = np.clip((u * r.shape[1]).astype(np.intp), 0, r.shape[1] - 1)
-    v = np.array([np.interp(y, ye, v_tab[:, c]) for y, c in zip(pts[:, 1], ucol)])
+    v = np.array([np.interp(y, ye, v_tab[:, c]) for y, c in zip(pts[:, 1], ucol, strict=False)])
     return np.column_stack([u, v])
 
 
-def _plan_grid_map(survey: Survey, points: int, mapping) -> NDArray[np.float64]:  # noqa: ANN001
+def _plan_grid_map(survey: Survey, points: int, mapping) -> NDArray[np.float64]:
     def stations(k: int) -> NDArray[np.float64]:
         return _to_grid(survey, mapping(survey, _grid_points(k)))
 

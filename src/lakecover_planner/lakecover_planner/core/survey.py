@@ -111,6 +111,12 @@ def make_survey(
         excluded &= boundary
     radius = np.where(surveyed, (depth - draft) * math.tan(math.radians(half_angle_deg)), np.nan)
     return Survey(
-        bathy, float(half_angle_deg), float(draft), float(min_depth), radius, surveyed, navigable,
+        bathy,
+        float(half_angle_deg),
+        float(draft),
+        float(min_depth),
+        radius,
+        surveyed,
+        navigable,
         float(excluded.sum() * bathy.cell_area),
     )

@@ -1,0 +1,91 @@
+"""``ros2 run lakecover_planner plan``: plans on start-up and whenever a parameter changes.
+
+Publishes ``lakecover/path`` (nav_msgs/Path) and ``lakecover/datum`` (sensor_msgs/NavSatFix,
+the geodetic origin of the map frame), both transient-local, and the coverage report on
+``/diagnostics``. Planning runs in a worker thread so parameter services stay responsive.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from rclpy.node import Node
+
+from lakecover_common import ros
+from lakecover_common.backend import RclpyBackend
+from lakecover_common.errors import LakecoverError
+from lakecover_common.messages import DIAG_ERROR, diagnostic_array_msg
+from lakecover_planner.core.planner import PARAMS, Plan, make_plan
+from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_path
+
+NODE_NAME = 'lakecover_planner'
+
+
+class PlannerNode(Node):
+    """Thin wrapper: parameters in, plan messages out; all planning is in the core."""
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        self._backend = RclpyBackend()
+        ros.declare(self, PARAMS)
+        cls = self._backend.msg_class
+        self._path_pub = self.create_publisher(cls('nav_msgs/msg/Path'), 'lakecover/path', ros.LATCHED_QOS)
+        self._datum_pub = self.create_publisher(cls('sensor_msgs/msg/NavSatFix'), 'lakecover/datum', ros.LATCHED_QOS)
+        self._diag_pub = self.create_publisher(
+            cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
+        )
+        self._lock = threading.Lock()
+        self._pending = True
+        self._worker: threading.Thread | None = None
+        self._diagnostics: Any = None
+        self.add_post_set_parameters_callback(self._on_parameters_set)
+        self.create_timer(1.0, self._tick)
+
+    def _on_parameters_set(self, _params: list[Any]) -> None:
+        with self._lock:
+            self._pending = True
+
+    def _tick(self) -> None:
+        with self._lock:
+            if self._pending and (self._worker is None or not self._worker.is_alive()):
+                self._pending = False
+                values = ros.current(self, PARAMS)
+                self._worker = threading.Thread(target=self._plan, args=(values,), daemon=True)
+                self._worker.start()
+            diagnostics = self._diagnostics
+        if diagnostics is not None:
+            diagnostics.header.stamp = self.get_clock().now().to_msg()
+            self._diag_pub.publish(diagnostics)
+
+    def _plan(self, values: dict[str, Any]) -> None:
+        stamp = self.get_clock().now().nanoseconds
+        try:
+            plan = make_plan(values, lambda text: self.get_logger().info(text))
+        except (LakecoverError, OSError) as exc:
+            self.get_logger().error(f'planning failed: {exc}')
+            status = (DIAGNOSTIC_NAME, NODE_NAME, DIAG_ERROR, str(exc), {})
+            with self._lock:
+                self._diagnostics = diagnostic_array_msg(self._backend, stamp, [status])
+            return
+        self._publish(plan, stamp)
+
+    def _publish(self, plan: Plan, stamp: int) -> None:
+        self._path_pub.publish(plan_path(self._backend, plan, stamp))
+        datum = plan_datum(self._backend, plan, stamp)
+        if datum is not None:
+            self._datum_pub.publish(datum)
+        rep = plan.coverage
+        self.get_logger().info(
+            f'published {rep.stations} stations, coverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %'
+        )
+        with self._lock:
+            self._diagnostics = plan_diagnostics(self._backend, plan, stamp)
+
+
+def main(args: list[str] | None = None) -> None:
+    ros.spin(PlannerNode, args)
+
+
+if __name__ == '__main__':
+    main()

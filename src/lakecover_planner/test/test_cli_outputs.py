@@ -1,0 +1,133 @@
+"""The offline command end to end: outputs, formats, bag contents, and bad input."""
+
+import itertools
+import json
+import math
+
+import numpy as np
+import pytest
+
+from lakecover_common.bag import read_bag
+from lakecover_common.messages import path_poses, stamp_ns
+from lakecover_planner.cli import main
+
+
+@pytest.fixture
+def pond(tmp_path):
+    """A 120 m × 80 m georeferenced pond, 4 m deep with a 1 m shelf, 2 m cells."""
+    import rasterio
+    from rasterio.transform import from_origin
+
+    d = np.full((40, 60), 4.0, dtype=np.float32)
+    d[:, :3] = 1.0
+    d[0, :] = 0.0
+    path = tmp_path / 'pond.tif'
+    with rasterio.open(
+        path,
+        'w',
+        driver='GTiff',
+        width=60,
+        height=40,
+        count=1,
+        dtype='float32',
+        crs='EPSG:32617',
+        transform=from_origin(481500.0, 3767680.0, 2.0, 2.0),
+        nodata=-1.0,
+    ) as ds:
+        ds.write(d, 1)
+    return path
+
+
+def run(argv, capsys):
+    code = main([str(a) for a in argv])
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+def test_plan_writes_every_output(tmp_path, pond, capsys):
+    out = tmp_path / 'plan'
+    code, stdout, _ = run(
+        [pond, '--half-angle-deg', 30, '--start', 481510, 3767610, '--closed', '--out', out, '--quiet'], capsys
+    )
+    assert code == 0 and 'coverage 100.00 %' in stdout
+    doc = json.loads((out / 'plan.json').read_text())
+    rep = doc['report']
+    assert rep['coverage'] == 1.0 and rep['stations'] == len(doc['stations']) == len(doc['stations_lonlat'])
+    assert doc['datum']['latitude'] == pytest.approx(34.05, abs=0.01) and doc['datum']['longitude'] < -81.1
+    assert rep['survey_time_s'] == pytest.approx(rep['tour_length'] / 1.5 + 10.0 * rep['stations'])
+
+    gj = json.loads((out / 'plan.geojson').read_text())
+    kinds = [f['properties']['kind'] for f in gj['features']]
+    assert kinds.count('station') == rep['stations'] == kinds.count('footprint') and kinds.count('tour') == 1
+    ring = next(f for f in gj['features'] if f['properties']['kind'] == 'footprint')['geometry']['coordinates'][0]
+    assert ring[0] == ring[-1] and -82 < ring[0][0] < -81 and 34 < ring[0][1] < 34.1
+
+    lines = (out / 'mission.waypoints').read_text().splitlines()
+    assert lines[0] == 'QGC WPL 110' and len(lines) == rep['stations'] + 2
+    fields = lines[2].split('\t')
+    assert len(fields) == 12 and fields[3] == '16' and float(fields[4]) == 10.0
+    assert [float(fields[8]), float(fields[9])] == pytest.approx(doc['stations_lonlat'][0][::-1], abs=1e-7)
+
+    msgs = {m.topic: m for m in read_bag(out / 'plan_bag')}
+    path = msgs['/lakecover/path'].msg
+    poses = path_poses(path)
+    assert path.header.frame_id == 'map' and len(poses) == rep['stations'] + 2  # start … start
+    assert (poses[0].x, poses[0].y) == pytest.approx((poses[-1].x, poses[-1].y))
+    for a, b in itertools.pairwise(poses):
+        if math.hypot(b.x - a.x, b.y - a.y) > 1e-6:
+            assert math.isclose(a.yaw, math.atan2(b.y - a.y, b.x - a.x), abs_tol=1e-9)
+    datum = msgs['/lakecover/datum'].msg
+    assert datum.latitude == doc['datum']['latitude'] and stamp_ns(datum.header.stamp) == stamp_ns(path.header.stamp)
+    assert (out / 'plan.png').stat().st_size > 10_000
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['plan', 'pond.tif']  # no scratch left
+
+
+def test_thesis_sample_is_unitless_without_mission(tmp_path, capsys):
+    code, stdout, _ = run(
+        ['--sample', 'thesis', '--method', 'sigma2d', '--points', 361, '--out', tmp_path / 'o', '--quiet', '--no-plot'],
+        capsys,
+    )
+    assert code == 0
+    doc = json.loads((tmp_path / 'o' / 'plan.json').read_text())
+    assert doc['datum'] is None and 'stations_lonlat' not in doc and doc['report']['units'] == 'unit square'
+    assert doc['report']['half_angle_deg'] == 2.3 and not (tmp_path / 'o' / 'mission.waypoints').exists()
+    assert '88.' in stdout
+
+
+@pytest.mark.parametrize(
+    'args, message',
+    [
+        (['missing.tif'], 'does not exist'),
+        (['--sample', 'thesis', '--half-angle-deg', '0'], 'half_angle_deg must be > 0'),
+        (['--sample', 'thesis', '--half-angle-deg', '89'], 'half_angle_deg must be < 89'),
+        (['--sample', 'thesis', '--draft', '5'], 'draft 5.0 m is as deep as or deeper'),
+        (['--sample', 'lake', 'x.tif'], 'exactly one of'),
+        (['--sample', 'thesis', '--min-depth', '10'], 'no water to survey'),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(tmp_path, capsys, args, message):
+    out = tmp_path / 'o'
+    code, _stdout, stderr = run([*args, '--out', out, '--quiet'], capsys)
+    assert code == 2
+    assert stderr.count('\n') == 1 and message in stderr and 'Traceback' not in stderr
+    assert not out.exists()
+
+
+def test_nan_grid_and_unknown_format(tmp_path, capsys):
+    np.save(tmp_path / 'n.npy', np.array([[np.nan, 1.0], [0.0, 1.0]]))
+    (tmp_path / 'b.xlsx').write_text('x')
+    for f in ('n.npy', 'b.xlsx'):
+        code, _, stderr = run([tmp_path / f, '--out', tmp_path / 'o'], capsys)
+        assert code == 2 and stderr.count('\n') == 1
+
+
+def test_params_file_is_the_nodes(tmp_path, pond, capsys):
+    params = tmp_path / 'p.yaml'
+    params.write_text(
+        'lakecover_planner:\n  ros__parameters:\n'
+        f'    bathymetry: {pond}\n    half_angle_deg: 40.0\n    method: uniform\n'
+    )
+    code, _, _ = run(['--params-file', params, '--out', tmp_path / 'o', '--quiet', '--no-plot'], capsys)
+    assert code == 0
+    rep = json.loads((tmp_path / 'o' / 'plan.json').read_text())['report']
+    assert rep['method'] == 'uniform' and rep['half_angle_deg'] == 40.0

@@ -86,7 +86,7 @@ def main() -> None:
     print('\n== growth with lake size (sample lake zoomed, adaptive)')
     rows = [run('lake', 'adaptive', zoom) for zoom in (1.0, 2.0, 4.0)]
     t1, m1 = rows[0]['time_s'], rows[0]['peak_mb']
-    for r, k in zip(rows, (1, 4, 16)):
+    for r, k in zip(rows, (1, 4, 16), strict=True):
         print(f'x{k:<3} cells {r["cells"]:8d}  stations {r["stations"]:6d}  time {r["time_s"]:7.1f} s '
               f'(x{r["time_s"] / t1:5.1f})  peak {r["peak_mb"]:7.0f} MB (x{r["peak_mb"] / m1:4.1f})')
     if not args.skip_scale:

@@ -1,42 +1,48 @@
 """The rclpy node on a real ROS 2 graph (runs under colcon test where ROS 2 is installed)."""
 
+import os
 import time
 
 import numpy as np
 import pytest
 
+os.environ.setdefault('ROS_PYTHON_CHECK_FIELDS', '1')  # before any message module is imported
 rclpy = pytest.importorskip('rclpy', reason='ROS 2 (rclpy) is not installed')
 
 
-def test_node_publishes_latched_path(tmp_path, monkeypatch):
+def test_node_publishes_latched_path(tmp_path):
+    from nav_msgs.msg import Path
+    from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
 
     from lakecover_common import ros
     from lakecover_planner.node import PlannerNode
 
-    monkeypatch.setenv('ROS_PYTHON_CHECK_FIELDS', '1')
     depth = np.full((40, 60), 5.0)
-    depth[0, :] = 0.0  # a shore, so the grid is not read as an elevation model
+    depth[0, :] = 0.0  # a shore, so the grid is not taken for an elevation model
     grid = tmp_path / 'pond.npy'
     np.save(grid, depth)
     rclpy.init()
     try:
         node = PlannerNode()
-        node.set_parameters([Parameter('bathymetry', value=str(grid)), Parameter('half_angle_deg', value=30.0)])
+        params = [Parameter('bathymetry', value=str(grid)), Parameter('half_angle_deg', value=30.0)]
+        results = node.set_parameters(params)
+        assert all(r.successful for r in results)
+        rejected = node.set_parameters([Parameter('half_angle_deg', value=95.0)])
+        assert not rejected[0].successful
         got = []
         listener = rclpy.create_node('listener')
-        from nav_msgs.msg import Path
-
         listener.create_subscription(Path, 'lakecover/path', got.append, ros.LATCHED_QOS)
-        deadline = time.monotonic() + 60.0
-        executor = rclpy.executors.SingleThreadedExecutor()
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         executor.add_node(listener)
+        deadline = time.monotonic() + 60.0
         while not got and time.monotonic() < deadline:
             executor.spin_once(timeout_sec=0.2)
         assert got, 'no path received'
         assert got[-1].header.frame_id == 'map'
         assert len(got[-1].poses) > 10
+        executor.shutdown()
         node.destroy_node()
         listener.destroy_node()
     finally:

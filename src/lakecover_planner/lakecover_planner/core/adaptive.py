@@ -36,7 +36,8 @@ LLOYD_ITERATIONS = 60
 REFINE_ITERATIONS = 40
 REFINE_TAU = 0.97
 GROW_ROUNDS = 25
-CELLS_PER_STATION = 40
+CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
+CELLS_PER_STATION_GROW = 250  # hole finding needs many more
 
 
 def plan_adaptive(survey: Survey, *, seed: int = 0, progress: Say | None = None) -> NDArray[np.float64]:
@@ -58,9 +59,9 @@ def plan_adaptive(survey: Survey, *, seed: int = 0, progress: Say | None = None)
     return best
 
 
-def _sample_cells(survey: Survey, count: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Surveyed cell centres and radii, strided to about 40 cells per station."""
-    stride = max(1, int(np.sqrt(survey.surveyed.sum() / (CELLS_PER_STATION * count))))
+def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    """Surveyed cell centres and radii, strided to about ``per_station`` cells per station."""
+    stride = max(1, int(np.sqrt(survey.surveyed.sum() / (per_station * count))))
     mask = np.zeros_like(survey.surveyed)
     mask[stride // 2 :: stride, stride // 2 :: stride] = True
     mask &= survey.surveyed
@@ -73,7 +74,7 @@ def _sample_cells(survey: Survey, count: int) -> tuple[NDArray[np.float64], NDAr
 
 def relax(survey: Survey, count: int, *, seed: int = 0, iterations: int = LLOYD_ITERATIONS) -> NDArray[np.float64]:
     """``count`` stations by weighted Lloyd iterations (weight r⁻⁴) over the surveyed cells."""
-    pts, r = _sample_cells(survey, count)
+    pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
     weight = r**-4.0
     rng = np.random.default_rng(seed)
     pick = rng.choice(len(pts), size=count, replace=False, p=(r**-2.0) / np.sum(r**-2.0))
@@ -135,7 +136,7 @@ def refine(
 def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_ROUNDS) -> NDArray[np.float64]:
     """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen
     (the exact repair afterwards sees to the cells between samples)."""
-    pts, r = _sample_cells(survey, len(stations))
+    pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_GROW)
     for _ in range(rounds):
         stations, e = refine(survey, stations, pts, r)
         centres = _patch_centres(survey, pts, e > 1.0)

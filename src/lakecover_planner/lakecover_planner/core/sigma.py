@@ -92,6 +92,8 @@ def _slice_stations(survey: Survey, rows: NDArray[np.intp], y_mid: float, h: flo
     target[rows] = survey.surveyed[rows]
     out = []
     cols = np.flatnonzero(wet)
+    if cols.size == 0:
+        return np.zeros((0, 2))
     runs = np.split(cols, np.flatnonzero(np.diff(cols) > 1) + 1)
     for run in runs:
         x_edges = b.x0 + b.dx * np.concatenate([[run[0] - 0.5], run + 0.5])

@@ -46,9 +46,17 @@ def one(case: str, method: str, zoom: float, half_angle: float | None) -> dict:
     elapsed = time.perf_counter() - t0
     rep = report(survey, stations)
     return {
-        'case': case, 'method': method, 'cells': int(survey.surveyed.sum()), 'coverage': rep.coverage,
-        'overlap': rep.overlap, 'redundancy': rep.redundancy, 'stations': rep.stations,
-        'per_n_star': rep.stations_per_n_star, 'tour': tour.length, 'place_s': t_place, 'time_s': elapsed,
+        'case': case,
+        'method': method,
+        'cells': int(survey.surveyed.sum()),
+        'coverage': rep.coverage,
+        'overlap': rep.overlap,
+        'redundancy': rep.redundancy,
+        'stations': rep.stations,
+        'per_n_star': rep.stations_per_n_star,
+        'tour': tour.length,
+        'place_s': t_place,
+        'time_s': elapsed,
         'peak_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
 
@@ -61,15 +69,19 @@ def run(case: str, method: str, zoom: float = 1.0, half_angle: float | None = No
 
 def table(rows: list[dict], baseline: str = 'uniform') -> None:
     base = {r['case']: r for r in rows if r['method'] == baseline}
-    head = (f'{"case":7} {"method":13} {"cells":>8} {"cover%":>7} {"overlap%":>8} {"redund%":>8} {"stations":>8} '
-            f'{"/N*":>6} {"vs unif":>7} {"tour":>10} {"time s":>7} {"peak MB":>8}')
+    head = (
+        f'{"case":7} {"method":13} {"cells":>8} {"cover%":>7} {"overlap%":>8} {"redund%":>8} {"stations":>8} '
+        f'{"/N*":>6} {"vs unif":>7} {"tour":>10} {"time s":>7} {"peak MB":>8}'
+    )
     print(head)
     print('-' * len(head))
     for r in rows:
         ratio = r['stations'] / base[r['case']]['stations'] if r['case'] in base else float('nan')
-        print(f'{r["case"]:7} {r["method"]:13} {r["cells"]:8d} {100 * r["coverage"]:7.2f} {100 * r["overlap"]:8.1f} '
-              f'{100 * r["redundancy"]:8.1f} {r["stations"]:8d} {r["per_n_star"]:6.3f} {ratio:7.2f} {r["tour"]:10.1f} '
-              f'{r["time_s"]:7.1f} {r["peak_mb"]:8.0f}')
+        print(
+            f'{r["case"]:7} {r["method"]:13} {r["cells"]:8d} {100 * r["coverage"]:7.2f} {100 * r["overlap"]:8.1f} '
+            f'{100 * r["redundancy"]:8.1f} {r["stations"]:8d} {r["per_n_star"]:6.3f} {ratio:7.2f} {r["tour"]:10.1f} '
+            f'{r["time_s"]:7.1f} {r["peak_mb"]:8.0f}'
+        )
 
 
 def main() -> None:
@@ -87,14 +99,18 @@ def main() -> None:
     rows = [run('lake', 'adaptive', zoom) for zoom in (1.0, 2.0, 4.0)]
     t1, m1 = rows[0]['time_s'], rows[0]['peak_mb']
     for r, k in zip(rows, (1, 4, 16), strict=True):
-        print(f'x{k:<3} cells {r["cells"]:8d}  stations {r["stations"]:6d}  time {r["time_s"]:7.1f} s '
-              f'(x{r["time_s"] / t1:5.1f})  peak {r["peak_mb"]:7.0f} MB (x{r["peak_mb"] / m1:4.1f})')
+        print(
+            f'x{k:<3} cells {r["cells"]:8d}  stations {r["stations"]:6d}  time {r["time_s"]:7.1f} s '
+            f'(x{r["time_s"] / t1:5.1f})  peak {r["peak_mb"]:7.0f} MB (x{r["peak_mb"] / m1:4.1f})'
+        )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells), ~10^4 stations: < 60 s, < 4 GB')
         r = run('lake', 'adaptive', 4.6, 50.0)
         verdict = 'met' if r['time_s'] < 60 and r['peak_mb'] < 4096 else 'NOT met'
-        print(f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '
-              f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s, peak {r["peak_mb"]:.0f} MB: target {verdict}')
+        print(
+            f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '
+            f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s, peak {r["peak_mb"]:.0f} MB: target {verdict}'
+        )
 
 
 if __name__ == '__main__':

@@ -1,6 +1,6 @@
 """Route benchmark: 5,000 stations ordered (target < 5 s) and the tour against a long run.
 
-    .venv/bin/python bench/bench_route.py
+.venv/bin/python bench/bench_route.py
 """
 
 import time
@@ -18,5 +18,7 @@ if __name__ == '__main__':
     ref = order_stations(pts, start=(0.0, 0.0), budget_s=60.0)
     t_ref = time.perf_counter() - t0
     print(f'5000 stations: default {t_quick:.2f} s (target < 5 s), tour {quick.length:.0f} m')
-    print(f'reference run {t_ref:.0f} s: tour {ref.length:.0f} m; default / reference = {quick.length / ref.length:.4f}'
-          ' (target <= 1.05)')
+    print(
+        f'reference run {t_ref:.0f} s: tour {ref.length:.0f} m; default / reference = {quick.length / ref.length:.4f}'
+        ' (target <= 1.05)'
+    )

@@ -6,26 +6,11 @@ import numpy as np
 import pytest
 
 from lakecover_common.errors import LakecoverError
-from lakecover_planner.core.bathymetry import boundary_mask, load_bathymetry
+from lakecover_planner.core.bathymetry import boundary_mask, load_bathymetry, write_depth_geotiff
 
 
 def write_tif(path, values, crs='EPSG:32617', nodata=-9999.0, origin=(500000.0, 3770000.0), step=2.0):
-    import rasterio
-    from rasterio.transform import from_origin
-
-    with rasterio.open(
-        path,
-        'w',
-        driver='GTiff',
-        width=values.shape[1],
-        height=values.shape[0],
-        count=1,
-        dtype='float32',
-        crs=crs,
-        transform=from_origin(*origin, step, step),
-        nodata=nodata,
-    ) as ds:
-        ds.write(values.astype(np.float32), 1)
+    write_depth_geotiff(path, values, crs, origin, step, nodata)
 
 
 def test_geotiff_depths_with_nodata(tmp_path):
@@ -144,3 +129,15 @@ def test_boundary_in_grid_units_with_a_hole(tmp_path):
     )
     m = boundary_mask(b, tmp_path / 'b.geojson')
     assert m.sum() == 64 - 4  # 8×8 cell centres inside, 2×2 in the hole
+
+
+def test_bundled_sample_lake_is_the_generator_output():
+    from lakecover_planner.core.samples import SAMPLE_LAKE_ORIGIN, load_sample, synthetic_lake
+
+    depth, _, _, step = synthetic_lake()
+    b = load_sample('lake')
+    assert b.shape == depth.shape and b.dx == step
+    assert np.array_equal(np.isnan(b.depth), np.isnan(depth))
+    assert np.allclose(b.depth[np.isfinite(depth)], depth[np.isfinite(depth)].astype(np.float32))
+    assert b.x0 - step / 2 == SAMPLE_LAKE_ORIGIN[0]
+    assert b.water.sum() > 20000 and np.nanmax(b.depth) > 20.0

@@ -10,31 +10,17 @@ import pytest
 from lakecover_common.bag import read_bag
 from lakecover_common.messages import path_poses, stamp_ns
 from lakecover_planner.cli import main
+from lakecover_planner.core.bathymetry import write_depth_geotiff
 
 
 @pytest.fixture
 def pond(tmp_path):
     """A 120 m × 80 m georeferenced pond, 4 m deep with a 1 m shelf, 2 m cells."""
-    import rasterio
-    from rasterio.transform import from_origin
-
-    d = np.full((40, 60), 4.0, dtype=np.float32)
+    d = np.full((40, 60), 4.0)
     d[:, :3] = 1.0
     d[0, :] = 0.0
     path = tmp_path / 'pond.tif'
-    with rasterio.open(
-        path,
-        'w',
-        driver='GTiff',
-        width=60,
-        height=40,
-        count=1,
-        dtype='float32',
-        crs='EPSG:32617',
-        transform=from_origin(481500.0, 3767680.0, 2.0, 2.0),
-        nodata=-1.0,
-    ) as ds:
-        ds.write(d, 1)
+    write_depth_geotiff(path, d, 'EPSG:32617', (481500.0, 3767680.0), 2.0, nodata=-1.0)
     return path
 
 

@@ -274,6 +274,35 @@ def _to_metric(bathy: Bathymetry) -> Bathymetry:
     return Bathymetry(out, dst_t.c + dst_t.a / 2, dst_t.f + dst_t.e / 2, dst_t.a, dst_t.e, dst_crs.to_wkt(), bathy.name)
 
 
+def write_depth_geotiff(
+    path: str | Path,
+    values: NDArray[np.float64],
+    crs: str,
+    top_left: tuple[float, float],
+    step: float,
+    nodata: float = float('nan'),
+) -> None:
+    """Write a north-up float32 GeoTIFF of ``values`` whose top-left cell corner is ``top_left``."""
+    import rasterio
+    from rasterio.transform import from_origin
+
+    with rasterio.open(
+        path,
+        'w',
+        driver='GTiff',
+        width=values.shape[1],
+        height=values.shape[0],
+        count=1,
+        dtype='float32',
+        crs=crs,
+        transform=from_origin(*top_left, step, step),
+        nodata=nodata,
+        compress='deflate',
+    ) as ds:
+        ds.write(np.asarray(values, dtype=np.float32), 1)
+        ds.update_tags(1, units='m')
+
+
 def boundary_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
     """Cells whose centres lie inside the GeoJSON polygons of ``path``.
 

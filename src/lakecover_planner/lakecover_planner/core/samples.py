@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from lakecover_planner.core.bathymetry import Bathymetry, load_bathymetry
+from lakecover_planner.core.bathymetry import Bathymetry, load_bathymetry, write_depth_geotiff
 
 SAMPLE_LAKE_FILE = 'sample_lake.tif'
 SAMPLE_LAKE_CRS = 'EPSG:32617'
@@ -73,33 +73,16 @@ def synthetic_lake() -> tuple[np.ndarray, float, float, float]:
     for ix, iy, radius, height_m in islands:
         depth -= height_m * 1.8 * np.exp(-((x - ix) ** 2 + (y - iy) ** 2) / (2 * radius**2))
     depth -= 9.0 * np.exp(-(((x - 260.0) / 40.0) ** 2 + ((y - 80.0) / 18.0) ** 2))  # shoal
-    depth = np.where(depth > 0.0, np.round(depth, 2), np.nan)
+    depth = np.round(depth, 2)
+    depth[depth <= 0.0] = np.nan  # land
     return depth, float(xs[0]), float(ys[0]), step
 
 
 def write_sample_lake(path: str | Path) -> None:
     """Write the sample lake GeoTIFF (float32 depths, NaN nodata, UTM 17N)."""
-    import rasterio
-    from rasterio.transform import from_origin
-
     depth, _, _, step = synthetic_lake()
     ox, oy = SAMPLE_LAKE_ORIGIN
-    transform = from_origin(ox, oy + depth.shape[0] * step, step, step)
-    with rasterio.open(
-        path,
-        'w',
-        driver='GTiff',
-        width=depth.shape[1],
-        height=depth.shape[0],
-        count=1,
-        dtype='float32',
-        crs=SAMPLE_LAKE_CRS,
-        transform=transform,
-        nodata=np.nan,
-        compress='deflate',
-    ) as ds:
-        ds.write(depth.astype(np.float32), 1)
-        ds.update_tags(1, units='m', positive='down', quantity='depth')
+    write_depth_geotiff(path, depth, SAMPLE_LAKE_CRS, (ox, oy + depth.shape[0] * step), step)
 
 
 def sample_lake_path() -> Path:

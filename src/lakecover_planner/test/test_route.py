@@ -44,3 +44,15 @@ def test_within_five_percent_of_a_long_run():
 def test_unknown_solver():
     with pytest.raises(LakecoverError, match='unknown route solver'):
         order_stations(np.zeros((3, 2)), solver='nope')
+
+
+def test_very_large_sets_get_a_strip_order():
+    from lakecover_planner.core.route import MAX_MATRIX_STATIONS
+
+    side = int(np.ceil(np.sqrt(MAX_MATRIX_STATIONS + 1)))
+    gx, gy = np.meshgrid(np.arange(side, dtype=float), np.arange(side, dtype=float))
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    tour = order_stations(pts, start=(0.0, 0.0))
+    assert sorted(tour.order.tolist()) == list(range(len(pts)))
+    # strips two rows wide on a unit grid: well under twice the n − 1 unit steps
+    assert tour.length < 2.0 * len(pts)

@@ -17,6 +17,7 @@ from lakecover_common.errors import LakecoverError
 
 SOLVERS = ('fast-tsp', 'python-tsp')
 _UINT16_MAX = 65535
+MAX_MATRIX_STATIONS = 15_000  # beyond this a full distance matrix (n² × 10 bytes) is too large
 
 
 @dataclass(frozen=True)
@@ -78,6 +79,9 @@ def order_stations(
     if k <= 1:
         order = np.arange(k, dtype=np.intp)
         return Tour(order, route_length(pts, start, closed))
+    if k > MAX_MATRIX_STATIONS:
+        order = strip_order(pts, start)
+        return Tour(order, route_length(pts[order], start, closed))
     matrix, n = _matrix(pts, start, closed)
     budget = default_budget(k) if budget_s is None else float(budget_s)
     if solver == 'fast-tsp':
@@ -94,6 +98,19 @@ def order_stations(
         cycle, _ = solve_tsp_local_search(matrix.astype(np.float64), max_processing_time=budget)
     order = _cycle_to_route(np.asarray(cycle, dtype=np.intp), n, start is not None, closed)
     return Tour(order, route_length(pts[order], start, closed))
+
+
+def strip_order(points: NDArray[np.float64], start: tuple[float, float] | None) -> NDArray[np.intp]:
+    """Boustrophedon order for very large station sets: strips √(area/n)·2 wide, alternating
+    direction, beginning with the strip nearest the start. Not optimised; O(n log n)."""
+    xmin, ymin = points.min(axis=0)
+    xmax, ymax = points.max(axis=0)
+    width = 2.0 * np.sqrt(max((xmax - xmin) * (ymax - ymin), 1e-12) / len(points))
+    strip = np.floor((points[:, 1] - ymin) / width).astype(np.intp)
+    if start is not None and start[1] > 0.5 * (ymin + ymax):
+        strip = strip.max() - strip
+    key_x = np.where(strip % 2 == 0, points[:, 0], -points[:, 0])
+    return np.lexsort((key_x, strip)).astype(np.intp)
 
 
 def _cycle_to_route(cycle: NDArray[np.intp], n: int, has_start: bool, closed: bool) -> NDArray[np.intp]:

@@ -124,7 +124,7 @@ def _unit_square_tables(survey: Survey) -> tuple[NDArray[np.float64], NDArray[np
 def _to_grid(survey: Survey, uv: NDArray[np.float64]) -> NDArray[np.float64]:
     xmin, ymin, xmax, ymax = survey.bathy.bounds()
     pts = np.column_stack([xmin + uv[:, 0] * (xmax - xmin), ymin + uv[:, 1] * (ymax - ymin)])
-    return survey.snap_to_navigable(pts)
+    return np.unique(survey.snap_to_navigable(pts), axis=0)  # points snapped onto one cell count once
 
 
 def _column_cdf(density: NDArray[np.float64]) -> NDArray[np.float64]:

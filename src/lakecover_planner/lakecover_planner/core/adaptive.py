@@ -31,11 +31,14 @@ from lakecover_planner.core.survey import Survey
 Say = Callable[[str], None]
 
 LATTICE_SCALES = (1.0, 0.97)
-CVT_FACTORS = (1.0, 1.05)
+CVT_FACTORS = (1.0,)
 LLOYD_ITERATIONS = 60
 REFINE_ITERATIONS = 40
 REFINE_TAU = 0.97
+REFINE_FULL_EVERY = 8  # iterations between full re-checks of every cell
+REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
 GROW_ROUNDS = 25
+GROW_FRACTION = 3  # tenths of the unseen patches that get a new station each round
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_GROW = 250  # hole finding needs many more
 
@@ -111,16 +114,23 @@ def refine(
     cell's distance to its nearest station in radii.
     """
     k = len(stations)
-    e = np.zeros(len(pts))
-    for _ in range(iterations):
-        d, lab = cKDTree(stations).query(pts, workers=-1)
-        e = d / r
-        far = np.flatnonzero(e > tau)
-        if far.size == 0:
+    watch = np.arange(len(pts))
+    for it in range(iterations):
+        if it % REFINE_FULL_EVERY == 0:
+            watch = np.arange(len(pts))
+        d, lab = cKDTree(stations).query(pts[watch], workers=-1)
+        e = d / r[watch]
+        if it % REFINE_FULL_EVERY == 0:
+            # Cells well inside a footprint cannot fall out of it in a few small steps.
+            kept = e > REFINE_WATCH
+            watch, d, lab, e = watch[kept], d[kept], lab[kept], e[kept]
+        far_local = np.flatnonzero(e > tau)
+        if far_local.size == 0 and it % REFINE_FULL_EVERY == 0:
             break
-        owner = lab[far]
-        unit = (pts[far] - stations[owner]) / np.maximum(d[far], 1e-300)[:, None]
-        short = d[far] - tau * r[far]
+        far = watch[far_local]
+        d, owner = d[far_local], lab[far_local]
+        unit = (pts[far] - stations[owner]) / np.maximum(d, 1e-300)[:, None]
+        short = d - tau * r[far]
         n = np.bincount(owner, minlength=k)
         moving = n > 0
         step = np.column_stack(
@@ -142,7 +152,7 @@ def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_RO
         centres = _patch_centres(survey, pts, e > 1.0)
         if len(centres) == 0:
             break
-        stations = np.vstack([stations, survey.snap_to_navigable(centres[: max(1, len(centres) * 3 // 10)])])
+        stations = np.vstack([stations, survey.snap_to_navigable(centres[: max(1, len(centres) * GROW_FRACTION // 10)])])
     return stations
 
 

@@ -40,7 +40,7 @@ def one(case: str, method: str, zoom: float, half_angle: float | None) -> dict:
         bathy = Bathymetry(np.where(d > 0, d, np.nan), bathy.x0, bathy.y0, bathy.dx, bathy.dy, bathy.crs, bathy.name)
     t0 = time.perf_counter()
     survey = make_survey(bathy, **opts)
-    stations = place_stations(survey, method, 0, 0, lambda _t: None)
+    stations = place_stations(survey, method, 0, lambda _t: None)
     t_place = time.perf_counter() - t0
     tour = order_stations(stations)
     elapsed = time.perf_counter() - t0

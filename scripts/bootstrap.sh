@@ -8,5 +8,6 @@ if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip
+rm -rf src/*/build  # setuptools reuses stale build/lib trees
 .venv/bin/python -m pip install --quiet --disable-pip-version-check \
   -r requirements-dev.txt ./src/lakecover_common ./src/lakecover_planner

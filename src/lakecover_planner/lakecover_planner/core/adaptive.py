@@ -1,18 +1,18 @@
 """``adaptive``: our best station set, near the thinnest covering.
 
-Two constructions are tried and the smallest full covering kept:
+1. A hexagonal lattice in the depth-warped plane (:mod:`lattice`): the thinnest covering
+   where depth is constant, distorted where it varies.
+2. Lloyd relaxation of that lattice over the surveyed cells with weight r⁻⁴: in 2-D a
+   centroidal Voronoi tessellation puts points at density ∝ weight^½ = r⁻², so each
+   station's cell gets an area ∝ r², as in a thinnest covering, and starting from the
+   lattice keeps it regular.
+3. Refinement: every station is pulled by the cells of its Voronoi region lying beyond τ·r,
+   and stations are added at the largest unseen patches until all are seen.
 
-* a hexagonal lattice in the depth-warped plane (:mod:`lattice`), exact where depth is
-  constant;
-* a centroidal Voronoi relaxation (Lloyd) with weight r⁻⁴: in 2-D a CVT puts points at
-  density ∝ weight^½ = r⁻², so each station's cell gets an area ∝ r², as in a thinnest
-  covering. It is then refined: every station is pulled by the cells of its Voronoi region
-  that lie beyond τ·r, and stations are added at the largest unseen patches until all are
-  seen.
-
-Both end with an exact repair (a station on every remaining unseen patch; a station over a
-cell always sees it) and a prune (stations whose every seen cell is seen by another one are
-dropped, smallest footprints first).
+Both the plain lattice and the relaxed one then get an exact repair (a station on every
+remaining unseen patch; a station over a cell always sees it) and a prune (stations whose
+every seen cell is seen by another one are dropped, smallest footprints first); the
+smaller full covering is kept.
 """
 
 from __future__ import annotations
@@ -30,11 +30,9 @@ from lakecover_planner.core.survey import Survey
 
 Say = Callable[[str], None]
 
-LATTICE_SCALES = (1.0, 0.97)
-CVT_FACTORS = (1.0,)
 LLOYD_ITERATIONS = 60
 REFINE_ITERATIONS = 40
-REFINE_TAU = 0.97
+REFINE_TAU = 0.89  # pull stations toward cells beyond this fraction of their radius
 REFINE_FULL_EVERY = 8  # iterations between full re-checks of every cell
 REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
 GROW_ROUNDS = 25
@@ -43,16 +41,16 @@ CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_GROW = 250  # hole finding needs many more
 
 
-def plan_adaptive(survey: Survey, *, seed: int = 0, progress: Say | None = None) -> NDArray[np.float64]:
+def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.float64]:
     """Stations (K×2, grid units) that see every surveyed cell, K close to N*."""
     say = progress or (lambda _text: None)
     bound = n_star(survey)
-    best: NDArray[np.float64] | None = None
+    lattice = warped_hex(survey, 1.0)
     candidates: list[tuple[str, Callable[[], NDArray[np.float64]]]] = [
-        (f'lattice x{c}', lambda c=c: warped_hex(survey, c)) for c in LATTICE_SCALES
-    ] + [
-        (f'cvt x{f}', lambda f=f: grow(survey, relax(survey, max(1, round(bound * f)), seed=seed))) for f in CVT_FACTORS
+        ('lattice', lambda: lattice),
+        ('relaxed lattice', lambda: grow(survey, relax(survey, lattice))),
     ]
+    best: NDArray[np.float64] | None = None
     for label, build in candidates:
         stations = prune(survey, repair(survey, build()))
         say(f'adaptive: {label}: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
@@ -75,13 +73,11 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy]), survey.radius[rows, cols]
 
 
-def relax(survey: Survey, count: int, *, seed: int = 0, iterations: int = LLOYD_ITERATIONS) -> NDArray[np.float64]:
-    """``count`` stations by weighted Lloyd iterations (weight r⁻⁴) over the surveyed cells."""
+def relax(survey: Survey, stations: NDArray[np.float64], *, iterations: int = LLOYD_ITERATIONS) -> NDArray[np.float64]:
+    """``stations`` moved by weighted Lloyd iterations (weight r⁻⁴) over the surveyed cells."""
+    count = len(stations)
     pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
     weight = r**-4.0
-    rng = np.random.default_rng(seed)
-    pick = rng.choice(len(pts), size=count, replace=False, p=(r**-2.0) / np.sum(r**-2.0))
-    stations = pts[pick].copy()
     wx, wy = weight * pts[:, 0], weight * pts[:, 1]
     for _ in range(iterations):
         _, label = cKDTree(stations).query(pts, workers=-1)
@@ -105,7 +101,7 @@ def refine(
     r: NDArray[np.float64],
     *,
     iterations: int = REFINE_ITERATIONS,
-    tau: float = REFINE_TAU,
+    tau: float | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Stations moved toward the cells of their Voronoi regions lying beyond ``tau``·r.
 
@@ -113,6 +109,7 @@ def refine(
     its far cells, so far cells on opposite sides balance. Returns the stations and every
     cell's distance to its nearest station in radii.
     """
+    tau = REFINE_TAU if tau is None else tau
     k = len(stations)
     watch = np.arange(len(pts))
     for it in range(iterations):
@@ -152,7 +149,9 @@ def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_RO
         centres = _patch_centres(survey, pts, e > 1.0)
         if len(centres) == 0:
             break
-        stations = np.vstack([stations, survey.snap_to_navigable(centres[: max(1, len(centres) * GROW_FRACTION // 10)])])
+        stations = np.vstack(
+            [stations, survey.snap_to_navigable(centres[: max(1, len(centres) * GROW_FRACTION // 10)])]
+        )
     return stations
 
 

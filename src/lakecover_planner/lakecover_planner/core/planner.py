@@ -49,7 +49,6 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('dwell', 10.0, 'time spent at each station (s)', low=0.0),
     ParamSpec('route_solver', 'fast-tsp', 'tour solver', choices=SOLVERS),
     ParamSpec('route_budget', 0.0, 'tour solver time budget (s); 0 = automatic', low=0.0),
-    ParamSpec('seed', 0, 'random seed of the adaptive relaxation', low=0),
     ParamSpec('frame_id', 'map', 'frame of the published path (ENU at the datum)'),
 )
 
@@ -86,6 +85,8 @@ class Plan:
             'draft': o['draft'],
             'min_depth': o['min_depth'],
             'excluded_shallow_area': self.survey.excluded_area,
+            'cell_size': abs(self.survey.bathy.dx),
+            'smallest_footprint_radius': self.survey.r_min,
             **self.coverage.as_dict(),
             'tour_length': self.tour_length,
             'closed': self.closed,
@@ -122,11 +123,11 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
 
 
 def place_stations(
-    survey: Survey, method: str, points: int, seed: int, say: Callable[[str], None]
+    survey: Survey, method: str, points: int, say: Callable[[str], None]
 ) -> NDArray[np.float64]:
     """Unordered stations (K×2, grid units) by the named method."""
     if method == 'adaptive':
-        return adaptive.plan_adaptive(survey, seed=seed, progress=say)
+        return adaptive.plan_adaptive(survey, progress=say)
     if method == 'uniform':
         return uniform.plan_uniform(survey)
     if method == 'sigma1d':
@@ -147,7 +148,11 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
     )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
-    stations = place_stations(survey, opts['method'], opts['points'], opts['seed'], say)
+    cell = max(abs(bathy.dx), abs(bathy.dy))
+    if cell > survey.r_min:
+        say(f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
+            f'({survey.r_min:.3g}); coverage is judged at cell centres only')
+    stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
     start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])

@@ -20,7 +20,7 @@ SAMPLE_LAKE_FILE = 'sample_lake.tif'
 SAMPLE_LAKE_CRS = 'EPSG:32617'
 # Lower-left corner of the sample lake grid (UTM 17N, m): about 34.05 N, 81.20 W.
 SAMPLE_LAKE_ORIGIN = (481_500.0, 3_767_600.0)
-SAMPLE_LAKE_CELL = 2.0
+SAMPLE_LAKE_CELL = 1.0  # m; finer than the smallest footprint (1.7 m at the 3 m min depth, θ = 30°)
 
 
 @dataclass(frozen=True)

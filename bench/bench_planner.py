@@ -19,7 +19,7 @@ METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
 CASES = {'thesis': {'half_angle_deg': 2.3}, 'lake': {'half_angle_deg': 30.0, 'min_depth': 3.0}}
 
 
-def one(case: str, method: str, zoom: float, half_angle: float | None) -> dict:
+def one(case: str, method: str, zoom: float, half_angle: float | None, cell: float | None = None) -> dict:
     """Plan one case in this process; report figures and this process's peak memory."""
     import numpy as np
     from scipy import ndimage
@@ -37,7 +37,8 @@ def one(case: str, method: str, zoom: float, half_angle: float | None) -> dict:
     bathy = load_sample(case)
     if zoom != 1.0:
         d = ndimage.zoom(np.nan_to_num(bathy.depth, nan=-1.0), zoom, order=1)
-        bathy = Bathymetry(np.where(d > 0, d, np.nan), bathy.x0, bathy.y0, bathy.dx, bathy.dy, bathy.crs, bathy.name)
+        step = cell or abs(bathy.dx)
+        bathy = Bathymetry(np.where(d > 0, d, np.nan), step / 2, step * (d.shape[0] - 0.5), step, -step, None, case)
     t0 = time.perf_counter()
     survey = make_survey(bathy, **opts)
     stations = place_stations(survey, method, 0, lambda _t: None)
@@ -61,8 +62,8 @@ def one(case: str, method: str, zoom: float, half_angle: float | None) -> dict:
     }
 
 
-def run(case: str, method: str, zoom: float = 1.0, half_angle: float | None = None) -> dict:
-    cmd = [sys.executable, __file__, '--one', case, method, str(zoom), str(half_angle or '')]
+def run(case: str, method: str, zoom: float = 1.0, half_angle: float | None = None, cell: float | None = None) -> dict:
+    cmd = [sys.executable, __file__, '--one', case, method, str(zoom), str(half_angle or ''), str(cell or '')]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -86,12 +87,12 @@ def table(rows: list[dict], baseline: str = 'uniform') -> None:
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--one', nargs=4, help=argparse.SUPPRESS)
+    ap.add_argument('--one', nargs=5, help=argparse.SUPPRESS)
     ap.add_argument('--skip-scale', action='store_true', help='skip the 4 km² scale run')
     args = ap.parse_args()
     if args.one:
-        case, method, zoom, half = args.one
-        print(json.dumps(one(case, method, float(zoom), float(half) if half else None)))
+        case, method, zoom, half, cell = args.one
+        print(json.dumps(one(case, method, float(zoom), float(half) if half else None, float(cell) if cell else None)))
         return
     print('== methods side by side (targets for adaptive: coverage 100 %, <= 1.15 N*, overlap <= 30 %)')
     table([run(case, m) for case in CASES for m in METHODS])
@@ -105,7 +106,9 @@ def main() -> None:
         )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells), ~10^4 stations: < 60 s, < 4 GB')
-        r = run('lake', 'adaptive', 4.6, 50.0)
+        # the sample lake zoomed 3.4× on its 1 m grid and read as 2 m cells: 3.3 km × 2.4 km of
+        # grid, 4 km² of water; θ = 64° brings the station count to about 10^4
+        r = run('lake', 'adaptive', 3.4, 64.0, 2.0)
         verdict = 'met' if r['time_s'] < 60 and r['peak_mb'] < 4096 else 'NOT met'
         print(
             f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '

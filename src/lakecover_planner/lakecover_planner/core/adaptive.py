@@ -30,8 +30,9 @@ from lakecover_planner.core.survey import Survey
 
 Say = Callable[[str], None]
 
-LLOYD_ITERATIONS = 60
+LLOYD_ITERATIONS = 30
 REFINE_ITERATIONS = 40
+REFINE_SETTLE = 12  # iterations of the refinement after stations are added
 REFINE_TAU = 0.89  # pull stations toward cells beyond this fraction of their radius
 REFINE_FULL_EVERY = 8  # iterations between full re-checks of every cell
 REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
@@ -144,8 +145,9 @@ def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_RO
     """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen
     (the exact repair afterwards sees to the cells between samples)."""
     pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_GROW)
-    for _ in range(rounds):
-        stations, e = refine(survey, stations, pts, r)
+    for i in range(rounds):
+        # Later rounds only settle the few stations just added.
+        stations, e = refine(survey, stations, pts, r, iterations=REFINE_ITERATIONS if i == 0 else REFINE_SETTLE)
         centres = _patch_centres(survey, pts, e > 1.0)
         if len(centres) == 0:
             break

@@ -122,9 +122,7 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
     )
 
 
-def place_stations(
-    survey: Survey, method: str, points: int, say: Callable[[str], None]
-) -> NDArray[np.float64]:
+def place_stations(survey: Survey, method: str, points: int, say: Callable[[str], None]) -> NDArray[np.float64]:
     """Unordered stations (K×2, grid units) by the named method."""
     if method == 'adaptive':
         return adaptive.plan_adaptive(survey, progress=say)
@@ -150,8 +148,10 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
     cell = max(abs(bathy.dx), abs(bathy.dy))
     if cell > survey.r_min:
-        say(f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
-            f'({survey.r_min:.3g}); coverage is judged at cell centres only')
+        say(
+            f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
+            f'({survey.r_min:.3g}); coverage is judged at cell centres only'
+        )
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')

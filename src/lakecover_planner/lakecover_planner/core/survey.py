@@ -32,12 +32,14 @@ class Survey:
     navigable: NDArray[np.bool_]  # cells a station may sit over
     excluded_area: float  # water area left out as shallower than min_depth or the draft
 
-    @property
+    @cached_property
     def r_max(self) -> float:
+        """Largest footprint radius (grid units)."""
         return float(np.nanmax(self.radius))
 
-    @property
+    @cached_property
     def r_min(self) -> float:
+        """Smallest footprint radius (grid units)."""
         return float(np.nanmin(self.radius))
 
     def surveyed_points(self) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]]:

@@ -67,7 +67,7 @@ class BagMessage:
 class BagWriter:
     """Writes messages to a new bag directory; topics are registered on first write.
 
-    The bag is written to ``PATH.partial`` and renamed to ``PATH`` when closed without error,
+    The bag is written under ``.PATH.partial/`` and moved to ``PATH`` when closed without error,
     so a failed run never leaves a half-written bag under the final name.
     """
 
@@ -75,11 +75,12 @@ class BagWriter:
         self.path = Path(path)
         if self.path.exists():
             raise LakecoverError(f'{self.path} already exists; choose a new bag directory')
-        self._partial = self.path.with_name(self.path.name + '.partial')
-        if self._partial.exists():
-            shutil.rmtree(self._partial)
+        self._scratch = self.path.with_name(f'.{self.path.name}.partial')
+        if self._scratch.exists():
+            shutil.rmtree(self._scratch)
+        self._scratch.mkdir(parents=True)
         self._store = typestore()
-        self._writer = Writer(self._partial, version=8, storage_plugin=StoragePlugin.MCAP)
+        self._writer = Writer(self._scratch / self.path.name, version=8, storage_plugin=StoragePlugin.MCAP)
         self._connections: dict[str, Any] = {}
 
     def __enter__(self) -> BagWriter:
@@ -89,9 +90,8 @@ class BagWriter:
     def __exit__(self, etype: type[BaseException] | None, exc: BaseException | None, tb: TracebackType | None) -> None:
         self._writer.close()
         if etype is None:
-            self._partial.rename(self.path)
-        else:
-            shutil.rmtree(self._partial, ignore_errors=True)
+            (self._scratch / self.path.name).rename(self.path)
+        shutil.rmtree(self._scratch, ignore_errors=True)
 
     def write(self, topic: str, msg: Any, stamp: int, qos: QosName = 'default') -> None:
         """Serialise ``msg`` (a rosbags message) onto ``topic`` at receive time ``stamp`` ns."""

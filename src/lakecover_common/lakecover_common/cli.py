@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Callable, Sequence
 
@@ -15,6 +16,9 @@ def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None 
     prog = sys.argv[0].rsplit('/', 1)[-1] if sys.argv and sys.argv[0] else 'lakecover'
     try:
         return main(argv)
+    except BrokenPipeError:  # stdout closed early (e.g. piped into head): not an error
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except LakecoverError as exc:
         print(f'{prog}: error: {exc}', file=sys.stderr)
     except OSError as exc:

@@ -72,7 +72,8 @@ def test_path_and_fix_through_a_bag(tmp_path, backend):
         w.write('/fix', fix, stamp + 1, qos='sensor')
         w.write('/diagnostics', diag, stamp + 2)
     assert (bag / 'metadata.yaml').exists()
-    assert not (tmp_path / 'bag.partial').exists()
+    assert sorted(p.name for p in tmp_path.iterdir()) == ['bag']
+    assert (bag / 'bag_0.mcap').exists() or any(f.suffix == '.mcap' and 'partial' not in f.name for f in bag.iterdir())
     got = list(read_bag(bag))
     assert [m.topic for m in got] == ['/path', '/fix', '/diagnostics']
     back = path_poses(got[0].msg)
@@ -91,7 +92,7 @@ def test_failed_write_leaves_no_bag(tmp_path, backend):
     with pytest.raises(RuntimeError), BagWriter(bag) as w:
         w.write('/p', path_msg(backend, 0, 'map', []), 0)
         raise RuntimeError('boom')
-    assert not bag.exists() and not (tmp_path / 'bag.partial').exists()
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_existing_bag_is_not_overwritten(tmp_path):

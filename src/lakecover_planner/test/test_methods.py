@@ -70,5 +70,5 @@ def test_sigma2d_map_has_jacobian_r(thesis):
 def test_uniform_is_conservative(lake):
     st = uniform.plan_uniform(lake)
     rep = report(lake, st)
-    assert rep.coverage > 0.99
+    assert rep.coverage == 1.0
     assert rep.stations > 2 * len(adaptive.plan_adaptive(lake))

@@ -1,0 +1,41 @@
+"""The rclpy node on a real ROS 2 graph with a pty as the module (colcon test, ROS 2 only)."""
+
+import os
+import time
+
+import pytest
+
+os.environ.setdefault('ROS_PYTHON_CHECK_FIELDS', '1')  # before any message module is imported
+rclpy = pytest.importorskip('rclpy', reason='ROS 2 (rclpy) is not installed')
+
+
+def test_node_publishes_fix_from_a_pty():
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+    from sensor_msgs.msg import NavSatFix
+    from wit_gps_driver.core import protocol as p
+    from wit_gps_driver.node import WitGpsNode
+
+    from lakecover_common import ros
+
+    master, slave = os.openpty()
+    rclpy.init(args=['--ros-args', '-p', f'port:={os.ttyname(slave)}', '-p', 'reconnect_interval:=0.1'])
+    try:
+        node = WitGpsNode()
+        listener = rclpy.create_node('listener')
+        got = []
+        listener.create_subscription(NavSatFix, 'gps/fix', got.append, ros.SENSOR_QOS)
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        ex.add_node(listener)
+        end = time.monotonic() + 20
+        while not got and time.monotonic() < end:
+            os.write(master, p.encode_record(p.LonLat(-81.2, 34.05)))
+            ex.spin_once(timeout_sec=0.1)
+        assert got and got[0].longitude == pytest.approx(-81.2)
+        assert not node.set_parameters([Parameter('baud', value=9600)])[0].successful
+        node.destroy_node()
+        listener.destroy_node()
+    finally:
+        os.close(master)
+        rclpy.try_shutdown()

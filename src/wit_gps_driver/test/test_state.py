@@ -1,0 +1,90 @@
+"""Readings from packets: fix status, covariance, altitude, velocity, ENU orientation."""
+
+import math
+
+import pytest
+from wit_gps_driver.core import protocol as p
+from wit_gps_driver.core.state import (
+    FIX,
+    NO_FIX,
+    FixReading,
+    GpsImuState,
+    ImuReading,
+    Settings,
+    VelocityReading,
+    euler_from_quaternion,
+    quaternion_from_euler,
+)
+
+S = 1_000_000_000
+
+
+def test_fix_status_covariance_and_altitude():
+    st = GpsImuState(Settings(uere_m=4.0, geoid_separation_m=-31.0))
+    first = st.update(p.LonLat(-81.2, 34.05), 0)[0]
+    assert first.status == FIX and math.isnan(first.altitude) and first.covariance_type == 0  # nothing known yet
+    st.update(p.Satellites(9, 1.8, 0.9, 1.5), 1 * S)
+    st.update(p.GpsMotion(110.0, 0.0, 0.0), 1 * S)
+    fix = st.update(p.LonLat(-81.2, 34.05), 1 * S)[0]
+    assert fix.status == FIX and fix.altitude == pytest.approx(79.0)
+    assert fix.covariance[0] == pytest.approx((0.9 * 4.0) ** 2) and fix.covariance[8] == pytest.approx((1.5 * 4.0) ** 2)
+    assert fix.covariance_type == 1
+    st.update(p.Satellites(2, 9.0, 9.0, 9.0), 2 * S)
+    assert st.update(p.LonLat(-81.2, 34.05), 2 * S)[0].status == NO_FIX  # too few satellites
+    st.update(p.Satellites(9, 1.8, 0.9, 1.5), 3 * S)
+    assert st.update(p.LonLat(0.0, 0.0), 3 * S)[0].status == NO_FIX  # a zero position is never valid
+    assert st.update(p.LonLat(-81.2, 34.05), 10 * S)[0].status == NO_FIX  # satellite count is stale
+
+
+def test_velocity_east_north():
+    st = GpsImuState()
+    (v,) = st.update(p.GpsMotion(0.0, 90.0, 5.0), 0)
+    assert isinstance(v, VelocityReading) and (v.east, v.north) == pytest.approx((5.0, 0.0))
+    (v,) = st.update(p.GpsMotion(0.0, 180.0, 2.0), 0)
+    assert (v.east, v.north) == pytest.approx((0.0, -2.0))
+
+
+def yaw_of(r: ImuReading) -> float:
+    x, y, z, w = r.orientation
+    return euler_from_quaternion(w, x, y, z)[2]
+
+
+@pytest.mark.parametrize(
+    'settings, module_yaw, enu_yaw',
+    [
+        (Settings(), 0.0, 90.0),  # module 0 = north = ENU 90°
+        (Settings(), math.radians(90.0), 180.0),  # CCW module yaw: facing west
+        (Settings(declination_deg=10.0), 0.0, 80.0),  # magnetic north is 10° east of true north
+        (Settings(yaw_sign=-1.0), math.radians(90.0), 0.0),  # a clockwise module: 90° = east
+        (Settings(yaw_zero_deg=0.0), 0.5, math.degrees(0.5)),  # module already ENU
+    ],
+)
+def test_enu_yaw(settings, module_yaw, enu_yaw):
+    st = GpsImuState(settings)
+    st.update(p.Acceleration(0.0, 0.0, 9.8, 20.0), 0)
+    (imu,) = st.update(p.Angles(0.0, 0.0, module_yaw, 0), 0)
+    wrapped = (math.degrees(yaw_of(imu)) - enu_yaw + 180.0) % 360.0 - 180.0
+    assert wrapped == pytest.approx(0.0, abs=1e-9)
+    assert imu.linear_acceleration == (0.0, 0.0, 9.8)
+    assert imu.angular_velocity_covariance[0] == -1.0  # REP 145: no gyro packet yet
+
+
+def test_quaternion_source_and_euler_round_trip():
+    for r, pch, y in [(0.1, -0.2, 2.5), (-0.3, 0.4, -1.0)]:
+        x, yy, z, w = quaternion_from_euler(r, pch, y)
+        assert euler_from_quaternion(w, x, yy, z) == pytest.approx((r, pch, y))
+    st = GpsImuState(Settings(orientation_source='quaternion', yaw_zero_deg=0.0))
+    assert st.update(p.Angles(0.0, 0.0, 1.0, 0), 0) == []
+    half = 0.3
+    (imu,) = st.update(p.Quaternion(math.cos(half), 0.0, 0.0, math.sin(half)), 0)
+    assert yaw_of(imu) == pytest.approx(2 * half)
+
+
+def test_time_reference_and_mag():
+    st = GpsImuState()
+    (t,) = st.update(p.UtcTime(2026, 6, 1, 14, 30, 45, 500), 7)
+    assert t.stamp == 7 and t.time_ref == 1_780_324_245_500_000_000
+    assert st.update(p.UtcTime(2000, 0, 0, 0, 0, 0, 0), 7) == []
+    (m,) = st.update(p.MagneticField(1e-5, 2e-5, 3e-5, 0.0), 7)
+    assert m.field == (1e-5, 2e-5, 3e-5)
+    assert not isinstance(m, FixReading)

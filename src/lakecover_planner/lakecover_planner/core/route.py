@@ -17,7 +17,7 @@ from lakecover_common.errors import LakecoverError
 
 SOLVERS = ('fast-tsp', 'python-tsp')
 _UINT16_MAX = 65535
-MAX_MATRIX_STATIONS = 15_000  # beyond this a full distance matrix (n² × 10 bytes) is too large
+MAX_MATRIX_STATIONS = 25_000  # beyond this the solver's distance matrix (n² × 2 bytes) is too large
 
 
 @dataclass(frozen=True)
@@ -46,21 +46,28 @@ def default_budget(n: int) -> float:
 def _matrix(
     points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool
 ) -> tuple[NDArray[np.uint16], int]:
-    """Quantised distance matrix with the start and, for open routes, a dummy end node."""
+    """Quantised distance matrix with the start and, for open routes, a dummy end node.
+
+    Built in row blocks straight into uint16 (n² × 2 bytes), scaled so that the bounding-box
+    diagonal maps to half the uint16 range.
+    """
     pts = points if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], points])
     n = len(pts)
-    extra = 0 if closed else 1
-    m = np.zeros((n + extra, n + extra), dtype=np.float64)
-    m[:n, :n] = cdist(pts, pts)
-    big = float(m.max()) or 1.0
-    m *= (_UINT16_MAX - 1) / (2.0 * big)
+    size = n + (0 if closed else 1)
+    diagonal = float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0)))) or 1.0
+    scale = (_UINT16_MAX - 1) / (2.0 * diagonal)
+    m = np.zeros((size, size), dtype=np.uint16)
+    for i0 in range(0, n, 1024):
+        block = cdist(pts[i0 : i0 + 1024], pts)
+        block *= scale
+        np.rint(block, out=block)
+        m[i0 : i0 + len(block), :n] = block
     if not closed:
         # The dummy closes an open route for free: 0 to the start, the same constant to
         # every other node (so it joins the start to whichever node the route ends at).
-        m[n, :n] = m[:n, n] = 0.0 if start is None else (_UINT16_MAX - 1) / 2.0
-        m[n, 0] = m[0, n] = 0.0
-    np.rint(m, out=m)
-    return m.astype(np.uint16), n
+        m[n, :n] = m[:n, n] = 0 if start is None else (_UINT16_MAX - 1) // 2
+        m[n, 0] = m[0, n] = 0
+    return m, n
 
 
 def order_stations(

@@ -1,6 +1,6 @@
 """WitMotion decode throughput, as a ratio to the 115200-baud line rate (11,520 bytes/s).
 
-    .venv/bin/python bench/bench_wit_decode.py
+.venv/bin/python bench/bench_wit_decode.py
 """
 
 import time
@@ -20,5 +20,7 @@ if __name__ == '__main__':
             readings += len(pipeline.feed(data[i : i + chunk], i))
         dt = time.perf_counter() - t0
         rate = len(data) / dt
-        print(f'{len(data)} bytes in {chunk}-byte reads: {dt:.2f} s, {rate:,.0f} bytes/s, {readings} readings; '
-              f'{rate / LINE_RATE:.1f} x the 115200-baud line rate')
+        print(
+            f'{len(data)} bytes in {chunk}-byte reads: {dt:.2f} s, {rate:,.0f} bytes/s, {readings} readings; '
+            f'{rate / LINE_RATE:.1f} x the 115200-baud line rate'
+        )

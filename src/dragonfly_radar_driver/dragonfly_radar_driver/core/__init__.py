@@ -1,0 +1,1 @@
+"""ROS-free core: CAN slot decoding, cycle assembly and scan building."""

@@ -1,0 +1,31 @@
+from glob import glob
+
+from setuptools import find_packages, setup
+
+package_name = 'dragonfly_radar_driver'
+
+setup(
+    name=package_name,
+    version='0.1.0',
+    packages=find_packages(exclude=['test']),
+    data_files=[
+        ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
+        ('share/' + package_name, ['package.xml']),
+        ('share/' + package_name + '/launch', glob('launch/*.launch.py')),
+        ('share/' + package_name + '/config', glob('config/*.yaml')),
+    ],
+    install_requires=['setuptools', 'lakecover_common', 'python-can>=4.2', 'pyserial'],
+    extras_require={'test': ['pytest', 'hypothesis']},
+    zip_safe=False,
+    maintainer='lakecover developers',
+    maintainer_email='lakecover@users.noreply.github.com',
+    description='DragonFly 77 GHz radar CAN driver for ROS 2.',
+    license='Apache-2.0',
+    python_requires='>=3.10',
+    entry_points={
+        'console_scripts': [
+            'driver = dragonfly_radar_driver.node:main',
+            'dragonfly-radar-decode = dragonfly_radar_driver.cli:main',
+        ],
+    },
+)

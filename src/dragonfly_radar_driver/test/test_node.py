@@ -1,0 +1,41 @@
+"""The rclpy node on a real ROS 2 graph, fed by a python-can virtual bus (ROS 2 only)."""
+
+import os
+import time
+
+import pytest
+
+os.environ.setdefault('ROS_PYTHON_CHECK_FIELDS', '1')  # before any message module is imported
+rclpy = pytest.importorskip('rclpy', reason='ROS 2 (rclpy) is not installed')
+
+
+def test_node_publishes_scan_from_a_virtual_bus():
+    import can
+    from dragonfly_radar_driver.core.protocol import Target, cycle_frames
+    from dragonfly_radar_driver.node import RadarNode
+    from rclpy.executors import SingleThreadedExecutor
+    from sensor_msgs.msg import LaserScan
+
+    from lakecover_common import ros
+
+    rclpy.init(args=['--ros-args', '-p', 'interface:=virtual', '-p', 'channel:=radar-node-test'])
+    try:
+        node = RadarNode()
+        listener = rclpy.create_node('listener')
+        got = []
+        listener.create_subscription(LaserScan, 'radar/scan', got.append, ros.SENSOR_QOS)
+        ex = SingleThreadedExecutor()
+        ex.add_node(node)
+        ex.add_node(listener)
+        bus = can.Bus(interface='virtual', channel='radar-node-test')
+        end = time.monotonic() + 20
+        while not got and time.monotonic() < end:
+            for can_id, data in cycle_frames([Target(0, 15.0, 0, 0, -10.0, -5.0)]):
+                bus.send(can.Message(arbitration_id=can_id, data=data, is_extended_id=False))
+            ex.spin_once(timeout_sec=0.1)
+        assert got and len(got[0].ranges) == 121 and got[0].ranges[50] == pytest.approx(15.0)
+        bus.shutdown()
+        node.destroy_node()
+        listener.destroy_node()
+    finally:
+        rclpy.try_shutdown()

@@ -1,9 +1,10 @@
 """Random frames never raise; decoding covers every field's range."""
 
-from dragonfly_radar_driver.core.protocol import CycleAssembler, decode_slot
-from dragonfly_radar_driver.core.scan import ScanConfig, build_scan
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
+from dragonfly_radar_driver.core.protocol import CycleAssembler, decode_slot
+from dragonfly_radar_driver.core.scan import ScanConfig, build_scan
 
 
 @settings(max_examples=300, deadline=None)

@@ -11,11 +11,11 @@ rclpy = pytest.importorskip('rclpy', reason='ROS 2 (rclpy) is not installed')
 
 def test_node_publishes_scan_from_a_virtual_bus():
     import can
-    from dragonfly_radar_driver.core.protocol import Target, cycle_frames
-    from dragonfly_radar_driver.node import RadarNode
     from rclpy.executors import SingleThreadedExecutor
     from sensor_msgs.msg import LaserScan
 
+    from dragonfly_radar_driver.core.protocol import Target, cycle_frames
+    from dragonfly_radar_driver.node import RadarNode
     from lakecover_common import ros
 
     rclpy.init(args=['--ros-args', '-p', 'interface:=virtual', '-p', 'channel:=radar-node-test'])

@@ -3,6 +3,7 @@
 import math
 
 import pytest
+
 from dragonfly_radar_driver.core.protocol import CycleAssembler, Target, cycle_frames, decode_slot, encode_slot
 from dragonfly_radar_driver.core.scan import ScanConfig, build_scan
 

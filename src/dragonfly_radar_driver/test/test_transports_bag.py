@@ -7,12 +7,12 @@ import time
 from pathlib import Path
 
 import pytest
+
 from dragonfly_radar_driver.can_bus import CanReader
 from dragonfly_radar_driver.cli import main
 from dragonfly_radar_driver.core.protocol import CycleAssembler, Target, cycle_frames
 from dragonfly_radar_driver.messages import FRAMES_TOPIC, frame_msg
 from dragonfly_radar_driver.simulate import candump_lines
-
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
 from lakecover_common.types import typestore
@@ -43,15 +43,15 @@ class SlcanAdapter(threading.Thread):
 
     def run(self):
         buf = b''
-        while not self.done.is_set():
-            try:
+        try:
+            while not self.done.is_set():
                 buf += os.read(self.master, 64)
-            except OSError:
-                return
-            while b'\r' in buf:
-                cmd, buf = buf.split(b'\r', 1)
-                self.commands.append(cmd.decode())
-                os.write(self.master, b'\r')
+                while b'\r' in buf:
+                    cmd, buf = buf.split(b'\r', 1)
+                    self.commands.append(cmd.decode())
+                    os.write(self.master, b'\r')
+        except OSError:  # the test closed the pty
+            return
 
     def send(self, can_id, data):
         os.write(self.master, f't{can_id:03X}{len(data)}{data.hex().upper()}\r'.encode())

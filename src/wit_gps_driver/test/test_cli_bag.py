@@ -4,13 +4,13 @@ import json
 from pathlib import Path
 
 import pytest
-from wit_gps_driver.cli import main
-from wit_gps_driver.messages import RAW_TOPIC, raw_message
-from wit_gps_driver.simulate import drive_capture
 
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
 from lakecover_common.types import typestore
+from wit_gps_driver.cli import main
+from wit_gps_driver.messages import RAW_TOPIC, raw_message
+from wit_gps_driver.simulate import drive_capture
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
 CAPTURE = BAGS / 'wit_gps_sample.bin'

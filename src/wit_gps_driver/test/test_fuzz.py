@@ -2,6 +2,7 @@
 
 from hypothesis import given, settings
 from hypothesis import strategies as st
+
 from wit_gps_driver.core import protocol as p
 
 RECORDS = [

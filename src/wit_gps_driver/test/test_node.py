@@ -13,10 +13,10 @@ def test_node_publishes_fix_from_a_pty():
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
     from sensor_msgs.msg import NavSatFix
-    from wit_gps_driver.core import protocol as p
-    from wit_gps_driver.node import WitGpsNode
 
     from lakecover_common import ros
+    from wit_gps_driver.core import protocol as p
+    from wit_gps_driver.node import WitGpsNode
 
     master, slave = os.openpty()
     rclpy.init(args=['--ros-args', '-p', f'port:={os.ttyname(slave)}', '-p', 'reconnect_interval:=0.1'])

@@ -5,6 +5,7 @@ import struct
 
 import numpy as np
 import pytest
+
 from wit_gps_driver.core import protocol as p
 
 # 81°12.34567' W, 34°03.00000' N: lon raw −(81·10⁷ + 1 234 567), lat raw 34·10⁷ + 300 000,

@@ -5,6 +5,7 @@ import threading
 import time
 
 import pytest
+
 from wit_gps_driver.core import protocol as p
 from wit_gps_driver.core.pipeline import WitPipeline, config_from
 from wit_gps_driver.serial_port import SerialReader

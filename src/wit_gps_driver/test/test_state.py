@@ -3,6 +3,7 @@
 import math
 
 import pytest
+
 from wit_gps_driver.core import protocol as p
 from wit_gps_driver.core.state import (
     FIX,

@@ -1,0 +1,1 @@
+"""Obstacle monitor: radar + GPS/IMU fusion that reroutes the coverage path around obstacles."""

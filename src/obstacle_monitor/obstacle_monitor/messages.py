@@ -1,0 +1,113 @@
+"""Message contents in and out of the monitor, for both runtimes."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from lakecover_common.backend import MessageBackend
+from lakecover_common.messages import Pose2D, header, quaternion_yaw, stamp_ns, yaw_quaternion
+from obstacle_monitor.core.monitor import ScanData
+from obstacle_monitor.core.obstacles import Obstacle
+
+PATH_TOPIC = '/lakecover/path'
+DATUM_TOPIC = '/lakecover/datum'
+SCAN_TOPIC = '/radar/scan'
+FIX_TOPIC = '/gps/fix'
+IMU_TOPIC = '/imu/data'
+VEL_TOPIC = '/gps/vel'
+SAFE_TOPIC = '/lakecover/path_safe'
+STOP_TOPIC = '/obstacle_monitor/stop'
+MARKERS_TOPIC = '/obstacle_monitor/markers'
+CYLINDER, SPHERE, ADD, DELETEALL = 3, 2, 0, 3
+
+
+def scan_data(msg: Any) -> ScanData:
+    return ScanData(
+        stamp_ns(msg.header.stamp),
+        float(msg.angle_min),
+        float(msg.angle_increment),
+        float(msg.range_min),
+        float(msg.range_max),
+        [float(r) for r in msg.ranges],
+    )
+
+
+def fix_data(msg: Any) -> tuple[int, float, float, bool]:
+    """(stamp, latitude, longitude, valid): valid means STATUS_FIX or better."""
+    return stamp_ns(msg.header.stamp), float(msg.latitude), float(msg.longitude), int(msg.status.status) >= 0
+
+
+def imu_yaw(msg: Any) -> tuple[int, float] | None:
+    """(stamp, ENU yaw) of an Imu, None when it carries no orientation (REP 145: cov[0] = −1)."""
+    if float(msg.orientation_covariance[0]) == -1.0:
+        return None
+    return stamp_ns(msg.header.stamp), quaternion_yaw(msg.orientation)
+
+
+def velocity(msg: Any) -> tuple[int, float, float]:
+    return stamp_ns(msg.header.stamp), float(msg.twist.linear.x), float(msg.twist.linear.y)
+
+
+def bool_msg(backend: MessageBackend, value: bool) -> Any:
+    return backend.new('std_msgs/msg/Bool', data=bool(value))
+
+
+def _color(backend: MessageBackend, r: float, g: float, b: float, a: float) -> Any:
+    return backend.new('std_msgs/msg/ColorRGBA', r=float(r), g=float(g), b=float(b), a=float(a))
+
+
+def _marker(
+    backend: MessageBackend,
+    stamp: int,
+    frame: str,
+    ns: str,
+    i: int,
+    kind: int,
+    x: float,
+    y: float,
+    diameter: float,
+    height: float,
+    color: Any,
+) -> Any:
+    pose = backend.new(
+        'geometry_msgs/msg/Pose',
+        position=backend.new('geometry_msgs/msg/Point', x=float(x), y=float(y), z=0.0),
+        orientation=yaw_quaternion(backend, 0.0),
+    )
+    return backend.new(
+        'visualization_msgs/msg/Marker',
+        header=header(backend, stamp, frame),
+        ns=ns,
+        id=int(i),
+        type=kind,
+        action=ADD,
+        pose=pose,
+        scale=backend.new('geometry_msgs/msg/Vector3', x=float(diameter), y=float(diameter), z=float(height)),
+        color=color,
+    )
+
+
+def markers_msg(
+    backend: MessageBackend,
+    stamp: int,
+    frame: str,
+    obstacles: Sequence[Obstacle],
+    clearance: float,
+    skipped: Sequence[Pose2D],
+) -> Any:
+    """Obstacles (red), their keep-outs (translucent orange) and skipped stations (grey)."""
+    items = [backend.new('visualization_msgs/msg/Marker', header=header(backend, stamp, frame), action=DELETEALL)]
+    red, orange, grey = (
+        _color(backend, 1, 0, 0, 0.9),
+        _color(backend, 1, 0.5, 0, 0.25),
+        _color(backend, 0.5, 0.5, 0.5, 0.9),
+    )
+    for i, o in enumerate(obstacles):
+        items.append(_marker(backend, stamp, frame, 'obstacles', i, CYLINDER, o.x, o.y, 2 * o.radius, 2.0, red))
+        items.append(
+            _marker(backend, stamp, frame, 'keep_out', i, CYLINDER, o.x, o.y, 2 * (o.radius + clearance), 0.2, orange)
+        )
+    for i, p in enumerate(skipped):
+        items.append(_marker(backend, stamp, frame, 'skipped_stations', i, SPHERE, p.x, p.y, 1.5, 1.5, grey))
+    return backend.new('visualization_msgs/msg/MarkerArray', markers=items)

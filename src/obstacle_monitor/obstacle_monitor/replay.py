@@ -1,0 +1,114 @@
+"""``obstacle-monitor-replay``: run the monitor over a bag in timestamp order, outputs to a new bag.
+
+    obstacle-monitor-replay IN_BAG --out OUT_BAG [--params FILE]
+
+FILE is the node's ROS 2 parameters YAML (``obstacle_monitor: ros__parameters: ...``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from lakecover_common import cli
+from lakecover_common.backend import RosbagsBackend
+from lakecover_common.bag import BagWriter, read_bag
+from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from lakecover_common.params import load_ros_params
+from lakecover_common.types import typestore
+from obstacle_monitor.core.monitor import Monitor
+from obstacle_monitor.messages import (
+    DATUM_TOPIC,
+    FIX_TOPIC,
+    IMU_TOPIC,
+    MARKERS_TOPIC,
+    PATH_TOPIC,
+    SAFE_TOPIC,
+    SCAN_TOPIC,
+    STOP_TOPIC,
+    VEL_TOPIC,
+    bool_msg,
+    fix_data,
+    imu_yaw,
+    markers_msg,
+    scan_data,
+    velocity,
+)
+
+NODE_NAME = 'obstacle_monitor'
+INPUTS = (PATH_TOPIC, DATUM_TOPIC, SCAN_TOPIC, FIX_TOPIC, IMU_TOPIC, VEL_TOPIC)
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    ap = argparse.ArgumentParser(prog='obstacle-monitor-replay', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap.add_argument('bag', type=Path, help='input rosbag2 bag')
+    ap.add_argument('--out', type=Path, required=True, metavar='OUT_BAG', help='output bag (must not exist)')
+    ap.add_argument('--params', type=Path, metavar='FILE', help=f'ROS 2 parameters file (node {NODE_NAME})')
+    args = ap.parse_args(argv)
+    monitor = Monitor.from_params(load_ros_params(args.params, NODE_NAME) if args.params else {})
+    backend = RosbagsBackend(typestore())
+    frame = 'map'
+    stop_state, last_diag, scans, changes = None, 0, 0, 0
+    with BagWriter(args.out) as out:
+        for m in read_bag(args.bag, INPUTS):
+            if m.topic == DATUM_TOPIC:
+                monitor.on_datum(m.msg.latitude, m.msg.longitude, m.msg.altitude)
+            elif m.topic == PATH_TOPIC:
+                frame = m.msg.header.frame_id or frame
+                safe = monitor.on_path(path_poses(m.msg))
+                out.write(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), frame, safe), m.stamp, 'latched')
+            elif m.topic == FIX_TOPIC:
+                stamp, lat, lon, valid = fix_data(m.msg)
+                monitor.tracker.on_fix(stamp, lat, lon, valid)
+            elif m.topic == IMU_TOPIC:
+                yaw = imu_yaw(m.msg)
+                if yaw is not None:
+                    monitor.tracker.on_imu_yaw(*yaw)
+            elif m.topic == VEL_TOPIC:
+                monitor.tracker.on_velocity(*velocity(m.msg))
+            elif m.topic == SCAN_TOPIC:
+                scans += 1
+                scan = scan_data(m.msg)
+                up = monitor.on_scan(scan)
+                if up.path_safe is not None:
+                    changes += 1
+                    out.write(SAFE_TOPIC, path_msg(backend, scan.stamp, frame, up.path_safe), m.stamp, 'latched')
+                    skipped = [monitor.path[i] for i in up.skipped]
+                    out.write(
+                        MARKERS_TOPIC,
+                        markers_msg(backend, scan.stamp, frame, up.obstacles, monitor.options['clearance'], skipped),
+                        m.stamp,
+                    )
+                if up.stop != stop_state:
+                    stop_state = up.stop
+                    out.write(STOP_TOPIC, bool_msg(backend, up.stop), m.stamp)
+                if m.stamp - last_diag >= 1_000_000_000:
+                    last_diag = m.stamp
+                    level = DIAG_WARN if up.pose_stale else DIAG_OK
+                    text = 'pose stale: holding the path' if up.pose_stale else f'{len(up.obstacles)} obstacles'
+                    values = {
+                        'pose_stale': up.pose_stale,
+                        'obstacles': len(up.obstacles),
+                        'skipped_stations': len(up.skipped),
+                        'stop': up.stop,
+                    }
+                    out.write(
+                        '/diagnostics',
+                        diagnostic_array_msg(backend, m.stamp, [('obstacle_monitor', NODE_NAME, level, text, values)]),
+                        m.stamp,
+                    )
+    print(
+        f'obstacle-monitor-replay: {scans} scans, {changes} path changes, {monitor.stale_scans} scans without a pose',
+        file=sys.stderr,
+    )
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return cli.run(_main, argv)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

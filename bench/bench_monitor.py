@@ -20,8 +20,9 @@ S = 1_000_000_000
 
 def main() -> None:
     rows, per_row = 50, 200
-    path = [Pose2D(5.0 * (j if i % 2 == 0 else per_row - 1 - j), 20.0 * i, 0.0) for i in range(rows)
-            for j in range(per_row)]
+    path = [
+        Pose2D(5.0 * (j if i % 2 == 0 else per_row - 1 - j), 20.0 * i, 0.0) for i in range(rows) for j in range(per_row)
+    ]
     monitor = Monitor.from_params({})
     datum = Datum(34.05, -81.2)
     monitor.on_datum(datum.latitude, datum.longitude, 0.0)
@@ -38,8 +39,11 @@ def main() -> None:
         monitor.tracker.on_fix(stamp, float(lat), float(lon), True)
         monitor.tracker.on_imu_yaw(stamp, 0.0)
         ranges = [math.inf] * 121
-        for px, py in [(x + 60.0 - (t % 30.0), 2.0), (x + 40.0, -30.0 + 3.0 * (t % 20.0)),
-                       (x + rng.uniform(10, 90), rng.uniform(-40, 40))]:
+        for px, py in [
+            (x + 60.0 - (t % 30.0), 2.0),
+            (x + 40.0, -30.0 + 3.0 * (t % 20.0)),
+            (x + rng.uniform(10, 90), rng.uniform(-40, 40)),
+        ]:
             r, a = math.hypot(px - x, py), math.atan2(py, px - x)
             i = round((a - angles[0]) / math.radians(1.0))
             if 0 <= i < 121:
@@ -50,8 +54,10 @@ def main() -> None:
         latencies.append((time.perf_counter() - t0) * 1000.0)
     latencies.sort()
     p99 = latencies[int(0.99 * len(latencies)) - 1]
-    print(f'{len(path)}-pose path, {len(latencies)} scans: median {statistics.median(latencies):.2f} ms, '
-          f'p99 {p99:.2f} ms, max {latencies[-1]:.2f} ms (target p99 < 10 ms: {"met" if p99 < 10 else "NOT met"})')
+    print(
+        f'{len(path)}-pose path, {len(latencies)} scans: median {statistics.median(latencies):.2f} ms, '
+        f'p99 {p99:.2f} ms, max {latencies[-1]:.2f} ms (target p99 < 10 ms: {"met" if p99 < 10 else "NOT met"})'
+    )
 
 
 if __name__ == '__main__':

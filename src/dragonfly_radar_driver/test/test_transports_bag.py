@@ -3,7 +3,6 @@
 import json
 import os
 import threading
-import time
 from pathlib import Path
 
 import pytest
@@ -15,20 +14,12 @@ from dragonfly_radar_driver.messages import FRAMES_TOPIC, frame_msg
 from dragonfly_radar_driver.simulate import candump_lines
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
+from lakecover_common.testing import wait_for
 from lakecover_common.types import typestore
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
 LOG = BAGS / 'dragonfly_sample.log'
 EXPECTED = BAGS / 'dragonfly_sample_expected'
-
-
-def wait_for(cond, timeout=5.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if cond():
-            return True
-        time.sleep(0.02)
-    return False
 
 
 class SlcanAdapter(threading.Thread):

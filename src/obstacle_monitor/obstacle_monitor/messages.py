@@ -7,7 +7,7 @@ from typing import Any
 
 from lakecover_common.backend import MessageBackend
 from lakecover_common.messages import Pose2D, header, quaternion_yaw, stamp_ns, yaw_quaternion
-from obstacle_monitor.core.monitor import ScanData
+from obstacle_monitor.core.monitor import Monitor, ScanData, Update
 from obstacle_monitor.core.obstacles import Obstacle
 
 PATH_TOPIC = '/lakecover/path'
@@ -111,3 +111,21 @@ def markers_msg(
     for i, p in enumerate(skipped):
         items.append(_marker(backend, stamp, frame, 'skipped_stations', i, SPHERE, p.x, p.y, 1.5, 1.5, grey))
     return backend.new('visualization_msgs/msg/MarkerArray', markers=items)
+
+
+def apply_input(monitor: Monitor, topic: str, msg: Any) -> Update | None:
+    """Hand one sensor message (datum, fix, IMU, velocity or scan topic) to the monitor;
+    a scan returns the monitor's update."""
+    if topic == DATUM_TOPIC:
+        monitor.on_datum(msg.latitude, msg.longitude, msg.altitude)
+    elif topic == FIX_TOPIC:
+        monitor.tracker.on_fix(*fix_data(msg))
+    elif topic == IMU_TOPIC:
+        yaw = imu_yaw(msg)
+        if yaw is not None:
+            monitor.tracker.on_imu_yaw(*yaw)
+    elif topic == VEL_TOPIC:
+        monitor.tracker.on_velocity(*velocity(msg))
+    elif topic == SCAN_TOPIC:
+        return monitor.on_scan(scan_data(msg))
+    return None

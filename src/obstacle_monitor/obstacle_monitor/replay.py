@@ -29,12 +29,9 @@ from obstacle_monitor.messages import (
     SCAN_TOPIC,
     STOP_TOPIC,
     VEL_TOPIC,
+    apply_input,
     bool_msg,
-    fix_data,
-    imu_yaw,
     markers_msg,
-    scan_data,
-    velocity,
 )
 
 NODE_NAME = 'obstacle_monitor'
@@ -53,32 +50,22 @@ def _main(argv: Sequence[str] | None) -> int:
     stop_state, last_diag, scans, changes = None, 0, 0, 0
     with BagWriter(args.out) as out:
         for m in read_bag(args.bag, INPUTS):
-            if m.topic == DATUM_TOPIC:
-                monitor.on_datum(m.msg.latitude, m.msg.longitude, m.msg.altitude)
-            elif m.topic == PATH_TOPIC:
+            if m.topic == PATH_TOPIC:
                 frame = m.msg.header.frame_id or frame
                 safe = monitor.on_path(path_poses(m.msg))
                 out.write(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), frame, safe), m.stamp, 'latched')
-            elif m.topic == FIX_TOPIC:
-                stamp, lat, lon, valid = fix_data(m.msg)
-                monitor.tracker.on_fix(stamp, lat, lon, valid)
-            elif m.topic == IMU_TOPIC:
-                yaw = imu_yaw(m.msg)
-                if yaw is not None:
-                    monitor.tracker.on_imu_yaw(*yaw)
-            elif m.topic == VEL_TOPIC:
-                monitor.tracker.on_velocity(*velocity(m.msg))
-            elif m.topic == SCAN_TOPIC:
+                continue
+            up = apply_input(monitor, m.topic, m.msg)
+            if up is not None:
                 scans += 1
-                scan = scan_data(m.msg)
-                up = monitor.on_scan(scan)
+                stamp = stamp_ns(m.msg.header.stamp)
                 if up.path_safe is not None:
                     changes += 1
-                    out.write(SAFE_TOPIC, path_msg(backend, scan.stamp, frame, up.path_safe), m.stamp, 'latched')
+                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, up.path_safe), m.stamp, 'latched')
                     skipped = [monitor.path[i] for i in up.skipped]
                     out.write(
                         MARKERS_TOPIC,
-                        markers_msg(backend, scan.stamp, frame, up.obstacles, monitor.options['clearance'], skipped),
+                        markers_msg(backend, stamp, frame, up.obstacles, monitor.options['clearance'], skipped),
                         m.stamp,
                     )
                 if up.stop != stop_state:
@@ -86,19 +73,9 @@ def _main(argv: Sequence[str] | None) -> int:
                     out.write(STOP_TOPIC, bool_msg(backend, up.stop), m.stamp)
                 if m.stamp - last_diag >= 1_000_000_000:
                     last_diag = m.stamp
-                    level = DIAG_WARN if up.pose_stale else DIAG_OK
-                    text = 'pose stale: holding the path' if up.pose_stale else f'{len(up.obstacles)} obstacles'
-                    values = {
-                        'pose_stale': up.pose_stale,
-                        'obstacles': len(up.obstacles),
-                        'skipped_stations': len(up.skipped),
-                        'stop': up.stop,
-                    }
-                    out.write(
-                        '/diagnostics',
-                        diagnostic_array_msg(backend, m.stamp, [('obstacle_monitor', NODE_NAME, level, text, values)]),
-                        m.stamp,
-                    )
+                    ok, text, values = monitor.status(up)
+                    status = ('obstacle_monitor', NODE_NAME, DIAG_OK if ok else DIAG_WARN, text, values)
+                    out.write('/diagnostics', diagnostic_array_msg(backend, m.stamp, [status]), m.stamp)
     print(
         f'obstacle-monitor-replay: {scans} scans, {changes} path changes, {monitor.stale_scans} scans without a pose',
         file=sys.stderr,

@@ -6,6 +6,7 @@ import time
 
 import pytest
 
+from lakecover_common.testing import wait_for
 from wit_gps_driver.core import protocol as p
 from wit_gps_driver.core.pipeline import WitPipeline, config_from
 from wit_gps_driver.serial_port import SerialReader
@@ -34,15 +35,6 @@ class Device:
 
     def send(self, data):
         os.write(self.master, data)
-
-
-def wait_for(cond, timeout=5.0):
-    end = time.monotonic() + timeout
-    while time.monotonic() < end:
-        if cond():
-            return True
-        time.sleep(0.02)
-    return False
 
 
 def test_reads_survives_unplug_and_reconnects(tmp_path):

@@ -120,6 +120,21 @@ class Monitor:
                 changed = self.safe
         return Update(changed, self.stop_needed(pose, obstacles), False, obstacles, self.result.skipped)
 
+    def status(self, update: Update) -> tuple[bool, str, dict[str, object]]:
+        """(healthy?, one-line text, key values) for diagnostics after ``update``."""
+        values: dict[str, object] = {
+            'pose_stale': update.pose_stale,
+            'obstacles': len(update.obstacles),
+            'stop': update.stop,
+            'path_poses': len(self.path),
+            'safe_poses': len(self.safe),
+            'skipped_stations': len(self.result.skipped),
+            'scans_without_pose': self.stale_scans,
+        }
+        if update.pose_stale:
+            return False, 'pose stale: holding the path', values
+        return True, f'{len(update.obstacles)} obstacles, {len(self.result.skipped)} stations skipped', values
+
     def stop_needed(self, pose: Pose2D, obstacles: Sequence[Obstacle]) -> bool:
         """An obstacle's edge within stop_distance and within stop_half_angle of the heading."""
         for o in obstacles:

@@ -46,6 +46,7 @@ class RadarNode(Node):
         self._asm = assembler(self._config)
         self._lock = threading.Lock()
         self._timeouts = 0
+        self._bus_errors = 0
         self._was_overdue = False
         self._status = 'starting'
         self._last_cycles = 0
@@ -99,6 +100,8 @@ class RadarNode(Node):
 
     def _on_status(self, connected: bool, why: str) -> None:
         self._status = why
+        if not connected:
+            self._bus_errors += 1
         (self.get_logger().info if connected else self.get_logger().warning)(why)
 
     def _check_cycle(self) -> None:
@@ -120,6 +123,7 @@ class RadarNode(Node):
                 'incomplete_cycles': a.incomplete,
                 'foreign_frames': a.foreign,
                 'cycle_timeouts': self._timeouts,
+                'bus_errors': self._bus_errors,
                 'bus_connected': 'topic' if self._reader is None else self._reader.connected,
             }
         lost = self._reader is not None and not self._reader.connected

@@ -2,10 +2,10 @@
 
 1. A hexagonal lattice in the depth-warped plane (:mod:`lattice`): the thinnest covering
    where depth is constant, distorted where it varies.
-2. Lloyd relaxation of that lattice over the surveyed cells with weight r⁻⁴: in 2-D a
-   centroidal Voronoi tessellation puts points at density ∝ weight^½ = r⁻², so each
-   station's cell gets an area ∝ r², as in a thinnest covering, and starting from the
-   lattice keeps it regular.
+2. Relaxation of that lattice over the surveyed cells: Lloyd steps with weight r⁻⁴ (in 2-D
+   a centroidal Voronoi tessellation puts points at density ∝ weight^½ = r⁻², so each
+   station's cell gets an area ∝ r², as in a thinnest covering; starting from the lattice
+   keeps it regular), then L_p steps (p = 4.5) that weigh each cell's far corners more.
 3. Refinement: every station is pulled by the cells of its Voronoi region lying beyond τ·r,
    and stations are added at the largest unseen patches until all are seen.
 
@@ -31,6 +31,8 @@ from lakecover_planner.core.survey import Survey
 Say = Callable[[str], None]
 
 LLOYD_ITERATIONS = 30
+LP_POWER = 4.5  # exponent of the second relaxation
+LP_ITERATIONS = 30
 REFINE_ITERATIONS = 40
 REFINE_SETTLE = 12  # iterations of the refinement after stations are added
 REFINE_TAU = 0.89  # pull stations toward cells beyond this fraction of their radius
@@ -74,24 +76,37 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy]), survey.radius[rows, cols]
 
 
-def relax(survey: Survey, stations: NDArray[np.float64], *, iterations: int = LLOYD_ITERATIONS) -> NDArray[np.float64]:
-    """``stations`` moved by weighted Lloyd iterations (weight r⁻⁴) over the surveyed cells."""
+def relax(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    *,
+    iterations: int = LLOYD_ITERATIONS,
+    lp_iterations: int = LP_ITERATIONS,
+) -> NDArray[np.float64]:
+    """``stations`` moved by weighted Lloyd steps, then by L_p steps (p = LP_POWER).
+
+    Both minimise Σ ρ(x)·|x − s(x)|^p over the surveyed cells, for which the optimal station
+    density is ∝ ρ^(2/(2+p)); ρ = r^−(2+p) makes it r⁻² in both. Lloyd (p = 2) spreads the
+    stations evenly; larger p weighs the far corners of each Voronoi cell more, closer to the
+    covering criterion max |x − s|/r. Each L_p step is an iteratively reweighted centroid.
+    """
     count = len(stations)
     pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
-    weight = r**-4.0
-    wx, wy = weight * pts[:, 0], weight * pts[:, 1]
-    for _ in range(iterations):
-        _, label = cKDTree(stations).query(pts, workers=-1)
-        mass = np.bincount(label, weight, minlength=count)
-        alive = mass > 0
-        new = stations.copy()
-        new[alive, 0] = np.bincount(label, wx, minlength=count)[alive] / mass[alive]
-        new[alive, 1] = np.bincount(label, wy, minlength=count)[alive] / mass[alive]
-        new = survey.snap_to_navigable(new)
-        shift = float(np.max(np.hypot(*(new - stations).T)))
-        stations = new
-        if shift < 0.01 * survey.r_min:
-            break
+    for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
+        rho = r ** -(2.0 + power)
+        for _ in range(steps):
+            d, label = cKDTree(stations).query(pts, workers=-1)
+            weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
+            mass = np.bincount(label, weight, minlength=count)
+            alive = mass > 0
+            new = stations.copy()
+            new[alive, 0] = np.bincount(label, weight * pts[:, 0], minlength=count)[alive] / mass[alive]
+            new[alive, 1] = np.bincount(label, weight * pts[:, 1], minlength=count)[alive] / mass[alive]
+            new = survey.snap_to_navigable(new)
+            shift = float(np.max(np.hypot(*(new - stations).T)))
+            stations = new
+            if shift < 0.01 * survey.r_min:
+                break
     return stations
 
 

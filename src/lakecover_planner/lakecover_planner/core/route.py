@@ -39,8 +39,8 @@ def route_length(points: NDArray[np.float64], start: tuple[float, float] | None,
 
 
 def default_budget(n: int) -> float:
-    """Solver time budget (s): grows with the station count, 0.5 s to 8 s."""
-    return float(min(8.0, max(0.5, n / 2000.0)))
+    """Solver time budget (s): grows with the station count, 0.5 s to 6 s."""
+    return float(min(6.0, max(0.5, n / 2500.0)))
 
 
 def _matrix(

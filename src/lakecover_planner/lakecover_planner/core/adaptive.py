@@ -12,7 +12,8 @@
 Both the plain lattice and the relaxed one then get an exact repair (a station on every
 remaining unseen patch; a station over a cell always sees it) and a prune (stations whose
 every seen cell is seen by another one are dropped, smallest footprints first); the
-smaller full covering is kept.
+smaller full covering is kept, polished (stations nudged to overlap less, coverage kept)
+and pruned once more.
 """
 
 from __future__ import annotations
@@ -40,6 +41,9 @@ REFINE_FULL_EVERY = 12  # iterations between full re-checks of every cell
 REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
 GROW_ROUNDS = 25
 GROW_FRACTION = 3  # tenths of the unseen patches that get a new station each round
+POLISH_STEPS = (0.3, 0.15)  # trial moves, in station radii
+POLISH_PASSES = 3
+POLISH_LARGE = 5000  # stations beyond which one pass at one step is made
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_GROW = 250  # hole finding needs many more
 
@@ -60,7 +64,57 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
         if best is None or len(stations) < len(best):
             best = stations
     assert best is not None
-    return best
+    polished = prune(survey, polish(survey, best))
+    say(f'adaptive: polished: {len(polished)} stations ({len(polished) / bound:.3f} N*)')
+    return polished
+
+
+def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Stations nudged, one at a time, to where they overlap their neighbours least.
+
+    Each station tries 8 directions at POLISH_STEPS of its own radius and takes the position
+    that adds the fewest cells seen twice, provided it still sees every cell no other station
+    sees; so coverage stays complete and the overlap only falls. Large plans get one pass
+    at one step, to stay within the planning-time budget.
+    """
+    stations = np.array(stations, dtype=np.float64)
+    fps = list(footprints(survey, stations))
+    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
+    for cells in fps:
+        counts[cells] += 1
+    mark = np.zeros(survey.surveyed.size, dtype=bool)
+    b = survey.bathy
+    large = len(stations) > POLISH_LARGE
+    steps = POLISH_STEPS[:1] if large else POLISH_STEPS
+    angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
+    unit = np.column_stack([np.cos(angles), np.sin(angles)])
+    rows, cols = b.cell_of(stations[:, 0], stations[:, 1])
+    radius = np.nan_to_num(survey.radius[rows, cols], nan=survey.r_min)
+    for _ in range(1 if large else POLISH_PASSES):
+        moved = 0
+        for i in range(len(stations)):
+            old = fps[i]
+            counts[old] -= 1
+            needed = old[counts[old] == 0]
+            best_cost, best_cells, best_xy = np.count_nonzero(counts[old] == 1), old, stations[i]
+            tries = np.vstack([stations[i] + f * radius[i] * unit for f in steps])
+            tr, tc = b.cell_of(tries[:, 0], tries[:, 1])
+            for x, y in tries[survey.navigable[tr, tc]]:
+                cells = seen_by(survey, float(x), float(y))
+                mark[cells] = True
+                keeps = bool(np.all(mark[needed]))
+                mark[cells] = False
+                if keeps:
+                    cost = np.count_nonzero(counts[cells] == 1)
+                    if cost < best_cost:
+                        best_cost, best_cells, best_xy = cost, cells, np.array([x, y])
+            if best_cells is not old:
+                moved += 1
+            fps[i], stations[i] = best_cells, best_xy
+            counts[best_cells] += 1
+        if moved == 0:
+            break
+    return stations
 
 
 def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

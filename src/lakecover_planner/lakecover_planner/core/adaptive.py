@@ -12,8 +12,8 @@
 Both the plain lattice and the relaxed one then get an exact repair (a station on every
 remaining unseen patch; a station over a cell always sees it) and a prune (stations whose
 every seen cell is seen by another one are dropped, smallest footprints first); the
-smaller full covering is kept, polished (stations nudged to overlap less, coverage kept)
-and pruned once more.
+smaller full covering is kept, then polished (stations nudged to overlap less, coverage
+kept) and pruned again, repeated while a round removes 2 % of the stations (three at most).
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from lakecover_planner.core.coverage import footprints, n_star, seen_by
+from lakecover_planner.core.coverage import footprints, n_star, seen_by, seen_by_each
 from lakecover_planner.core.lattice import warped_hex
 from lakecover_planner.core.survey import Survey
 
@@ -40,9 +40,12 @@ REFINE_TAU = 0.89  # pull stations toward cells beyond this fraction of their ra
 REFINE_FULL_EVERY = 12  # iterations between full re-checks of every cell
 REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
 GROW_ROUNDS = 25
+GROW_DONE = 0.01  # stop growing when fewer patches than this fraction of the stations remain
 GROW_FRACTION = 3  # tenths of the unseen patches that get a new station each round
 POLISH_STEPS = (0.3, 0.15)  # trial moves, in station radii
 POLISH_PASSES = 3
+POLISH_ROUNDS = 3  # polish + prune rounds at most ...
+POLISH_GAIN = 0.02  # ... repeated while a round removes at least this fraction of the stations
 POLISH_LARGE = 5000  # stations beyond which one pass at one step is made
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_GROW = 250  # hole finding needs many more
@@ -64,9 +67,14 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
         if best is None or len(stations) < len(best):
             best = stations
     assert best is not None
-    polished = prune(survey, polish(survey, best))
-    say(f'adaptive: polished: {len(polished)} stations ({len(polished) / bound:.3f} N*)')
-    return polished
+    rounds = 1 if len(best) > POLISH_LARGE else POLISH_ROUNDS
+    for _ in range(rounds):
+        before = len(best)
+        best = prune(survey, polish(survey, best))
+        say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
+        if before - len(best) < POLISH_GAIN * before:
+            break
+    return best
 
 
 def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -99,15 +107,15 @@ def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
             best_cost, best_cells, best_xy = np.count_nonzero(counts[old] == 1), old, stations[i]
             tries = np.vstack([stations[i] + f * radius[i] * unit for f in steps])
             tr, tc = b.cell_of(tries[:, 0], tries[:, 1])
-            for x, y in tries[survey.navigable[tr, tc]]:
-                cells = seen_by(survey, float(x), float(y))
+            tries = tries[survey.navigable[tr, tc]]
+            for xy, cells in zip(tries, seen_by_each(survey, tries), strict=True):
                 mark[cells] = True
                 keeps = bool(np.all(mark[needed]))
                 mark[cells] = False
                 if keeps:
                     cost = np.count_nonzero(counts[cells] == 1)
                     if cost < best_cost:
-                        best_cost, best_cells, best_xy = cost, cells, np.array([x, y])
+                        best_cost, best_cells, best_xy = cost, cells, xy
             if best_cells is not old:
                 moved += 1
             fps[i], stations[i] = best_cells, best_xy
@@ -218,8 +226,8 @@ def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_RO
         # Later rounds only settle the few stations just added.
         stations, e = refine(survey, stations, pts, r, iterations=REFINE_ITERATIONS if i == 0 else REFINE_SETTLE)
         centres = _patch_centres(survey, pts, e > 1.0)
-        if len(centres) == 0:
-            break
+        if len(centres) <= GROW_DONE * len(stations):
+            break  # the last few patches go to the exact repair
         stations = np.vstack(
             [stations, survey.snap_to_navigable(centres[: max(1, len(centres) * GROW_FRACTION // 10)])]
         )

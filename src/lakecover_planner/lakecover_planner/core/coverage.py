@@ -60,6 +60,26 @@ def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     return (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
 
 
+def seen_by_each(survey: Survey, xy: NDArray[np.float64]) -> list[NDArray[np.intp]]:
+    """:func:`seen_by` for several nearby stations at once (one shared window, vectorised)."""
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    cx, cy = xy.mean(axis=0)
+    spread = float(np.max(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy))) if len(xy) else 0.0
+    rs, cs = _window(survey, float(cx), float(cy), survey.r_max + spread)
+    b = survey.bathy
+    ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
+    xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
+    r = survey.radius[rs, cs]
+    r2 = np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))
+    d2 = (ys[None, :, None] - xy[:, 1, None, None]) ** 2 + (xs[None, None, :] - xy[:, 0, None, None]) ** 2
+    width = survey.surveyed.shape[1]
+    out = []
+    for hit in d2 <= r2[None]:
+        rr, cc = np.nonzero(hit)
+        out.append((rr + rs.start) * width + (cc + cs.start))
+    return out
+
+
 def footprints(survey: Survey, stations: NDArray[np.float64]) -> Iterator[NDArray[np.intp]]:
     """The seen cells of every station, in order."""
     for x, y in np.asarray(stations, dtype=np.float64).reshape(-1, 2):

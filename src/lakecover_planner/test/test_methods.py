@@ -24,11 +24,12 @@ def assert_on_water(survey, stations):
     assert survey.navigable[rows, cols].all()
 
 
-def test_adaptive_sample_lake_meets_station_target(lake):
+def test_adaptive_sample_lake_meets_its_targets(lake):
     st = adaptive.plan_adaptive(lake)
     rep = report(lake, st)
     assert rep.coverage == 1.0
     assert rep.stations_per_n_star <= 1.15
+    assert rep.overlap <= 0.30
     assert_on_water(lake, st)
 
 
@@ -37,8 +38,10 @@ def test_adaptive_thesis_full_coverage(thesis):
     rep = report(thesis, st)
     assert rep.coverage == 1.0
     assert_on_water(thesis, st)
-    # The 1.15 N* target is not met on this lakebed (see README); guard what is reached.
-    assert rep.stations_per_n_star <= 1.5
+    # The targets (1.15 N*, 30 % overlap) are not met on this lakebed (see README);
+    # guard what is reached: 1.21 N*, 30.5 %.
+    assert rep.stations_per_n_star <= 1.25
+    assert rep.overlap <= 0.32
 
 
 @pytest.mark.parametrize('method', [sigma.plan_sigma1d, sigma.plan_sigma2d, sigma.plan_sigma2d_sqrt])

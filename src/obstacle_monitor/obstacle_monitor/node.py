@@ -15,21 +15,8 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from obstacle_monitor import messages as om
 from obstacle_monitor.core.monitor import PARAMS, Monitor, Update
-from obstacle_monitor.messages import (
-    DATUM_TOPIC,
-    FIX_TOPIC,
-    IMU_TOPIC,
-    MARKERS_TOPIC,
-    PATH_TOPIC,
-    SAFE_TOPIC,
-    SCAN_TOPIC,
-    STOP_TOPIC,
-    VEL_TOPIC,
-    apply_input,
-    bool_msg,
-    markers_msg,
-)
 
 NODE_NAME = 'obstacle_monitor'
 
@@ -48,20 +35,20 @@ class MonitorNode(Node):
         def topic(name: str) -> str:
             return name.lstrip('/')
 
-        self.create_subscription(cls('nav_msgs/msg/Path'), topic(PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
+        self.create_subscription(cls('nav_msgs/msg/Path'), topic(om.PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
         inputs = [
-            (DATUM_TOPIC, 'sensor_msgs/msg/NavSatFix', ros.LATCHED_QOS),
-            (SCAN_TOPIC, 'sensor_msgs/msg/LaserScan', ros.SENSOR_QOS),
-            (FIX_TOPIC, 'sensor_msgs/msg/NavSatFix', ros.SENSOR_QOS),
-            (IMU_TOPIC, 'sensor_msgs/msg/Imu', ros.SENSOR_QOS),
-            (VEL_TOPIC, 'geometry_msgs/msg/TwistStamped', ros.SENSOR_QOS),
+            (om.DATUM_TOPIC, 'sensor_msgs/msg/NavSatFix', ros.LATCHED_QOS),
+            (om.SCAN_TOPIC, 'sensor_msgs/msg/LaserScan', ros.SENSOR_QOS),
+            (om.FIX_TOPIC, 'sensor_msgs/msg/NavSatFix', ros.SENSOR_QOS),
+            (om.IMU_TOPIC, 'sensor_msgs/msg/Imu', ros.SENSOR_QOS),
+            (om.VEL_TOPIC, 'geometry_msgs/msg/TwistStamped', ros.SENSOR_QOS),
         ]
         for name, msgtype, qos in inputs:
             self.create_subscription(cls(msgtype), topic(name), lambda msg, name=name: self._on_input(name, msg), qos)
-        self._safe_pub = self.create_publisher(cls('nav_msgs/msg/Path'), topic(SAFE_TOPIC), ros.LATCHED_QOS)
-        self._stop_pub = self.create_publisher(cls('std_msgs/msg/Bool'), topic(STOP_TOPIC), ros.DEFAULT_QOS)
+        self._safe_pub = self.create_publisher(cls('nav_msgs/msg/Path'), topic(om.SAFE_TOPIC), ros.LATCHED_QOS)
+        self._stop_pub = self.create_publisher(cls('std_msgs/msg/Bool'), topic(om.STOP_TOPIC), ros.DEFAULT_QOS)
         self._markers_pub = self.create_publisher(
-            cls('visualization_msgs/msg/MarkerArray'), topic(MARKERS_TOPIC), ros.DEFAULT_QOS
+            cls('visualization_msgs/msg/MarkerArray'), topic(om.MARKERS_TOPIC), ros.DEFAULT_QOS
         )
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
@@ -75,7 +62,7 @@ class MonitorNode(Node):
 
     def _on_input(self, topic: str, msg: Any) -> None:
         try:
-            up = apply_input(self._monitor, topic, msg)
+            up = om.apply_input(self._monitor, topic, msg)
         except LakecoverError as exc:
             self.get_logger().error(str(exc))
             return
@@ -87,9 +74,9 @@ class MonitorNode(Node):
             self._safe_pub.publish(path_msg(self._b, stamp, self._frame, up.path_safe))
             skipped = [self._monitor.path[i] for i in up.skipped]
             self._markers_pub.publish(
-                markers_msg(self._b, stamp, self._frame, up.obstacles, self._monitor.options['clearance'], skipped)
+                om.markers_msg(self._b, stamp, self._frame, up.obstacles, self._monitor.options['clearance'], skipped)
             )
-        self._stop_pub.publish(bool_msg(self._b, up.stop))
+        self._stop_pub.publish(om.bool_msg(self._b, up.stop))
 
     def _publish_diagnostics(self) -> None:
         if self._update is None:

@@ -1,25 +1,7 @@
 """Launch the WitMotion driver with a parameters file (default: the package's config/driver.yaml)."""
 
-from pathlib import Path
-
-from ament_index_python.packages import get_package_share_directory
-from launch import LaunchDescription
-from launch.actions import DeclareLaunchArgument
-from launch.substitutions import LaunchConfiguration
-from launch_ros.actions import Node
+from lakecover_common.launch import node_with_params
 
 
-def generate_launch_description() -> LaunchDescription:
-    default = str(Path(get_package_share_directory('wit_gps_driver')) / 'config' / 'driver.yaml')
-    return LaunchDescription(
-        [
-            DeclareLaunchArgument('params_file', default_value=default, description='driver parameters YAML'),
-            Node(
-                package='wit_gps_driver',
-                executable='driver',
-                name='wit_gps_driver',
-                parameters=[LaunchConfiguration('params_file')],
-                output='screen',
-            ),
-        ]
-    )
+def generate_launch_description():
+    return node_with_params('wit_gps_driver', 'driver', 'wit_gps_driver', 'driver.yaml')

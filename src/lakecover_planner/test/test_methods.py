@@ -38,10 +38,10 @@ def test_adaptive_thesis_full_coverage(thesis):
     rep = report(thesis, st)
     assert rep.coverage == 1.0
     assert_on_water(thesis, st)
-    # The targets (1.15 N*, 30 % overlap) are not met on this lakebed (see README);
-    # guard what is reached: 1.21 N*, 30.5 %.
-    assert rep.stations_per_n_star <= 1.25
-    assert rep.overlap <= 0.32
+    assert rep.overlap <= 0.30
+    # The 1.15 N* target is not met on this lakebed (see README); guard what is
+    # reached: 1.19 N*.
+    assert rep.stations_per_n_star <= 1.22
 
 
 @pytest.mark.parametrize('method', [sigma.plan_sigma1d, sigma.plan_sigma2d, sigma.plan_sigma2d_sqrt])

@@ -42,7 +42,7 @@ REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in b
 GROW_ROUNDS = 25
 GROW_DONE = 0.01  # stop growing when fewer patches than this fraction of the stations remain
 GROW_FRACTION = 3  # tenths of the unseen patches that get a new station each round
-POLISH_STEPS = (0.3, 0.15)  # trial moves, in station radii
+POLISH_STEPS = (0.5, 0.3, 0.15)  # trial moves, in station radii
 POLISH_PASSES = 3
 POLISH_ROUNDS = 3  # polish + prune rounds at most ...
 POLISH_GAIN = 0.02  # ... repeated while a round removes at least this fraction of the stations
@@ -93,7 +93,7 @@ def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
     mark = np.zeros(survey.surveyed.size, dtype=bool)
     b = survey.bathy
     large = len(stations) > POLISH_LARGE
-    steps = POLISH_STEPS[:1] if large else POLISH_STEPS
+    steps = POLISH_STEPS[1:2] if large else POLISH_STEPS  # large plans: the middle step only
     angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
     unit = np.column_stack([np.cos(angles), np.sin(angles)])
     rows, cols = b.cell_of(stations[:, 0], stations[:, 1])

@@ -42,14 +42,6 @@ class Survey:
         """Smallest footprint radius (grid units)."""
         return float(np.nanmin(self.radius))
 
-    def surveyed_points(self) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]]:
-        """Flat indices, cell-centre coordinates (N×2) and radii of the surveyed cells."""
-        flat = np.flatnonzero(self.surveyed)
-        rows, cols = np.unravel_index(flat, self.surveyed.shape)
-        b = self.bathy
-        xy = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
-        return flat, xy, self.radius.ravel()[flat]
-
     def snap_to_navigable(self, pts: NDArray[np.float64]) -> NDArray[np.float64]:
         """Points moved to the nearest navigable cell centre where not over navigable water."""
         pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)

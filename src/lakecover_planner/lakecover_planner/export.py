@@ -58,15 +58,11 @@ def station_radii(plan: Plan) -> NDArray[np.float64]:
 
 def geojson_document(plan: Plan) -> dict[str, Any]:
     """Stations, footprints and the tour as a GeoJSON FeatureCollection (lon/lat when georeferenced)."""
-    to_geo = None
-    if plan.survey.bathy.crs is not None:
-        from pyproj import Transformer
-
-        to_geo = Transformer.from_crs(plan.survey.bathy.crs, 'EPSG:4326', always_xy=True)
+    bathy = plan.survey.bathy
 
     def coords(xy: NDArray[np.float64]) -> list[list[float]]:
-        if to_geo is not None:
-            lon, lat = to_geo.transform(xy[:, 0], xy[:, 1])
+        if bathy.crs is not None:
+            lon, lat = bathy.to_lonlat(xy[:, 0], xy[:, 1])
             return np.column_stack([lon, lat]).round(8).tolist()
         return np.asarray(xy).round(6).tolist()
 
@@ -90,9 +86,7 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
                 'properties': {'kind': 'footprint', 'order': i},
             }
         )
-    route = plan.stations if plan.start is None else np.vstack([np.asarray(plan.start)[None, :], plan.stations])
-    if plan.closed and plan.start is not None:
-        route = np.vstack([route, route[:1]])
+    route = plan.route_xy()
     if len(route) >= 2:
         features.append(
             {
@@ -109,10 +103,7 @@ def waypoints_text(plan: Plan) -> str:
     assert plan.lonlat is not None
     lines = ['QGC WPL 110']
     if plan.start is not None:
-        from pyproj import Transformer
-
-        to_geo = Transformer.from_crs(plan.survey.bathy.crs, 'EPSG:4326', always_xy=True)
-        home_lon, home_lat = to_geo.transform(*plan.start)
+        home_lon, home_lat = plan.survey.bathy.to_lonlat(*plan.start)
     else:
         home_lon, home_lat = plan.lonlat[0]
     fields = [0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0, 0, 0, 0]

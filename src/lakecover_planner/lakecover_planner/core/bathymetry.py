@@ -10,10 +10,12 @@ from __future__ import annotations
 import json
 import re
 from dataclasses import dataclass, replace
+from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
+from pyproj import Transformer
 
 from lakecover_common.errors import LakecoverError
 
@@ -63,11 +65,24 @@ class Bathymetry:
         r = np.clip(np.rint((np.asarray(y) - self.y0) / self.dy).astype(np.intp), 0, rows - 1)
         return r, c
 
+    def to_lonlat(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """WGS 84 longitude and latitude (deg) of grid coordinates; the grid needs a CRS."""
+        if self.crs is None:
+            raise LakecoverError(f'{self.name} has no CRS, so it has no longitude and latitude')
+        lon, lat = _to_wgs84(self.crs).transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        return np.asarray(lon), np.asarray(lat)
+
     def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of the cell edges."""
         xs, ys = self.xs(), self.ys()
         hx, hy = abs(self.dx) / 2, abs(self.dy) / 2
         return xs.min() - hx, ys.min() - hy, xs.max() + hx, ys.max() + hy
+
+
+@lru_cache(maxsize=8)
+def _to_wgs84(crs: str) -> Transformer:
+    """The (cached) transformer from a grid CRS to WGS 84 lon/lat."""
+    return Transformer.from_crs(crs, 'EPSG:4326', always_xy=True)
 
 
 def load_bathymetry(

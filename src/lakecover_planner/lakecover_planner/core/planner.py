@@ -76,6 +76,13 @@ class Plan:
         """Estimated boat time: route length / speed + dwell per station."""
         return self.tour_length / self.options['speed'] + self.options['dwell'] * len(self.stations)
 
+    def route_xy(self) -> NDArray[np.float64]:
+        """The boat's route in grid units: start (if any), stations in order, start again if closed."""
+        if self.start is None:
+            return self.stations
+        route = np.vstack([np.asarray(self.start)[None, :], self.stations])
+        return np.vstack([route, route[:1]]) if self.closed else route
+
     def report(self) -> dict[str, Any]:
         """Everything a person or a script wants to know about the plan."""
         o = self.options
@@ -186,15 +193,12 @@ def _georeference(
     """Datum (centre of the grid), stations and start in the map frame, stations in lon/lat."""
     if bathy.crs is None:
         return None, stations.copy(), start, None
-    from pyproj import Transformer
-
-    to_geo = Transformer.from_crs(bathy.crs, 'EPSG:4326', always_xy=True)
     xmin, ymin, xmax, ymax = bathy.bounds()
-    lon0, lat0 = to_geo.transform(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
+    lon0, lat0 = bathy.to_lonlat(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
     datum = Datum(round(float(lat0), 7), round(float(lon0), 7), 0.0)
     enu = EnuFrame(datum)
     pts = stations if start is None else np.vstack([np.asarray(start)[None, :], stations])
-    lon, lat = to_geo.transform(pts[:, 0], pts[:, 1])
+    lon, lat = bathy.to_lonlat(pts[:, 0], pts[:, 1])
     e, n, _ = enu.to_enu(lon, lat, 0.0)
     xy = np.column_stack([e, n])
     lonlat = np.column_stack([lon, lat])

@@ -13,7 +13,7 @@ LINE_RATE = 115200 / 10  # bytes/s at 8N1
 if __name__ == '__main__':
     data = drive_capture(600.0)
     for chunk in (64, 4096):
-        pipeline = WitPipeline(config_from({}))
+        pipeline = WitPipeline(config_from({})[0])
         t0 = time.perf_counter()
         readings = 0
         for i in range(0, len(data), chunk):

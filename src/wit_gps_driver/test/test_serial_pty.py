@@ -39,7 +39,7 @@ class Device:
 
 def test_reads_survives_unplug_and_reconnects(tmp_path):
     dev = Device(str(tmp_path / 'wit'))
-    pipeline = WitPipeline(config_from({}))
+    pipeline = WitPipeline(config_from({})[0])
     readings, events, lock = [], [], threading.Lock()
 
     def on_data(data, stamp):

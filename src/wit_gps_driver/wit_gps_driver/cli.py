@@ -16,9 +16,9 @@ from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
 from lakecover_common.errors import LakecoverError
-from lakecover_common.params import load_ros_params, validate
+from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
-from wit_gps_driver.core.pipeline import PARAMS, WitPipeline, config_from
+from wit_gps_driver.core.pipeline import WitPipeline, config_from
 from wit_gps_driver.messages import RAW_TOPIC, raw_bytes, reading_json, reading_message
 
 NODE_NAME = 'wit_gps_driver'
@@ -52,13 +52,13 @@ def _main(argv: Sequence[str] | None) -> int:
     ap.add_argument('--start-time', type=float, default=0.0, help='capture start, seconds since the epoch')
     args = ap.parse_args(argv)
     values = load_ros_params(args.params, NODE_NAME) if args.params else {}
-    config = config_from(values)
+    config, checked = config_from(values)
     if not args.capture.exists():
         raise LakecoverError(f'{args.capture} does not exist')
     if args.bag:
         chunks = bag_chunks(args.capture)
     else:
-        baud = args.baud or validate(PARAMS, values)['baud']
+        baud = args.baud or checked['baud']
         chunks = capture_chunks(args.capture, baud, round(args.start_time * 1e9))
     pipeline = WitPipeline(config)
     if args.jsonl:

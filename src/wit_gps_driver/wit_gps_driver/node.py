@@ -51,7 +51,7 @@ class WitGpsNode(Node):
         self.add_on_set_parameters_callback(
             lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
         )
-        self._config = config_from(values)
+        self._config, _ = config_from(values)
         self._pipeline = WitPipeline(self._config)
         self._lock = threading.Lock()
         cls = self._backend.msg_class

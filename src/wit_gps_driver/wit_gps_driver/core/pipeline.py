@@ -66,12 +66,12 @@ class Config:
     frames: Frames
 
 
-def config_from(values: Mapping[str, Any]) -> Config:
-    """A :class:`Config` from (checked) parameter values; unset ones take their defaults."""
+def config_from(values: Mapping[str, Any]) -> tuple[Config, dict[str, Any]]:
+    """The decoding config and all checked parameter values (unset ones at their defaults)."""
     v = validate(PARAMS, values)
     if v['yaw_sign'] not in (-1.0, 1.0):
         raise LakecoverError(f'yaw_sign must be 1 or -1, got {v["yaw_sign"]}')
-    return Config(
+    config = Config(
         Scaling(course=v['course_format'], dop=v['dop_format'], mag_tesla_per_count=v['mag_scale']),
         Settings(
             min_satellites=v['min_satellites'],
@@ -88,6 +88,7 @@ def config_from(values: Mapping[str, Any]) -> Config:
         ),
         Frames(gps=v['gps_frame_id'], imu=v['imu_frame_id'], time_source=v['time_source']),
     )
+    return config, v
 
 
 class WitPipeline:

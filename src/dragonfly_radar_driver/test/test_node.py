@@ -1,7 +1,6 @@
 """The rclpy node on a real ROS 2 graph, fed by a python-can virtual bus (ROS 2 only)."""
 
 import os
-import time
 
 import pytest
 
@@ -17,6 +16,7 @@ def test_node_publishes_scan_from_a_virtual_bus():
     from dragonfly_radar_driver.core.protocol import Target, cycle_frames
     from dragonfly_radar_driver.node import RadarNode
     from lakecover_common import ros
+    from lakecover_common.testing import spin_until
 
     rclpy.init(args=['--ros-args', '-p', 'interface:=virtual', '-p', 'channel:=radar-node-test'])
     try:
@@ -28,11 +28,13 @@ def test_node_publishes_scan_from_a_virtual_bus():
         ex.add_node(node)
         ex.add_node(listener)
         bus = can.Bus(interface='virtual', channel='radar-node-test')
-        end = time.monotonic() + 20
-        while not got and time.monotonic() < end:
-            for can_id, data in cycle_frames([Target(0, 15.0, 0, 0, -10.0, -5.0)]):
+        frames = cycle_frames([Target(0, 15.0, 0, 0, -10.0, -5.0)])
+
+        def send_cycle():
+            for can_id, data in frames:
                 bus.send(can.Message(arbitration_id=can_id, data=data, is_extended_id=False))
-            ex.spin_once(timeout_sec=0.1)
+
+        spin_until(ex, lambda: got, each=send_cycle)
         assert got and len(got[0].ranges) == 121 and got[0].ranges[50] == pytest.approx(15.0)
         bus.shutdown()
         node.destroy_node()

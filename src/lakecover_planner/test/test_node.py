@@ -1,7 +1,6 @@
 """The rclpy node on a real ROS 2 graph (runs under colcon test where ROS 2 is installed)."""
 
 import os
-import time
 
 import numpy as np
 import pytest
@@ -16,6 +15,7 @@ def test_node_publishes_latched_path(tmp_path):
     from rclpy.parameter import Parameter
 
     from lakecover_common import ros
+    from lakecover_common.testing import spin_until
     from lakecover_planner.node import PlannerNode
 
     depth = np.full((40, 60), 5.0)
@@ -36,9 +36,7 @@ def test_node_publishes_latched_path(tmp_path):
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         executor.add_node(listener)
-        deadline = time.monotonic() + 60.0
-        while not got and time.monotonic() < deadline:
-            executor.spin_once(timeout_sec=0.2)
+        spin_until(executor, lambda: got, timeout=60.0)
         assert got, 'no path received'
         assert got[-1].header.frame_id == 'map'
         assert len(got[-1].poses) > 10

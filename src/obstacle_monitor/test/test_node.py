@@ -1,7 +1,6 @@
 """The rclpy node on a real ROS 2 graph: a latched path in, the same path out (ROS 2 only)."""
 
 import os
-import time
 
 import pytest
 
@@ -16,6 +15,7 @@ def test_node_republishes_the_path_in_open_water():
     from lakecover_common import ros
     from lakecover_common.backend import RclpyBackend
     from lakecover_common.messages import Pose2D, path_msg, path_poses
+    from lakecover_common.testing import spin_until
     from obstacle_monitor.node import MonitorNode
 
     rclpy.init()
@@ -30,9 +30,7 @@ def test_node_republishes_the_path_in_open_water():
         ex = SingleThreadedExecutor()
         ex.add_node(node)
         ex.add_node(peer)
-        end = time.monotonic() + 20
-        while not got and time.monotonic() < end:
-            ex.spin_once(timeout_sec=0.1)
+        spin_until(ex, lambda: got)
         assert got and path_poses(got[0]) == poses
         node.destroy_node()
         peer.destroy_node()

@@ -1,7 +1,6 @@
 """The rclpy node on a real ROS 2 graph with a pty as the module (colcon test, ROS 2 only)."""
 
 import os
-import time
 
 import pytest
 
@@ -15,6 +14,7 @@ def test_node_publishes_fix_from_a_pty():
     from sensor_msgs.msg import NavSatFix
 
     from lakecover_common import ros
+    from lakecover_common.testing import spin_until
     from wit_gps_driver.core import protocol as p
     from wit_gps_driver.node import WitGpsNode
 
@@ -28,10 +28,8 @@ def test_node_publishes_fix_from_a_pty():
         ex = SingleThreadedExecutor()
         ex.add_node(node)
         ex.add_node(listener)
-        end = time.monotonic() + 20
-        while not got and time.monotonic() < end:
-            os.write(master, p.encode_record(p.LonLat(-81.2, 34.05)))
-            ex.spin_once(timeout_sec=0.1)
+        packet = p.encode_record(p.LonLat(-81.2, 34.05))
+        spin_until(ex, lambda: got, each=lambda: os.write(master, packet))
         assert got and got[0].longitude == pytest.approx(-81.2)
         assert not node.set_parameters([Parameter('baud', value=9600)])[0].successful
         node.destroy_node()

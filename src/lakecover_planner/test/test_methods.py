@@ -24,8 +24,18 @@ def assert_on_water(survey, stations):
     assert survey.navigable[rows, cols].all()
 
 
-def test_adaptive_sample_lake_meets_its_targets(lake):
-    st = adaptive.plan_adaptive(lake)
+@pytest.fixture(scope='module')
+def thesis_plan(thesis):
+    return adaptive.plan_adaptive(thesis)
+
+
+@pytest.fixture(scope='module')
+def lake_plan(lake):
+    return adaptive.plan_adaptive(lake)
+
+
+def test_adaptive_sample_lake_meets_its_targets(lake, lake_plan):
+    st = lake_plan
     rep = report(lake, st)
     assert rep.coverage == 1.0
     assert rep.stations_per_n_star <= 1.15
@@ -33,15 +43,13 @@ def test_adaptive_sample_lake_meets_its_targets(lake):
     assert_on_water(lake, st)
 
 
-def test_adaptive_thesis_full_coverage(thesis):
-    st = adaptive.plan_adaptive(thesis)
+def test_adaptive_thesis_meets_its_targets(thesis, thesis_plan):
+    st = thesis_plan
     rep = report(thesis, st)
     assert rep.coverage == 1.0
     assert_on_water(thesis, st)
     assert rep.overlap <= 0.30
-    # The 1.15 N* target is not met on this lakebed (see README); guard what is
-    # reached: 1.19 N*.
-    assert rep.stations_per_n_star <= 1.22
+    assert rep.stations_per_n_star <= 1.15
 
 
 @pytest.mark.parametrize('method', [sigma.plan_sigma1d, sigma.plan_sigma2d, sigma.plan_sigma2d_sqrt])
@@ -70,8 +78,8 @@ def test_sigma2d_map_has_jacobian_r(thesis):
         assert np.linalg.det(jac) == pytest.approx(r_tab[i, j], rel=0.05)
 
 
-def test_uniform_is_conservative(lake):
+def test_uniform_is_conservative(lake, lake_plan):
     st = uniform.plan_uniform(lake)
     rep = report(lake, st)
     assert rep.coverage == 1.0
-    assert rep.stations > 2 * len(adaptive.plan_adaptive(lake))
+    assert rep.stations > 2 * len(lake_plan)

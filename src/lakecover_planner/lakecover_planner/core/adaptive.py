@@ -1,24 +1,27 @@
 """``adaptive``: our best station set, near the thinnest covering.
 
-1. A hexagonal lattice in the depth-warped plane (:mod:`lattice`): the thinnest covering
-   where depth is constant, distorted where it varies.
+1. A hexagonal lattice in the depth-warped plane (:mod:`lattice`), scaled to a first station
+   count of about N*: the thinnest covering where depth is constant, distorted where it varies.
 2. Relaxation of that lattice over the surveyed cells: Lloyd steps with weight r⁻⁴ (in 2-D
    a centroidal Voronoi tessellation puts points at density ∝ weight^½ = r⁻², so each
    station's cell gets an area ∝ r², as in a thinnest covering; starting from the lattice
    keeps it regular), then L_p steps (p = 4.5) that weigh each cell's far corners more.
-3. Refinement: every station is pulled by the cells of its Voronoi region lying beyond τ·r,
-   and stations are added at the largest unseen patches until all are seen.
+3. Settling: every station is pulled by the cells of its Voronoi region lying beyond τ·r,
+   with τ rising to 1, which shrinks the unseen cells to a few small holes.
+4. Each hole is closed by re-solving the stations around it as a small set cover
+   (:mod:`setcover`), which usually moves them rather than adding one; then stations whose
+   every seen cell is seen by another are pruned.
 
-Both the plain lattice and the relaxed one then get an exact repair (a station on every
-remaining unseen patch; a station over a cell always sees it) and a prune (stations whose
-every seen cell is seen by another one are dropped, smallest footprints first); the
-smaller full covering is kept, then polished (stations nudged to overlap less, coverage
-kept) and pruned again, repeated while a round removes 2 % of the stations (three at most).
+Steps 1–4 are run from falling first counts while that helps (one for large plans: see
+:class:`Effort`) and the smallest covering is kept, then polished (stations nudged to overlap less, coverage kept)
+and pruned again, repeated while a round removes 2 % of the stations (three at most).
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -27,6 +30,7 @@ from scipy.spatial import cKDTree
 
 from lakecover_planner.core.coverage import footprints, n_star, seen_by, seen_by_each
 from lakecover_planner.core.lattice import warped_hex
+from lakecover_planner.core.setcover import Cover, resolve_window
 from lakecover_planner.core.survey import Survey
 
 Say = Callable[[str], None]
@@ -34,56 +38,62 @@ Say = Callable[[str], None]
 LLOYD_ITERATIONS = 30
 LP_POWER = 4.5  # exponent of the second relaxation
 LP_ITERATIONS = 30
-REFINE_ITERATIONS = 40
-REFINE_SETTLE = 12  # iterations of the refinement after stations are added
-REFINE_TAU = 0.89  # pull stations toward cells beyond this fraction of their radius
+SETTLE_TAUS = (0.89, 0.95, 1.0)  # settling pulls stations toward cells beyond these fractions of r
 REFINE_FULL_EVERY = 12  # iterations between full re-checks of every cell
 REFINE_WATCH = 0.75  # cells nearer than this (in radii) are not re-checked in between
-GROW_ROUNDS = 25
-GROW_DONE = 0.01  # stop growing when fewer patches than this fraction of the stations remain
-GROW_FRACTION = 3  # tenths of the unseen patches that get a new station each round
-POLISH_STEPS = (0.5, 0.3, 0.15)  # trial moves, in station radii
-POLISH_PASSES = 3
-POLISH_ROUNDS = 3  # polish + prune rounds at most ...
-POLISH_GAIN = 0.02  # ... repeated while a round removes at least this fraction of the stations
-POLISH_LARGE = 5000  # stations beyond which one pass at one step is made
+POLISH_GAIN = 0.02  # polish + prune rounds repeat while one removes this fraction of the stations
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
-CELLS_PER_STATION_GROW = 250  # hole finding needs many more
+CELLS_PER_STATION_SETTLE = 250  # settling the holes away needs many more
+LARGE_PLAN = 5000  # N* beyond which a plan gets the LARGE effort
+
+
+@dataclass(frozen=True)
+class Effort:
+    """How hard the search tries; large plans try less, to stay within the time budget."""
+
+    starts: tuple[float, ...]  # first station counts (in N*), tried in turn while they help
+    settle_iterations: int  # refinement steps at each τ
+    hole_window: float  # a hole's window reaches this many local radii
+    polish_rounds: int
+    polish_passes: int
+    polish_steps: tuple[float, ...]  # trial moves, in station radii
+
+
+SMALL = Effort((1.12, 1.08, 1.04, 1.0), 100, 3.0, 3, 3, (0.5, 0.3, 0.15))
+LARGE = Effort((1.04,), 30, 1.5, 1, 1, (0.3,))
 
 
 def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.float64]:
     """Stations (K×2, grid units) that see every surveyed cell, K close to N*."""
     say = progress or (lambda _text: None)
     bound = n_star(survey)
-    lattice = warped_hex(survey, 1.0)
-    candidates: list[tuple[str, Callable[[], NDArray[np.float64]]]] = [
-        ('lattice', lambda: lattice),
-        ('relaxed lattice', lambda: grow(survey, relax(survey, lattice))),
-    ]
+    effort = SMALL if bound <= LARGE_PLAN else LARGE
+    unit = len(warped_hex(survey, 1.0))
     best: NDArray[np.float64] | None = None
-    for label, build in candidates:
-        stations = prune(survey, repair(survey, build()))
-        say(f'adaptive: {label}: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
-        if best is None or len(stations) < len(best):
-            best = stations
+    for density in effort.starts:
+        lattice = warped_hex(survey, math.sqrt(unit / (density * bound)))
+        stations = settle(survey, relax(survey, lattice), effort.settle_iterations)
+        stations = prune(survey, close_holes(survey, stations, effort.hole_window))
+        say(f'adaptive: from {density:.2f} N*: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
+        if best is not None and len(stations) >= len(best):
+            break  # fewer first stations only leave more holes from here on
+        best = stations
     assert best is not None
-    rounds = 1 if len(best) > POLISH_LARGE else POLISH_ROUNDS
-    for _ in range(rounds):
+    for _ in range(effort.polish_rounds):
         before = len(best)
-        best = prune(survey, polish(survey, best))
+        best = prune(survey, polish(survey, best, effort.polish_steps, effort.polish_passes))
         say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
         if before - len(best) < POLISH_GAIN * before:
             break
     return best
 
 
-def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
+def polish(survey: Survey, stations: NDArray[np.float64], steps: tuple[float, ...], passes: int) -> NDArray[np.float64]:
     """Stations nudged, one at a time, to where they overlap their neighbours least.
 
-    Each station tries 8 directions at POLISH_STEPS of its own radius and takes the position
+    Each station tries 8 directions at ``steps`` of its own radius and takes the position
     that adds the fewest cells seen twice, provided it still sees every cell no other station
-    sees; so coverage stays complete and the overlap only falls. Large plans get one pass
-    at one step, to stay within the planning-time budget.
+    sees; so coverage stays complete and the overlap only falls. Up to ``passes`` passes.
     """
     stations = np.array(stations, dtype=np.float64)
     fps = list(footprints(survey, stations))
@@ -92,13 +102,11 @@ def polish(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
         counts[cells] += 1
     mark = np.zeros(survey.surveyed.size, dtype=bool)
     b = survey.bathy
-    large = len(stations) > POLISH_LARGE
-    steps = POLISH_STEPS[1:2] if large else POLISH_STEPS  # large plans: the middle step only
     angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
     unit = np.column_stack([np.cos(angles), np.sin(angles)])
     rows, cols = b.cell_of(stations[:, 0], stations[:, 1])
     radius = np.nan_to_num(survey.radius[rows, cols], nan=survey.r_min)
-    for _ in range(1 if large else POLISH_PASSES):
+    for _ in range(passes):
         moved = 0
         for i in range(len(stations)):
             old = fps[i]
@@ -178,16 +186,14 @@ def refine(
     pts: NDArray[np.float64],
     r: NDArray[np.float64],
     *,
-    iterations: int = REFINE_ITERATIONS,
-    tau: float | None = None,
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    """Stations moved toward the cells of their Voronoi regions lying beyond ``tau``·r.
+    iterations: int,
+    tau: float,
+) -> NDArray[np.float64]:
+    """Stations moved toward the cells ``pts`` of their Voronoi regions lying beyond ``tau``·r.
 
     Each step moves a station by half the mean shortfall (d − τr) along the directions of
-    its far cells, so far cells on opposite sides balance. Returns the stations and every
-    cell's distance to its nearest station in radii.
+    its far cells, so far cells on opposite sides balance.
     """
-    tau = REFINE_TAU if tau is None else tau
     k = len(stations)
     watch = np.arange(len(pts))
     for it in range(iterations):
@@ -214,39 +220,34 @@ def refine(
         stations = stations.copy()
         stations[moving] += 0.5 * step[moving] / n[moving, None]
         stations = survey.snap_to_navigable(stations)
-    d, _ = cKDTree(stations).query(pts, workers=-1)
-    return stations, d / r
-
-
-def grow(survey: Survey, stations: NDArray[np.float64], *, rounds: int = GROW_ROUNDS) -> NDArray[np.float64]:
-    """Refine, then add stations at the largest unseen patches, until no sampled cell is unseen
-    (the exact repair afterwards sees to the cells between samples)."""
-    pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_GROW)
-    for i in range(rounds):
-        # Later rounds only settle the few stations just added.
-        stations, e = refine(survey, stations, pts, r, iterations=REFINE_ITERATIONS if i == 0 else REFINE_SETTLE)
-        centres = _patch_centres(survey, pts, e > 1.0)
-        if len(centres) <= GROW_DONE * len(stations):
-            break  # the last few patches go to the exact repair
-        stations = np.vstack(
-            [stations, survey.snap_to_navigable(centres[: max(1, len(centres) * GROW_FRACTION // 10)])]
-        )
     return stations
 
 
-def _patch_centres(survey: Survey, pts: NDArray[np.float64], unseen: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """Centres of the connected unseen patches, largest first."""
+def settle(survey: Survey, stations: NDArray[np.float64], iterations: int) -> NDArray[np.float64]:
+    """``stations`` refined at each τ of SETTLE_TAUS in turn, so the unseen cells shrink to
+    a few small holes (the exact hole closing afterwards sees to the cells between samples)."""
+    pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_SETTLE)
+    for tau in SETTLE_TAUS:
+        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau)
+    return stations
+
+
+def close_holes(survey: Survey, stations: NDArray[np.float64], window: float) -> NDArray[np.float64]:
+    """``stations`` re-solved around each patch of unseen cells until every cell is seen.
+
+    The window reaches ``window`` times the patch's median radius and takes every unseen
+    cell within that reach, so nearby holes are closed together.
+    """
+    cover = Cover.of(survey, stations)
     b = survey.bathy
-    rows, cols = b.cell_of(pts[unseen, 0], pts[unseen, 1])
-    grid = np.zeros(survey.surveyed.shape, dtype=bool)
-    grid[rows, cols] = True
-    labels, n = ndimage.label(grid, structure=np.ones((3, 3), dtype=bool))
-    if n == 0:
-        return np.zeros((0, 2))
-    index = np.arange(1, n + 1)
-    sizes = ndimage.sum_labels(grid, labels, index)
-    centre = np.asarray(ndimage.center_of_mass(grid, labels, index)).reshape(-1, 2)[np.argsort(-sizes)]
-    return np.column_stack([b.x0 + centre[:, 1] * b.dx, b.y0 + centre[:, 0] * b.dy])
+    for patch in cover.unseen_patches():
+        if not np.any(cover.counts[patch] == 0):  # an earlier window saw to it
+            continue
+        rows, cols = np.unravel_index(patch, survey.surveyed.shape)
+        radius = float(np.median(survey.radius[rows, cols]))
+        x, y = float(b.x0 + cols.mean() * b.dx), float(b.y0 + rows.mean() * b.dy)
+        resolve_window(cover, x, y, window * radius, radius, cover.unseen_near(x, y, window * radius))
+    return cover.stations()
 
 
 def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:

@@ -37,7 +37,8 @@ class CoverageReport:
         return asdict(self)
 
 
-def _window(survey: Survey, x: float, y: float, reach: float) -> tuple[slice, slice]:
+def window_slices(survey: Survey, x: float, y: float, reach: float) -> tuple[slice, slice]:
+    """Row and column slices of the grid cells within ``reach`` (grid units) of (x, y), with a cell to spare."""
     b = survey.bathy
     rows, cols = survey.surveyed.shape
     ci, ri = (x - b.x0) / b.dx, (y - b.y0) / b.dy
@@ -49,7 +50,7 @@ def _window(survey: Survey, x: float, y: float, reach: float) -> tuple[slice, sl
 
 def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     """Flat indices of the surveyed cells seen from a station at (x, y)."""
-    rs, cs = _window(survey, x, y, survey.r_max)
+    rs, cs = window_slices(survey, x, y, survey.r_max)
     b = survey.bathy
     ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
@@ -65,7 +66,7 @@ def seen_by_each(survey: Survey, xy: NDArray[np.float64]) -> list[NDArray[np.int
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     cx, cy = xy.mean(axis=0)
     spread = float(np.max(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy))) if len(xy) else 0.0
-    rs, cs = _window(survey, float(cx), float(cy), survey.r_max + spread)
+    rs, cs = window_slices(survey, float(cx), float(cy), survey.r_max + spread)
     b = survey.bathy
     ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)

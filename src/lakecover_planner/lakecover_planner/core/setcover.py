@@ -1,0 +1,206 @@
+"""Local re-solves of a station set as a small set-cover problem.
+
+A window of the plan (the stations near a point) is taken out; the cells only they saw,
+plus any unseen cells given, become the elements of a set-cover problem whose sets are the
+footprints of candidate positions (the old stations, the given cells, the window's centre
+and a lattice of cell centres at a third of the local radius). Its LP relaxation, solved with HiGHS, bounds how few
+stations can do the window's work; when that bound allows fewer than the window had, the LP
+solution is rounded greedily and the cheaper of the rounded and the old arrangement is put
+back. Every element stays covered, so coverage never falls.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+from scipy.optimize import linprog
+from scipy.sparse import csc_matrix, csr_matrix
+
+from lakecover_planner.core.coverage import footprints, seen_by_each, window_slices
+from lakecover_planner.core.survey import Survey
+
+CANDIDATE_PITCH = 1.0 / 3.0  # candidate lattice pitch, in local radii
+CANDIDATE_MARGIN = 0.7  # candidates reach this many local radii beyond the window's stations
+FOOTPRINT_BATCH = 128  # candidates whose footprints are computed together
+
+
+@dataclass
+class Cover:
+    """A station set with every station's seen cells and every cell's seen count, edited in place."""
+
+    survey: Survey
+    xy: list[tuple[float, float]] = field(default_factory=list)
+    cells: list[NDArray[np.intp]] = field(default_factory=list)
+    alive: list[bool] = field(default_factory=list)
+    counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
+
+    @classmethod
+    def of(cls, survey: Survey, stations: NDArray[np.float64]) -> Cover:
+        cover = cls(survey, counts=np.zeros(survey.surveyed.size, dtype=np.int32))
+        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
+        for xy, cells in zip(stations, footprints(survey, stations), strict=True):
+            cover._put(xy, cells)
+        return cover
+
+    def add_nearby(self, xy: NDArray[np.float64]) -> None:
+        """Stations added at ``xy`` (K×2, grid units), all within a few radii of each other."""
+        for j0 in range(0, len(xy), FOOTPRINT_BATCH):
+            batch = xy[j0 : j0 + FOOTPRINT_BATCH]
+            for station, cells in zip(batch, seen_by_each(self.survey, batch), strict=True):
+                self._put(station, cells)
+
+    def _put(self, xy: NDArray[np.float64], cells: NDArray[np.intp]) -> None:
+        self.xy.append((float(xy[0]), float(xy[1])))
+        self.cells.append(cells)
+        self.alive.append(True)
+        self.counts[cells] += 1
+
+    def remove(self, index: NDArray[np.intp]) -> None:
+        for i in index:
+            self.alive[i] = False
+            self.counts[self.cells[i]] -= 1
+
+    def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
+        """Indices of the live stations within ``reach`` of (x, y)."""
+        xy, idx = self._live()
+        return idx[np.hypot(xy[:, 0] - x, xy[:, 1] - y) <= reach]
+
+    def unseen_near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
+        """Flat indices of the unseen surveyed cells within ``reach`` of (x, y)."""
+        survey = self.survey
+        rows, cols = window_slices(survey, x, y, reach)
+        b = survey.bathy
+        ys = b.y0 + b.dy * np.arange(rows.start, rows.stop)
+        xs = b.x0 + b.dx * np.arange(cols.start, cols.stop)
+        near = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2 <= reach * reach
+        unseen = survey.surveyed[rows, cols] & (self.counts.reshape(survey.surveyed.shape)[rows, cols] == 0)
+        rr, cc = np.nonzero(near & unseen)
+        return (rr + rows.start) * survey.surveyed.shape[1] + (cc + cols.start)
+
+    def stations(self) -> NDArray[np.float64]:
+        return self._live()[0]
+
+    def unseen_patches(self) -> list[NDArray[np.intp]]:
+        """Flat indices of each connected patch of unseen surveyed cells."""
+        shape = self.survey.surveyed.shape
+        unseen = self.survey.surveyed & (self.counts.reshape(shape) == 0)
+        labels, n = ndimage.label(unseen, structure=np.ones((3, 3), dtype=bool))
+        if n == 0:
+            return []
+        flat = np.flatnonzero(labels)
+        order = np.argsort(labels.ravel()[flat], kind='stable')
+        return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
+
+    def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+        idx = np.flatnonzero(self.alive)
+        return np.asarray(self.xy, dtype=np.float64).reshape(-1, 2)[idx], idx
+
+
+def resolve_window(
+    cover: Cover, x: float, y: float, reach: float, radius: float, unseen: NDArray[np.intp] | None = None
+) -> int:
+    """Re-solve the stations within ``reach`` of (x, y) together with any ``unseen`` cells.
+
+    ``radius`` is the local footprint radius (grid units), which sizes the candidate lattice.
+    Returns the change in the station count (negative when stations were saved).
+    """
+    survey = cover.survey
+    b = survey.bathy
+    unseen = np.zeros(0, dtype=np.intp) if unseen is None else unseen
+    window = cover.near(x, y, reach)
+    old = np.asarray([cover.xy[i] for i in window], dtype=np.float64).reshape(-1, 2)
+    cover.remove(window)
+    cells = np.unique(np.concatenate([cover.cells[i] for i in window] + [unseen]))
+    elements = cells[cover.counts[cells] == 0]
+    if elements.size == 0:
+        return -len(window)
+    rows, cols = np.unravel_index(unseen, survey.surveyed.shape)
+    at_cells = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+    centre = survey.snap_to_navigable(np.array([[x, y]]))
+    candidates = np.vstack([old, at_cells, centre, _lattice(survey, np.vstack([old, at_cells, centre]), radius)])
+    matrix = _distinct_rows(_cover_matrix(survey, candidates, elements))
+    k = len(old)
+    extra = _greedy(matrix[:, k:], np.zeros(matrix.shape[1] - k), given=matrix[:, :k])
+    kept = np.concatenate([np.arange(k), k + extra])  # the old stations, plus what the cells need
+    chosen = _fewest(matrix, limit=len(kept))
+    chosen = kept if chosen is None else chosen
+    cover.add_nearby(candidates[chosen])
+    return len(chosen) - len(window)
+
+
+def _lattice(survey: Survey, around: NDArray[np.float64], radius: float) -> NDArray[np.float64]:
+    """Navigable cell centres on a lattice of pitch CANDIDATE_PITCH·radius around some points."""
+    b = survey.bathy
+    pitch = max(CANDIDATE_PITCH * radius, abs(b.dx), abs(b.dy))
+    lo = around.min(axis=0) - CANDIDATE_MARGIN * radius
+    hi = around.max(axis=0) + CANDIDATE_MARGIN * radius
+    gx, gy = np.meshgrid(np.arange(lo[0], hi[0] + pitch / 2, pitch), np.arange(lo[1], hi[1] + pitch / 2, pitch))
+    pts = np.column_stack([gx.ravel(), gy.ravel()])
+    pts = pts[survey._in_grid(pts)]
+    rows, cols = b.cell_of(pts[:, 0], pts[:, 1])
+    keep = survey.navigable[rows, cols]
+    flat = np.unique(rows[keep] * survey.surveyed.shape[1] + cols[keep])
+    rows, cols = np.unravel_index(flat, survey.surveyed.shape)
+    return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+
+
+def _cover_matrix(survey: Survey, candidates: NDArray[np.float64], elements: NDArray[np.intp]) -> csr_matrix:
+    """Elements × candidates incidence: which candidate sees which element."""
+    where = np.full(survey.surveyed.size, -1, dtype=np.int64)
+    where[elements] = np.arange(len(elements))
+    rows, cols = [], []
+    for j0 in range(0, len(candidates), FOOTPRINT_BATCH):
+        for j, cells in enumerate(seen_by_each(survey, candidates[j0 : j0 + FOOTPRINT_BATCH]), start=j0):
+            hit = where[cells]
+            hit = hit[hit >= 0]
+            rows.append(hit)
+            cols.append(np.full(len(hit), j))
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    return csr_matrix((np.ones(len(r)), (r, c)), shape=(len(elements), len(candidates)))
+
+
+def _distinct_rows(matrix: csr_matrix) -> csr_matrix:
+    """``matrix`` without repeated rows (cells seen by exactly the same candidates)."""
+    keys = matrix @ np.random.default_rng(0).random((matrix.shape[1], 2))
+    _, first = np.unique(keys.round(9), axis=0, return_index=True)
+    return matrix[np.sort(first)]
+
+
+def _fewest(matrix: csr_matrix, *, limit: int) -> NDArray[np.intp] | None:
+    """Columns covering every row, fewer than ``limit``, or None when the LP bound or the
+    rounding cannot beat it."""
+    n = matrix.shape[1]
+    lp = linprog(np.ones(n), A_ub=-matrix, b_ub=-np.ones(matrix.shape[0]), bounds=(0.0, 1.0), method='highs-ipm')
+    if lp.x is None or math.ceil(lp.fun - 1e-6) >= limit:
+        return None
+    chosen = _greedy(matrix, lp.x)
+    return chosen if len(chosen) < limit else None
+
+
+def _greedy(matrix: csr_matrix, weight: NDArray[np.float64], given: csr_matrix | None = None) -> NDArray[np.intp]:
+    """Columns taken in falling ``weight`` until every row not covered by ``given`` is covered,
+    then those made redundant by later ones dropped."""
+    m = csc_matrix(matrix)
+    covered = np.zeros(m.shape[0], dtype=bool) if given is None else np.asarray(given.sum(axis=1)).ravel() > 0
+    chosen = []
+    for j in np.argsort(-weight, kind='stable'):
+        if covered.all():
+            break
+        rows = m.indices[m.indptr[j] : m.indptr[j + 1]]
+        if rows.size and not covered[rows].all():
+            chosen.append(j)
+            covered[rows] = True
+    base = np.zeros(m.shape[0], dtype=np.int64) if given is None else np.asarray(given.sum(axis=1)).ravel()
+    counts = base + np.asarray(m[:, chosen].sum(axis=1)).ravel()
+    kept = []
+    for j in reversed(chosen):
+        rows = m.indices[m.indptr[j] : m.indptr[j + 1]]
+        if counts[rows].min() >= 2:
+            counts[rows] -= 1
+        else:
+            kept.append(j)
+    return np.asarray(sorted(kept), dtype=np.intp)

@@ -20,6 +20,8 @@ def lake():
 
 
 def assert_on_water(survey, stations):
+    xmin, ymin, xmax, ymax = survey.bathy.bounds()
+    assert ((stations >= [xmin, ymin]) & (stations <= [xmax, ymax])).all()
     rows, cols = survey.bathy.cell_of(stations[:, 0], stations[:, 1])
     assert survey.navigable[rows, cols].all()
 

@@ -114,8 +114,7 @@ def polish(survey: Survey, stations: NDArray[np.float64], steps: tuple[float, ..
             needed = old[counts[old] == 0]
             best_cost, best_cells, best_xy = np.count_nonzero(counts[old] == 1), old, stations[i]
             tries = np.vstack([stations[i] + f * radius[i] * unit for f in steps])
-            tr, tc = b.cell_of(tries[:, 0], tries[:, 1])
-            tries = tries[survey.navigable[tr, tc]]
+            tries = tries[survey.over_water(tries)]
             for xy, cells in zip(tries, seen_by_each(survey, tries), strict=True):
                 mark[cells] = True
                 keeps = bool(np.all(mark[needed]))

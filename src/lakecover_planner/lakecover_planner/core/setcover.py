@@ -140,10 +140,9 @@ def _lattice(survey: Survey, around: NDArray[np.float64], radius: float) -> NDAr
     hi = around.max(axis=0) + CANDIDATE_MARGIN * radius
     gx, gy = np.meshgrid(np.arange(lo[0], hi[0] + pitch / 2, pitch), np.arange(lo[1], hi[1] + pitch / 2, pitch))
     pts = np.column_stack([gx.ravel(), gy.ravel()])
-    pts = pts[survey._in_grid(pts)]
+    pts = pts[survey.over_water(pts)]
     rows, cols = b.cell_of(pts[:, 0], pts[:, 1])
-    keep = survey.navigable[rows, cols]
-    flat = np.unique(rows[keep] * survey.surveyed.shape[1] + cols[keep])
+    flat = np.unique(rows * survey.surveyed.shape[1] + cols)
     rows, cols = np.unravel_index(flat, survey.surveyed.shape)
     return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
 

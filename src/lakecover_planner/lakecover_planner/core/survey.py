@@ -47,9 +47,7 @@ class Survey:
         pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
         if len(pts) == 0:
             return pts
-        rows, cols = self.bathy.cell_of(pts[:, 0], pts[:, 1])
-        inside = self._in_grid(pts)
-        ok = inside & self.navigable[rows, cols]
+        ok = self.over_water(pts)
         if ok.all():
             return pts
         centres, tree = self._navigable_tree
@@ -66,9 +64,13 @@ class Survey:
         centres = np.column_stack([b.x0 + nc * b.dx, b.y0 + nr * b.dy])
         return centres, cKDTree(centres)
 
-    def _in_grid(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+    def over_water(self, pts: NDArray[np.float64], navigable: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
+        """Which points lie inside the grid over a navigable cell (of ``navigable`` if given)."""
+        pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
         xmin, ymin, xmax, ymax = self.bathy.bounds()
-        return (pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)
+        inside = (pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)
+        rows, cols = self.bathy.cell_of(pts[:, 0], pts[:, 1])
+        return inside & (self.navigable if navigable is None else navigable)[rows, cols]
 
 
 def make_survey(

@@ -42,6 +42,7 @@ def plan_document(plan: Plan) -> dict[str, Any]:
         'frame_id': plan.options['frame_id'],
         'start': None if plan.start is None else list(plan.start),
         'stations': plan.stations.round(6).tolist(),
+        'route': plan.route.xy.round(6).tolist(),  # start, stations and pass points, as the boat goes
     }
     if plan.lonlat is not None:
         doc['stations_lonlat'] = plan.lonlat.round(8).tolist()
@@ -86,7 +87,7 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
                 'properties': {'kind': 'footprint', 'order': i},
             }
         )
-    route = plan.route_xy()
+    route = plan.route.xy
     if len(route) >= 2:
         features.append(
             {
@@ -99,17 +100,19 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
 
 
 def waypoints_text(plan: Plan) -> str:
-    """QGroundControl WPL 110 mission: home, then one waypoint per station (hold = dwell)."""
-    assert plan.lonlat is not None
+    """QGroundControl WPL 110 mission: home (the start, else the first station), then every
+    route point after it: stations hold for the dwell time, pass points around land do not."""
+    assert plan.route_lonlat is not None
     lines = ['QGC WPL 110']
+    points, is_station = plan.route_lonlat, plan.route.is_station
+    home_lon, home_lat = points[0]
     if plan.start is not None:
-        home_lon, home_lat = plan.survey.bathy.to_lonlat(*plan.start)
-    else:
-        home_lon, home_lat = plan.lonlat[0]
+        points, is_station = points[1:], is_station[1:]
     fields = [0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, 0, 0, 0, 0]
     lines.append('\t'.join(map(str, fields)) + f'\t{home_lat:.8f}\t{home_lon:.8f}\t0.000000\t1')
-    for i, (lon, lat) in enumerate(plan.lonlat, start=1):
-        fields = [i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV_CMD_NAV_WAYPOINT, f'{plan.options["dwell"]:.6f}', 0, 0, 0]
+    for i, ((lon, lat), station) in enumerate(zip(points, is_station, strict=True), start=1):
+        hold = plan.options['dwell'] if station else 0.0
+        fields = [i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV_CMD_NAV_WAYPOINT, f'{hold:.6f}', 0, 0, 0]
         lines.append('\t'.join(map(str, fields)) + f'\t{lat:.8f}\t{lon:.8f}\t0.000000\t1')
     return '\n'.join(lines) + '\n'
 

@@ -22,13 +22,10 @@ DIAGNOSTIC_NAME = 'lakecover_planner: coverage plan'
 
 
 def plan_poses(plan: Plan) -> list[Pose2D]:
-    """Start (if any), stations in order (and the start again if closed), each pose facing
-    along the leg it starts; the last one keeps the heading of the leg that reached it."""
-    xy = [(float(x), float(y)) for x, y in plan.map_xy]
-    if plan.map_start is not None:
-        xy.insert(0, plan.map_start)
-        if plan.closed:
-            xy.append(plan.map_start)
+    """The route in the map frame: start (if any), stations in order with the pass points
+    that keep it off land, back to the start if closed; each pose faces along the leg it
+    starts, the last one keeps the heading of the leg that reached it."""
+    xy = [(float(x), float(y)) for x, y in plan.map_route]
     yaws = [math.atan2(b[1] - a[1], b[0] - a[0]) for a, b in itertools.pairwise(xy)]
     yaws.append(yaws[-1] if yaws else 0.0)
     return [Pose2D(x, y, yaw) for (x, y), yaw in zip(xy, yaws, strict=False)]

@@ -28,7 +28,7 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
     circles = [Circle((x, y), r) for (x, y), r in zip(plan.stations, station_radii(plan), strict=False)]
     ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor='darkorange', linewidth=0.4, alpha=0.8))
-    route = plan.route_xy()
+    route = plan.route.xy
     ax.plot(route[:, 0], route[:, 1], '-', color='black', linewidth=0.5)
     ax.plot(plan.stations[:, 0], plan.stations[:, 1], '.', color='black', markersize=1.5)
     if plan.start is not None:

@@ -10,7 +10,9 @@ import pytest
 from lakecover_common.bag import read_bag
 from lakecover_common.messages import path_poses, stamp_ns
 from lakecover_planner.cli import main
-from lakecover_planner.core.bathymetry import write_depth_geotiff
+from lakecover_planner.core.bathymetry import load_bathymetry, write_depth_geotiff
+from lakecover_planner.core.passage import leg_is_clear
+from lakecover_planner.core.survey import make_survey
 
 
 @pytest.fixture
@@ -48,8 +50,15 @@ def test_plan_writes_every_output(tmp_path, pond, capsys):
     ring = next(f for f in gj['features'] if f['properties']['kind'] == 'footprint')['geometry']['coordinates'][0]
     assert ring[0] == ring[-1] and -82 < ring[0][0] < -81 and 34 < ring[0][1] < 34.1
 
+    route = doc['route']
+    assert route[0] == route[-1] == doc['start']  # closed
+    survey = make_survey(load_bathymetry(pond), half_angle_deg=30.0)
+    for a, b in itertools.pairwise(np.asarray(route)):
+        assert leg_is_clear(survey, survey.navigable, a, b)  # never over the land along the north edge
     lines = (out / 'mission.waypoints').read_text().splitlines()
-    assert lines[0] == 'QGC WPL 110' and len(lines) == rep['stations'] + 2
+    assert lines[0] == 'QGC WPL 110' and len(lines) == len(route) + 1  # header, home, the rest of the route
+    holds = [float(line.split('\t')[4]) for line in lines[2:]]
+    assert holds.count(10.0) == rep['stations'] and holds.count(0.0) == len(route) - 1 - rep['stations']
     fields = lines[2].split('\t')
     assert len(fields) == 12 and fields[3] == '16' and float(fields[4]) == 10.0
     assert [float(fields[8]), float(fields[9])] == pytest.approx(doc['stations_lonlat'][0][::-1], abs=1e-7)
@@ -57,7 +66,7 @@ def test_plan_writes_every_output(tmp_path, pond, capsys):
     msgs = {m.topic: m for m in read_bag(out / 'plan_bag')}
     path = msgs['/lakecover/path'].msg
     poses = path_poses(path)
-    assert path.header.frame_id == 'map' and len(poses) == rep['stations'] + 2  # start … start
+    assert path.header.frame_id == 'map' and len(poses) == len(route)  # start … start
     assert (poses[0].x, poses[0].y) == pytest.approx((poses[-1].x, poses[-1].y))
     for a, b in itertools.pairwise(poses):
         if math.hypot(b.x - a.x, b.y - a.y) > 1e-6:

@@ -17,6 +17,7 @@ from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core import adaptive, sigma, uniform
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
 from lakecover_planner.core.survey import Survey, make_survey
@@ -64,24 +65,22 @@ class Plan:
     closed: bool
     coverage: CoverageReport
     counts: NDArray[np.int32]
-    tour_length: float
+    route: Route  # start, stations and pass points around land and shallows, grid units
     planning_time_s: float
     datum: Datum | None
-    map_xy: NDArray[np.float64]  # stations in the map frame (ENU m at the datum; grid units without one)
-    map_start: tuple[float, float] | None
-    lonlat: NDArray[np.float64] | None
+    map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
+    lonlat: NDArray[np.float64] | None  # stations
+    route_lonlat: NDArray[np.float64] | None
+
+    @property
+    def tour_length(self) -> float:
+        """Length of the boat's route, pass points included (grid units)."""
+        return self.route.length
 
     @property
     def survey_time_s(self) -> float:
         """Estimated boat time: route length / speed + dwell per station."""
         return self.tour_length / self.options['speed'] + self.options['dwell'] * len(self.stations)
-
-    def route_xy(self) -> NDArray[np.float64]:
-        """The boat's route in grid units: start (if any), stations in order, start again if closed."""
-        if self.start is None:
-            return self.stations
-        route = np.vstack([np.asarray(self.start)[None, :], self.stations])
-        return np.vstack([route, route[:1]]) if self.closed else route
 
     def report(self) -> dict[str, Any]:
         """Everything a person or a script wants to know about the plan."""
@@ -168,8 +167,13 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None
     )
     stations = stations[tour.order]
+    points, is_station = _visits(stations, start, opts['closed'])
+    route = water_route(survey, points, is_station)
+    if passes := len(route.xy) - len(points):
+        say(f'{passes} pass points keep the route off land and shallows')
     counts = seen_counts(survey, stations)
-    datum, map_xy, map_start, lonlat = _georeference(bathy, stations, start)
+    datum, map_route, route_lonlat = _georeference(bathy, route.xy)
+    lonlat = None if route_lonlat is None else route_lonlat[route.is_station]
     return Plan(
         opts,
         survey,
@@ -178,30 +182,38 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         opts['closed'],
         report(survey, stations, counts),
         counts,
-        tour.length,
+        route,
         time.perf_counter() - t0,
         datum,
-        map_xy,
-        map_start,
+        map_route,
         lonlat,
+        route_lonlat,
     )
 
 
+def _visits(
+    stations: NDArray[np.float64], start: tuple[float, float] | None, closed: bool
+) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
+    """Route points in visiting order (start, stations, back to the start or the first station
+    if closed) and which of them are stations."""
+    if start is None:
+        flags = np.concatenate([np.ones(len(stations), dtype=bool), [False] * closed])
+        return (np.vstack([stations, stations[:1]]) if closed else stations), flags
+    home = np.asarray(start, dtype=np.float64)[None, :]
+    points = np.vstack([home, stations, home] if closed else [home, stations])
+    flags = np.concatenate([[False], np.ones(len(stations), dtype=bool), [False] * closed])
+    return points, flags
+
+
 def _georeference(
-    bathy: Bathymetry, stations: NDArray[np.float64], start: tuple[float, float] | None
-) -> tuple[Datum | None, NDArray[np.float64], tuple[float, float] | None, NDArray[np.float64] | None]:
-    """Datum (centre of the grid), stations and start in the map frame, stations in lon/lat."""
+    bathy: Bathymetry, xy: NDArray[np.float64]
+) -> tuple[Datum | None, NDArray[np.float64], NDArray[np.float64] | None]:
+    """Datum (centre of the grid), and the points in the map frame and in lon/lat."""
     if bathy.crs is None:
-        return None, stations.copy(), start, None
+        return None, xy.copy(), None
     xmin, ymin, xmax, ymax = bathy.bounds()
     lon0, lat0 = bathy.to_lonlat(0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
     datum = Datum(round(float(lat0), 7), round(float(lon0), 7), 0.0)
-    enu = EnuFrame(datum)
-    pts = stations if start is None else np.vstack([np.asarray(start)[None, :], stations])
-    lon, lat = bathy.to_lonlat(pts[:, 0], pts[:, 1])
-    e, n, _ = enu.to_enu(lon, lat, 0.0)
-    xy = np.column_stack([e, n])
-    lonlat = np.column_stack([lon, lat])
-    if start is None:
-        return datum, xy, None, lonlat
-    return datum, xy[1:], (float(xy[0, 0]), float(xy[0, 1])), lonlat[1:]
+    lon, lat = bathy.to_lonlat(xy[:, 0], xy[:, 1])
+    e, n, _ = EnuFrame(datum).to_enu(lon, lat, 0.0)
+    return datum, np.column_stack([e, n]), np.column_stack([lon, lat])

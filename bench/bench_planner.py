@@ -26,6 +26,7 @@ def one(case: str, method: str, zoom: float, half_angle: float | None, cell: flo
 
     from lakecover_planner.core.bathymetry import Bathymetry
     from lakecover_planner.core.coverage import report
+    from lakecover_planner.core.passage import water_route
     from lakecover_planner.core.planner import place_stations
     from lakecover_planner.core.route import order_stations
     from lakecover_planner.core.samples import load_sample
@@ -44,6 +45,7 @@ def one(case: str, method: str, zoom: float, half_angle: float | None, cell: flo
     stations = place_stations(survey, method, 0, lambda _t: None)
     t_place = time.perf_counter() - t0
     tour = order_stations(stations)
+    route = water_route(survey, stations[tour.order], np.ones(len(stations), dtype=bool))
     elapsed = time.perf_counter() - t0
     rep = report(survey, stations)
     return {
@@ -55,7 +57,7 @@ def one(case: str, method: str, zoom: float, half_angle: float | None, cell: flo
         'redundancy': rep.redundancy,
         'stations': rep.stations,
         'per_n_star': rep.stations_per_n_star,
-        'tour': tour.length,
+        'tour': route.length,
         'place_s': t_place,
         'time_s': elapsed,
         'peak_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,

@@ -73,6 +73,7 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
     for density in effort.starts:
         lattice = warped_hex(survey, math.sqrt(unit / (density * bound)))
         stations = settle(survey, relax(survey, lattice), effort.settle_iterations)
+        say(f'adaptive: from {density:.2f} N*: {len(stations)} stations relaxed and settled; closing the holes')
         stations = prune(survey, close_holes(survey, stations, effort.hole_window))
         say(f'adaptive: from {density:.2f} N*: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
         if best is not None and len(stations) >= len(best):

@@ -21,10 +21,11 @@ from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.types import typestore
 from lakecover_planner.core.planner import Plan
-from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_path
+from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 PATH_TOPIC = '/lakecover/path'
 DATUM_TOPIC = '/lakecover/datum'
+NAVIGABLE_TOPIC = '/lakecover/navigable'
 DIAGNOSTICS_TOPIC = '/diagnostics'
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
@@ -122,6 +123,7 @@ def write_bag(plan: Plan, path: Path, stamp: int) -> None:
     backend = RosbagsBackend(typestore())
     with BagWriter(path) as bag:
         bag.write(PATH_TOPIC, plan_path(backend, plan, stamp), stamp, qos='latched')
+        bag.write(NAVIGABLE_TOPIC, plan_navigable(backend, plan, stamp), stamp, qos='latched')
         datum = plan_datum(backend, plan, stamp)
         if datum is not None:
             bag.write(DATUM_TOPIC, datum, stamp, qos='latched')

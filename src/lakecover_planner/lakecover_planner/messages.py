@@ -7,6 +7,7 @@ import math
 from typing import Any
 
 from lakecover_common.backend import MessageBackend
+from lakecover_common.gridmap import occupancy_grid_msg
 from lakecover_common.messages import (
     DIAG_OK,
     DIAG_WARN,
@@ -34,6 +35,11 @@ def plan_poses(plan: Plan) -> list[Pose2D]:
 def plan_path(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
     """The tour as nav_msgs/Path in the plan's frame."""
     return path_msg(backend, stamp, plan.options['frame_id'], plan_poses(plan))
+
+
+def plan_navigable(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+    """Where the boat may go (nav_msgs/OccupancyGrid in the plan's frame: 0 water, 100 not)."""
+    return occupancy_grid_msg(backend, stamp, plan.options['frame_id'], plan.navigable)
 
 
 def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:

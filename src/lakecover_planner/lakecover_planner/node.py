@@ -1,7 +1,8 @@
 """``ros2 run lakecover_planner plan``: plans on start-up and whenever a parameter changes.
 
-Publishes ``lakecover/path`` (nav_msgs/Path) and ``lakecover/datum`` (sensor_msgs/NavSatFix,
-the geodetic origin of the map frame), both transient-local, and the coverage report on
+Publishes ``lakecover/path`` (nav_msgs/Path), ``lakecover/datum`` (sensor_msgs/NavSatFix,
+the geodetic origin of the map frame) and ``lakecover/navigable`` (nav_msgs/OccupancyGrid,
+where the boat may go), all transient-local, and the coverage report on
 ``/diagnostics``. Planning runs in a worker thread so parameter services stay responsive.
 """
 
@@ -17,7 +18,7 @@ from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, diagnostic_array_msg
 from lakecover_planner.core.planner import PARAMS, Plan, make_plan
-from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_path
+from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 NODE_NAME = 'lakecover_planner'
 
@@ -32,6 +33,9 @@ class PlannerNode(Node):
         cls = self._backend.msg_class
         self._path_pub = self.create_publisher(cls('nav_msgs/msg/Path'), 'lakecover/path', ros.LATCHED_QOS)
         self._datum_pub = self.create_publisher(cls('sensor_msgs/msg/NavSatFix'), 'lakecover/datum', ros.LATCHED_QOS)
+        self._water_pub = self.create_publisher(
+            cls('nav_msgs/msg/OccupancyGrid'), 'lakecover/navigable', ros.LATCHED_QOS
+        )
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
@@ -72,6 +76,7 @@ class PlannerNode(Node):
 
     def _publish(self, plan: Plan, stamp: int) -> None:
         self._path_pub.publish(plan_path(self._backend, plan, stamp))
+        self._water_pub.publish(plan_navigable(self._backend, plan, stamp))
         datum = plan_datum(self._backend, plan, stamp)
         if datum is not None:
             self._datum_pub.publish(datum)

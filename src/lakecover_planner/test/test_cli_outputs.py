@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from lakecover_common.bag import read_bag
+from lakecover_common.gridmap import water_grid
 from lakecover_common.messages import path_poses, stamp_ns
 from lakecover_planner.cli import main
 from lakecover_planner.core.bathymetry import load_bathymetry, write_depth_geotiff
@@ -71,6 +72,12 @@ def test_plan_writes_every_output(tmp_path, pond, capsys):
     for a, b in itertools.pairwise(poses):
         if math.hypot(b.x - a.x, b.y - a.y) > 1e-6:
             assert math.isclose(a.yaw, math.atan2(b.y - a.y, b.x - a.x), abs_tol=1e-9)
+    water = water_grid(msgs['/lakecover/navigable'].msg)
+    # 39 of the 40 rows of 60 cells are water; resampled onto the ENU grid within a few %
+    assert water.resolution == 2.0 and water.water.sum() == pytest.approx(39 * 60, rel=0.03)
+    east, north = poses[0].x, poses[0].y
+    assert water.over_water(np.array([east]), np.array([north]))[0]  # the start
+    assert not water.over_water(np.array([east]), np.array([north + 71.0]))[0]  # the land row, 35 rows north
     datum = msgs['/lakecover/datum'].msg
     assert datum.latitude == doc['datum']['latitude'] and stamp_ns(datum.header.stamp) == stamp_ns(path.header.stamp)
     assert (out / 'plan.png').stat().st_size > 10_000

@@ -72,6 +72,13 @@ class Bathymetry:
         lon, lat = _to_wgs84(self.crs).transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         return np.asarray(lon), np.asarray(lat)
 
+    def from_lonlat(self, lon: ArrayLike, lat: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Grid coordinates of WGS 84 longitudes and latitudes (deg); the grid needs a CRS."""
+        if self.crs is None:
+            raise LakecoverError(f'{self.name} has no CRS, so it has no longitude and latitude')
+        x, y = _from_wgs84(self.crs).transform(np.asarray(lon, dtype=float), np.asarray(lat, dtype=float))
+        return np.asarray(x), np.asarray(y)
+
     def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of the cell edges."""
         xs, ys = self.xs(), self.ys()
@@ -83,6 +90,12 @@ class Bathymetry:
 def _to_wgs84(crs: str) -> Transformer:
     """The (cached) transformer from a grid CRS to WGS 84 lon/lat."""
     return Transformer.from_crs(crs, 'EPSG:4326', always_xy=True)
+
+
+@lru_cache(maxsize=8)
+def _from_wgs84(crs: str) -> Transformer:
+    """The (cached) transformer from WGS 84 lon/lat to a grid CRS."""
+    return Transformer.from_crs('EPSG:4326', crs, always_xy=True)
 
 
 def load_bathymetry(
@@ -332,11 +345,7 @@ def boundary_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
     polygons = list(_polygons(doc))
     if not polygons:
         raise LakecoverError(f'boundary {path} holds no Polygon or MultiPolygon')
-    to_grid = None
-    if bathy.crs is not None:
-        from pyproj import Transformer
-
-        to_grid = Transformer.from_crs('EPSG:4326', bathy.crs, always_xy=True)
+    to_grid = None if bathy.crs is None else _from_wgs84(bathy.crs)
     gx, gy = np.meshgrid(bathy.xs(), bathy.ys())
     centres = np.column_stack([gx.ravel(), gy.ravel()])
     inside = np.zeros(len(centres), dtype=bool)

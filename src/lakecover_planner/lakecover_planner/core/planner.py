@@ -13,10 +13,12 @@ from numpy.typing import NDArray
 
 from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum, EnuFrame
+from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core import adaptive, sigma, uniform
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
@@ -71,6 +73,7 @@ class Plan:
     map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
     lonlat: NDArray[np.float64] | None  # stations
     route_lonlat: NDArray[np.float64] | None
+    navigable: WaterGrid  # where the boat may go, in the map frame
 
     @property
     def tour_length(self) -> float:
@@ -188,6 +191,7 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         map_route,
         lonlat,
         route_lonlat,
+        navigable_grid(survey, datum),
     )
 
 

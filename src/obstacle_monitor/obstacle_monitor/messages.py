@@ -12,6 +12,7 @@ from obstacle_monitor.core.obstacles import Obstacle
 
 PATH_TOPIC = '/lakecover/path'
 DATUM_TOPIC = '/lakecover/datum'
+NAVIGABLE_TOPIC = '/lakecover/navigable'
 SCAN_TOPIC = '/radar/scan'
 FIX_TOPIC = '/gps/fix'
 IMU_TOPIC = '/imu/data'

@@ -14,6 +14,7 @@ from rclpy.node import Node
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
+from lakecover_common.gridmap import water_grid
 from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
 from obstacle_monitor import messages as om
 from obstacle_monitor.core.monitor import PARAMS, Monitor, Update
@@ -36,6 +37,9 @@ class MonitorNode(Node):
             return name.lstrip('/')
 
         self.create_subscription(cls('nav_msgs/msg/Path'), topic(om.PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
+        self.create_subscription(
+            cls('nav_msgs/msg/OccupancyGrid'), topic(om.NAVIGABLE_TOPIC), self._on_water, ros.LATCHED_QOS
+        )
         inputs = [
             (om.DATUM_TOPIC, 'sensor_msgs/msg/NavSatFix', ros.LATCHED_QOS),
             (om.SCAN_TOPIC, 'sensor_msgs/msg/LaserScan', ros.SENSOR_QOS),
@@ -59,6 +63,15 @@ class MonitorNode(Node):
         self._frame = msg.header.frame_id or self._frame
         safe = self._monitor.on_path(path_poses(msg))
         self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
+
+    def _on_water(self, msg: Any) -> None:
+        try:
+            safe = self._monitor.on_water(water_grid(msg))
+        except LakecoverError as exc:
+            self.get_logger().error(f'navigable grid ignored: {exc}')
+            return
+        if safe is not None:
+            self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
 
     def _on_input(self, topic: str, msg: Any) -> None:
         try:

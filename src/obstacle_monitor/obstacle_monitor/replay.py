@@ -15,6 +15,7 @@ from pathlib import Path
 from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
+from lakecover_common.gridmap import water_grid
 from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
 from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
@@ -24,6 +25,7 @@ from obstacle_monitor.messages import (
     FIX_TOPIC,
     IMU_TOPIC,
     MARKERS_TOPIC,
+    NAVIGABLE_TOPIC,
     PATH_TOPIC,
     SAFE_TOPIC,
     SCAN_TOPIC,
@@ -35,7 +37,7 @@ from obstacle_monitor.messages import (
 )
 
 NODE_NAME = 'obstacle_monitor'
-INPUTS = (PATH_TOPIC, DATUM_TOPIC, SCAN_TOPIC, FIX_TOPIC, IMU_TOPIC, VEL_TOPIC)
+INPUTS = (PATH_TOPIC, NAVIGABLE_TOPIC, DATUM_TOPIC, SCAN_TOPIC, FIX_TOPIC, IMU_TOPIC, VEL_TOPIC)
 
 
 def _main(argv: Sequence[str] | None) -> int:
@@ -54,6 +56,12 @@ def _main(argv: Sequence[str] | None) -> int:
                 frame = m.msg.header.frame_id or frame
                 safe = monitor.on_path(path_poses(m.msg))
                 out.write(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), frame, safe), m.stamp, 'latched')
+                continue
+            if m.topic == NAVIGABLE_TOPIC:
+                safe = monitor.on_water(water_grid(m.msg))
+                if safe is not None:
+                    stamp = stamp_ns(m.msg.header.stamp)
+                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, safe), m.stamp, 'latched')
                 continue
             up = apply_input(monitor, m.topic, m.msg)
             if up is not None:

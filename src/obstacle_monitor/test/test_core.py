@@ -2,11 +2,13 @@
 
 import math
 
+import numpy as np
 import pytest
 
 from lakecover_common.geodesy import Datum
+from lakecover_common.gridmap import WaterGrid
 from lakecover_common.messages import Pose2D
-from obstacle_monitor.core.monitor import Monitor, ScanData
+from obstacle_monitor.core.monitor import Monitor, ScanData, Update
 from obstacle_monitor.core.obstacles import Obstacle, ObstacleMap, RadarMount, scan_points
 from obstacle_monitor.core.pose import PoseTracker
 from obstacle_monitor.core.reroute import path_clearance, reroute
@@ -89,3 +91,36 @@ def test_monitor_holds_the_path_without_a_pose():
     assert m.on_path(LINE) == LINE
     up = m.on_scan(ScanData(0, -1.0, 0.01, 0.2, 100.0, [10.0] * 201))
     assert up.pose_stale and up.path_safe is None and m.stale_scans == 1
+
+
+def water_except(*boxes):
+    """A water grid over x ∈ [−20, 120], y ∈ [−40, 40] (1 m cells) with land boxes (x0, x1, y0, y1)."""
+    water = np.ones((80, 140), dtype=bool)
+    for x0, x1, y0, y1 in boxes:
+        water[y0 + 40 : y1 + 40, x0 + 20 : x1 + 20] = False
+    return WaterGrid(-20.0, -40.0, 1.0, water)
+
+
+def test_detour_keeps_to_the_water_side():
+    o = Obstacle(45.0, 0.0, 1.0)
+    left = reroute(LINE, [o], 3.0)
+    side = 1.0 if max(p.y for p in left.poses) > 3.0 else -1.0  # the side taken without a grid
+    land = (30, 60, 2, 30) if side > 0 else (30, 60, -30, -2)  # a shore on that side
+    r = reroute(LINE, [o], 3.0, water=water_except(land))
+    assert r.landlocked == ()
+    assert all(p.y * side <= 1e-9 for p in r.poses)  # went round the other side
+    assert path_clearance(r.poses, o.x, o.y) >= 4.0 - 1e-9
+
+
+def test_detour_with_land_on_both_sides_is_reported():
+    o = Obstacle(45.0, 0.0, 1.0)
+    r = reroute(LINE, [o], 3.0, water=water_except((30, 60, 2, 30), (30, 60, -30, -2)))
+    assert r.landlocked == (4,)  # the leg from (40, 0) to (50, 0)
+    monitor = Monitor.from_params({})
+    for k in range(monitor.options['confirm_scans']):  # the radar sees the obstacle's centre
+        monitor.map.add_scan(k * S // 20, [(45.0, 0.0)])
+    monitor.on_path(LINE)
+    assert monitor.result.landlocked == ()  # no water grid yet: any side will do
+    assert monitor.on_water(water_except((30, 60, 2, 30), (30, 60, -30, -2))) is not None
+    ok, text, values = monitor.status(Update(None, False, False, monitor.map.obstacles(), []))
+    assert not ok and 'cross land' in text and values['detours_over_land'] == 1

@@ -1,5 +1,6 @@
 """Scenario bags (made with the drivers' message types) replayed through obstacle-monitor-replay."""
 
+import itertools
 import math
 
 import pytest
@@ -8,7 +9,7 @@ from lakecover_common.bag import read_bag
 from lakecover_common.messages import path_poses
 from obstacle_monitor.core.reroute import path_clearance
 from obstacle_monitor.replay import main
-from obstacle_monitor.simulate import BUOY, STATIONS, write_scenario
+from obstacle_monitor.simulate import BUOY, SCENARIOS, STATIONS, shore_grid, write_scenario
 
 CLEARANCE = 5.0
 
@@ -18,7 +19,7 @@ def replayed(tmp_path_factory):
     """scenario → (output messages by topic, stderr summary) for every scenario."""
     root = tmp_path_factory.mktemp('scenarios')
     out = {}
-    for name in ('buoy', 'crossing', 'clutter', 'dropout', 'open_water'):
+    for name in SCENARIOS:
         src = write_scenario(name, root / name)
         assert main([str(src), '--out', str(root / f'{name}_out')]) == 0
         msgs = {}
@@ -66,3 +67,15 @@ def test_gps_dropout_holds_and_reports(replayed):
 def test_open_water_is_the_identity(replayed):
     assert safe_paths(replayed['open_water']) == [STATIONS]
     assert [m.msg.data for m in replayed['open_water']['/obstacle_monitor/stop']] == [False]
+
+
+def test_detour_keeps_off_the_shore(replayed):
+    # Without the planner's water grid the detour round the buoy goes north, onto the shore ...
+    assert max(p.y for p in safe_paths(replayed['buoy'])[-1]) > 3.0
+    # ... with it, the safe path goes south and every leg stays on water.
+    final = safe_paths(replayed['shore'])[-1]
+    water = shore_grid()
+    assert path_clearance(final, *BUOY) >= CLEARANCE
+    assert all(water.leg_is_clear((a.x, a.y), (b.x, b.y)) for a, b in itertools.pairwise(final))
+    diag = replayed['shore']['/diagnostics'][-1].msg.status[0]
+    assert {v.key: v.value for v in diag.values}['detours_over_land'] == '0'

@@ -15,6 +15,7 @@ import numpy as np
 
 from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum
+from lakecover_common.gridmap import WaterGrid
 from lakecover_common.messages import Pose2D
 from lakecover_common.params import ParamSpec, validate
 from obstacle_monitor.core.obstacles import Obstacle, ObstacleMap, RadarMount, scan_points
@@ -75,6 +76,7 @@ class Monitor:
     result: Reroute = field(default_factory=lambda: Reroute([], [], ()))
     _xy: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)))
     _obstacles: list[Obstacle] = field(default_factory=list)
+    water: WaterGrid | None = None  # the planner's navigable grid, once received
     stale_scans: int = 0
 
     def __post_init__(self) -> None:
@@ -97,9 +99,20 @@ class Monitor:
         self.path = list(poses)
         self._xy = np.array([(p.x, p.y) for p in self.path], dtype=np.float64).reshape(-1, 2)
         self._obstacles = self.map.obstacles()
-        self.result = reroute(self.path, self._obstacles, self.options['clearance'], self._xy)
+        self.result = reroute(self.path, self._obstacles, self.options['clearance'], self._xy, self.water)
         self.safe = self.result.poses
         return self.safe
+
+    def on_water(self, grid: WaterGrid) -> list[Pose2D] | None:
+        """The planner's navigable grid: detours keep to it from now on. Returns the safe path
+        when that changes it."""
+        self.water = grid
+        if not self.path:
+            return None
+        result = reroute(self.path, self._obstacles, self.options['clearance'], self._xy, grid)
+        changed = not result.same_as(self.result)
+        self.result, self.safe = result, result.poses
+        return self.safe if changed else None
 
     def on_scan(self, scan: ScanData) -> Update:
         pose = self.tracker.pose(scan.stamp)
@@ -114,7 +127,7 @@ class Monitor:
         changed = None
         if self.path and obstacles != self._obstacles:
             self._obstacles = obstacles
-            result = reroute(self.path, obstacles, self.options['clearance'], self._xy)
+            result = reroute(self.path, obstacles, self.options['clearance'], self._xy, self.water)
             if not result.same_as(self.result):
                 self.result, self.safe = result, result.poses
                 changed = self.safe
@@ -130,9 +143,13 @@ class Monitor:
             'safe_poses': len(self.safe),
             'skipped_stations': len(self.result.skipped),
             'scans_without_pose': self.stale_scans,
+            'water_grid': self.water is not None,
+            'detours_over_land': len(self.result.landlocked),
         }
         if update.pose_stale:
             return False, 'pose stale: holding the path', values
+        if self.result.landlocked:
+            return False, f'{len(self.result.landlocked)} detours find no water side and cross land', values
         return True, f'{len(update.obstacles)} obstacles, {len(self.result.skipped)} stations skipped', values
 
     def stop_needed(self, pose: Pose2D, obstacles: Sequence[Obstacle]) -> bool:

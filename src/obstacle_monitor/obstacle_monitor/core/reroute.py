@@ -2,8 +2,10 @@
 
 Stations inside an obstacle's keep-out (radius + clearance) are skipped and listed; every
 leg that passes within the keep-out gets detour poses on a polygon around it whose edges
-stay outside the keep-out; every other pose stays, in order. No obstacles: the path comes
-back unchanged.
+stay outside the keep-out, going round the side that stays on navigable water when the
+planner's water grid is known (the shorter such side); every other pose stays, in order.
+A leg with no water-side detour is listed as landlocked. No obstacles: the path comes back
+unchanged.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_common.gridmap import WaterGrid
 from lakecover_common.messages import Pose2D
 from obstacle_monitor.core.obstacles import Obstacle
 
@@ -28,10 +31,11 @@ class Reroute:
     poses: list[Pose2D]
     skipped: list[int]  # indices of the input poses left out
     detours: tuple[tuple[int, tuple[tuple[float, float], ...]], ...]  # (kept-leg index, inserted points)
+    landlocked: tuple[int, ...] = ()  # kept-leg indices whose detour crosses land either way round
 
     def same_as(self, other: Reroute) -> bool:
         """Whether both give the same path (compares what changed, not every pose)."""
-        return self.skipped == other.skipped and self.detours == other.detours
+        return self.skipped == other.skipped and self.detours == other.detours and self.landlocked == other.landlocked
 
 
 def _segment_distance(ax: float, ay: float, bx: float, by: float, px: float, py: float) -> tuple[float, float]:
@@ -49,10 +53,13 @@ def path_clearance(poses: Sequence[Pose2D], x: float, y: float) -> float:
     return min((_segment_distance(a.x, a.y, b.x, b.y, x, y)[0] for a, b in itertools.pairwise(poses)), default=math.inf)
 
 
-def _arc(a: tuple[float, float], b: tuple[float, float], o: Obstacle, keep_out: float) -> list[tuple[float, float]]:
-    """Polygon vertices around ``o`` from A's tangent to B's, the shorter way round."""
+def _arc(
+    a: tuple[float, float], b: tuple[float, float], o: Obstacle, keep_out: float, water: WaterGrid | None
+) -> tuple[list[tuple[float, float]], bool]:
+    """Polygon vertices around ``o`` from A's tangent to B's, and whether they stay on water:
+    the shorter way round of those that keep A → polygon → B over water (any, without a grid)."""
     radius = keep_out / math.cos(ARC_STEP / 2) * 1.001
-    best: list[tuple[float, float]] | None = None
+    sides = []
     for turn in (1.0, -1.0):
         angles = []
         for (px, py), sign in ((a, 1.0), (b, -1.0)):
@@ -68,42 +75,56 @@ def _arc(a: tuple[float, float], b: tuple[float, float], o: Obstacle, keep_out: 
             )
             for k in range(n + 1)
         ]
-        if best is None or len(pts) < len(best):
-            best = pts
-    assert best is not None
-    return best
+        wet = water is None or all(water.leg_is_clear(p, q) for p, q in itertools.pairwise([a, *pts, b]))
+        sides.append((not wet, len(pts), pts))
+    dry, _, best = min(sides, key=lambda side: side[:2])
+    return best, not dry
 
 
 def _detour(
-    a: tuple[float, float], b: tuple[float, float], obstacles: Sequence[Obstacle], clearance: float, depth: int
-) -> list[tuple[float, float]]:
-    """Points to insert between A and B so that no leg crosses a keep-out."""
+    a: tuple[float, float],
+    b: tuple[float, float],
+    obstacles: Sequence[Obstacle],
+    clearance: float,
+    water: WaterGrid | None,
+    depth: int,
+) -> tuple[list[tuple[float, float]], bool]:
+    """Points to insert between A and B so that no leg crosses a keep-out, and whether they
+    keep to navigable water."""
     hits = []
     for o in obstacles:
         d, t = _segment_distance(*a, *b, o.x, o.y)
         if d < o.radius + clearance:
             hits.append((t, o))
     if not hits or depth >= MAX_DEPTH:
-        return []
+        return [], True
     _, o = min(hits, key=lambda h: h[0])
-    arc = _arc(a, b, o, o.radius + clearance)
+    arc, wet = _arc(a, b, o, o.radius + clearance, water)
+    others = [x for x in obstacles if x is not o]
     out: list[tuple[float, float]] = []
     prev = a
-    for p in arc:
-        out += _detour(prev, p, [x for x in obstacles if x is not o], clearance, depth + 1)
-        out.append(p)
+    for p in [*arc, b]:
+        inner, inner_wet = _detour(prev, p, others, clearance, water, depth + 1)
+        out += inner
+        wet = wet and inner_wet
+        if p is not b:
+            out.append(p)
         prev = p
-    out += _detour(prev, b, [x for x in obstacles if x is not o], clearance, depth + 1)
-    return out
+    return out, wet
 
 
 def reroute(
-    poses: Sequence[Pose2D], obstacles: Sequence[Obstacle], clearance: float, xy: NDArray[np.float64] | None = None
+    poses: Sequence[Pose2D],
+    obstacles: Sequence[Obstacle],
+    clearance: float,
+    xy: NDArray[np.float64] | None = None,
+    water: WaterGrid | None = None,
 ) -> Reroute:
     """The path with skipped stations and detours; unchanged when there are no obstacles.
 
     ``xy`` (N×2, the poses' positions) may be passed in by callers that reroute the same path
-    often; the keep-out tests over all poses and legs are vectorised.
+    often; the keep-out tests over all poses and legs are vectorised. ``water`` (the
+    planner's navigable grid) keeps detours off land.
     """
     if not obstacles:
         return Reroute(list(poses), [], ())
@@ -123,14 +144,17 @@ def reroute(
         hit |= np.hypot(a[:, 0] + t * d[:, 0] - cx, a[:, 1] + t * d[:, 1] - cy) < r
     out: list[Pose2D] = []
     detours: list[tuple[int, tuple[tuple[float, float], ...]]] = []
+    landlocked: list[int] = []
     hits = set(np.flatnonzero(hit).tolist())
     for j, i in enumerate(kept.tolist()):
         p = poses[i]
         out.append(p)
         if j in hits:
             q = poses[int(kept[j + 1])]
-            pts_ = _detour((p.x, p.y), (q.x, q.y), obstacles, clearance, 0)
+            pts_, wet = _detour((p.x, p.y), (q.x, q.y), obstacles, clearance, water, 0)
+            if not wet:
+                landlocked.append(j)
             chain = [*pts_, (q.x, q.y)]
             out.extend(Pose2D(x, y, math.atan2(ny - y, nx - x)) for (x, y), (nx, ny) in itertools.pairwise(chain))
             detours.append((j, tuple(pts_)))
-    return Reroute(out, np.flatnonzero(inside).tolist(), tuple(detours))
+    return Reroute(out, np.flatnonzero(inside).tolist(), tuple(detours), tuple(landlocked))

@@ -9,12 +9,13 @@
 3. Settling: every station is pulled by the cells of its Voronoi region lying beyond τ·r,
    with τ rising to 1, which shrinks the unseen cells to a few small holes.
 4. Each hole is closed by re-solving the stations around it as a small set cover
-   (:mod:`setcover`), which usually moves them rather than adding one; then stations whose
-   every seen cell is seen by another are pruned.
+   (:mod:`setcover`), which may move them where a plain repair would add a station; then
+   stations whose every seen cell is seen by another are pruned.
 
 Steps 1–4 are run from falling first counts while that helps (one for large plans: see
-:class:`Effort`) and the smallest covering is kept, then polished (stations nudged to overlap less, coverage kept)
-and pruned again, repeated while a round removes 2 % of the stations (three at most).
+:class:`Effort`) and the smallest covering is kept, then polished (stations nudged to
+overlap less, coverage kept) and pruned again, repeated while a round removes 2 % of the
+stations (three rounds at most).
 """
 
 from __future__ import annotations

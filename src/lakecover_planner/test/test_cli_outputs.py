@@ -133,3 +133,15 @@ def test_params_file_is_the_nodes(tmp_path, pond, capsys):
     assert code == 0
     rep = json.loads((tmp_path / 'o' / 'plan.json').read_text())['report']
     assert rep['method'] == 'uniform' and rep['half_angle_deg'] == 40.0
+
+
+def test_basins_split_by_shallows_are_a_one_line_error(tmp_path, capsys):
+    depth = np.full((30, 40), 6.0)
+    depth[0, :] = 0.0  # a shore
+    depth[:, 19:21] = 1.0  # a 1 m sill across the lake: shallower than --min-depth 2
+    np.save(tmp_path / 'sill.npy', depth)
+    out = tmp_path / 'o'
+    args = [tmp_path / 'sill.npy', '--half-angle-deg', 30, '--min-depth', 2, '--out', out, '--quiet']
+    code, _, stderr = run(args, capsys)
+    assert code == 2 and stderr.count('\n') == 1 and 'no route over navigable water' in stderr
+    assert not out.exists()

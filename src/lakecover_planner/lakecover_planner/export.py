@@ -70,8 +70,9 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
 
     features: list[dict[str, Any]] = []
     angles = np.linspace(0.0, 2.0 * math.pi, FOOTPRINT_VERTICES + 1)
+    points = coords(plan.stations)  # in one call: a transform per point is slow
     for i, ((x, y), r) in enumerate(zip(plan.stations, station_radii(plan), strict=False)):
-        point = coords(np.array([[x, y]]))[0]
+        point = points[i]
         features.append(
             {
                 'type': 'Feature',

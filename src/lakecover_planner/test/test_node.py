@@ -10,7 +10,7 @@ rclpy = pytest.importorskip('rclpy', reason='ROS 2 (rclpy) is not installed')
 
 
 def test_node_publishes_latched_path(tmp_path):
-    from nav_msgs.msg import Path
+    from nav_msgs.msg import OccupancyGrid, Path
     from rclpy.executors import SingleThreadedExecutor
     from rclpy.parameter import Parameter
 
@@ -30,14 +30,16 @@ def test_node_publishes_latched_path(tmp_path):
         assert all(r.successful for r in results)
         rejected = node.set_parameters([Parameter('half_angle_deg', value=95.0)])
         assert not rejected[0].successful
-        got = []
+        got, grids = [], []
         listener = rclpy.create_node('listener')
         listener.create_subscription(Path, 'lakecover/path', got.append, ros.LATCHED_QOS)
+        listener.create_subscription(OccupancyGrid, 'lakecover/navigable', grids.append, ros.LATCHED_QOS)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         executor.add_node(listener)
-        spin_until(executor, lambda: got, timeout=60.0)
+        spin_until(executor, lambda: got and grids, timeout=60.0)
         assert got, 'no path received'
+        assert grids and grids[-1].info.width * grids[-1].info.height == len(grids[-1].data)
         assert got[-1].header.frame_id == 'map'
         assert len(got[-1].poses) > 10
         executor.shutdown()

@@ -138,13 +138,11 @@ def _pair_mask(free: NDArray[np.bool_], drow: int, dcol: int) -> NDArray[np.bool
 
 
 def _taut(survey: Survey, navigable: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.float64]:
-    """The polyline ``pts`` with every vertex dropped that a clear straight leg can skip."""
+    """The polyline ``pts`` pulled taut: from each kept vertex the path runs straight to the
+    last of the following vertices that it can reach in a clear line (one check per vertex)."""
     kept = [0]
-    i = 0
-    while i < len(pts) - 1:
-        j = len(pts) - 1
-        while j > i + 1 and not leg_is_clear(survey, navigable, pts[i], pts[j]):
-            j -= 1
-        kept.append(j)
-        i = j
+    for j in range(2, len(pts)):
+        if not leg_is_clear(survey, navigable, pts[kept[-1]], pts[j]):
+            kept.append(j - 1)
+    kept.append(len(pts) - 1)
     return pts[kept]

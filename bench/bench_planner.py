@@ -97,7 +97,12 @@ def main() -> None:
         print(json.dumps(one(case, method, float(zoom), float(half) if half else None, float(cell) if cell else None)))
         return
     print('== methods side by side (targets for adaptive: coverage 100 %, <= 1.15 N*, overlap <= 30 %)')
-    table([run(case, m) for case in CASES for m in METHODS])
+    rows = [run(case, m) for case in CASES for m in METHODS]
+    table(rows)
+    for r in rows:
+        if r['method'] == 'adaptive':
+            met = r['coverage'] == 1.0 and r['per_n_star'] <= 1.15 and r['overlap'] <= 0.30
+            print(f'{r["case"]}: adaptive targets {"met" if met else "NOT met"}')
     print('\n== growth with lake size (sample lake zoomed, adaptive)')
     rows = [run('lake', 'adaptive', zoom) for zoom in (1.0, 2.0, 4.0)]
     t1, m1 = rows[0]['time_s'], rows[0]['peak_mb']

@@ -36,7 +36,8 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     unseen = plan.survey.surveyed & (plan.counts == 0)
     if unseen.any():
         rows, cols = np.nonzero(unseen)
-        ax.plot(b.x0 + cols * b.dx, b.y0 + rows * b.dy, 's', color='red', markersize=2, label='unseen')
+        xy = b.centres(rows, cols)
+        ax.plot(xy[:, 0], xy[:, 1], 's', color='red', markersize=2, label='unseen')
     rep = plan.coverage
     ax.set_title(
         f'{b.name}: {plan.options["method"]}, θ = {plan.survey.half_angle_deg:g}°, {rep.stations} stations '

@@ -29,9 +29,9 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
-from lakecover_planner.core.coverage import footprints, n_star, seen_by, seen_by_each
+from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.lattice import warped_hex
-from lakecover_planner.core.setcover import Cover, resolve_window
+from lakecover_planner.core.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
 
 Say = Callable[[str], None]
@@ -98,10 +98,8 @@ def polish(survey: Survey, stations: NDArray[np.float64], steps: tuple[float, ..
     sees; so coverage stays complete and the overlap only falls. Up to ``passes`` passes.
     """
     stations = np.array(stations, dtype=np.float64)
-    fps = list(footprints(survey, stations))
-    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
-    for cells in fps:
-        counts[cells] += 1
+    cover = Cover.of(survey, stations)
+    fps, counts = cover.cells, cover.counts  # edited in place below as stations move
     mark = np.zeros(survey.surveyed.size, dtype=bool)
     b = survey.bathy
     angles = np.linspace(0.0, 2.0 * np.pi, 8, endpoint=False)
@@ -143,8 +141,7 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     if mask.sum() < count:
         mask = survey.surveyed
     rows, cols = np.nonzero(mask)
-    b = survey.bathy
-    return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy]), survey.radius[rows, cols]
+    return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
 def relax(
@@ -240,13 +237,12 @@ def close_holes(survey: Survey, stations: NDArray[np.float64], window: float) ->
     cell within that reach, so nearby holes are closed together.
     """
     cover = Cover.of(survey, stations)
-    b = survey.bathy
     for patch in cover.unseen_patches():
         if not np.any(cover.counts[patch] == 0):  # an earlier window saw to it
             continue
         rows, cols = np.unravel_index(patch, survey.surveyed.shape)
         radius = float(np.median(survey.radius[rows, cols]))
-        x, y = float(b.x0 + cols.mean() * b.dx), float(b.y0 + rows.mean() * b.dy)
+        x, y = (float(v) for v in survey.bathy.centres(rows.mean(), cols.mean())[0])
         resolve_window(cover, x, y, window * radius, radius, cover.unseen_near(x, y, window * radius))
     return cover.stations()
 
@@ -254,21 +250,16 @@ def close_holes(survey: Survey, stations: NDArray[np.float64], window: float) ->
 def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
     """``stations`` plus one station per unseen patch, repeated until every cell is seen."""
     shape = survey.surveyed.shape
-    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
-    for cells in footprints(survey, stations):
-        counts[cells] += 1
-    added: list[tuple[float, float]] = []
-    b = survey.bathy
+    cover = Cover.of(survey, stations)
     structure = np.ones((3, 3), dtype=bool)
     while True:
-        unseen = survey.surveyed & (counts.reshape(shape) == 0)
+        unseen = survey.surveyed & (cover.counts.reshape(shape) == 0)
         if not unseen.any():
             break
         labels, n = ndimage.label(unseen, structure=structure)
         flat = np.flatnonzero(labels)
         lab = labels.ravel()[flat]
-        rows, cols = np.unravel_index(flat, shape)
-        xy = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+        xy = survey.bathy.centres(*np.unravel_index(flat, shape))
         w = survey.radius.ravel()[flat] ** -2.0
         mass = np.bincount(lab, w, minlength=n + 1)
         cx = np.bincount(lab, w * xy[:, 0], minlength=n + 1) / np.maximum(mass, 1e-300)
@@ -276,24 +267,16 @@ def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
         d = np.hypot(xy[:, 0] - cx[lab], xy[:, 1] - cy[lab])
         order = np.lexsort((d, lab))
         first = order[np.r_[True, lab[order][1:] != lab[order][:-1]]]
-        for x, y in xy[first]:
-            counts[seen_by(survey, float(x), float(y))] += 1
-            added.append((float(x), float(y)))
-    if not added:
-        return stations
-    return np.vstack([stations, np.asarray(added)])
+        for station in xy[first]:
+            cover.add_nearby(station[None, :])
+    return cover.stations()
 
 
 def prune(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
     """``stations`` without those whose seen cells are all seen by some other station."""
-    fps = list(footprints(survey, stations))
-    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
-    for cells in fps:
-        counts[cells] += 1
-    keep = np.ones(len(stations), dtype=bool)
-    for i in np.argsort([len(c) for c in fps], kind='stable'):
-        cells = fps[i]
-        if cells.size == 0 or counts[cells].min() >= 2:
-            counts[cells] -= 1
-            keep[i] = False
-    return stations[keep]
+    cover = Cover.of(survey, stations)
+    for i in np.argsort([len(c) for c in cover.cells], kind='stable'):
+        cells = cover.cells[i]
+        if cells.size == 0 or cover.counts[cells].min() >= 2:
+            cover.remove(np.array([i]))
+    return cover.stations()

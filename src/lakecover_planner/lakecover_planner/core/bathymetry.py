@@ -65,6 +65,10 @@ class Bathymetry:
         r = np.clip(np.rint((np.asarray(y) - self.y0) / self.dy).astype(np.intp), 0, rows - 1)
         return r, c
 
+    def centres(self, rows: ArrayLike, cols: ArrayLike) -> NDArray[np.float64]:
+        """Cell-centre (x, y) of cells (K×2): the inverse of :meth:`cell_of`."""
+        return np.column_stack([self.x0 + np.asarray(cols) * self.dx, self.y0 + np.asarray(rows) * self.dy])
+
     def to_lonlat(self, x: ArrayLike, y: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """WGS 84 longitude and latitude (deg) of grid coordinates; the grid needs a CRS."""
         if self.crs is None:

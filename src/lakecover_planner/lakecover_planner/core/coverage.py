@@ -9,14 +9,16 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterator
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 
 from lakecover_planner.core.survey import Survey
 
 THINNEST_COVERING_DENSITY = 2.0 * math.pi / math.sqrt(27.0)
+NEARBY_BATCH = 128  # nearby stations whose footprints are computed together
 
 
 @dataclass(frozen=True)
@@ -89,10 +91,79 @@ def footprints(survey: Survey, stations: NDArray[np.float64]) -> Iterator[NDArra
 
 def seen_counts(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.int32]:
     """How many stations see each cell (grid-shaped; 0 off the surveyed cells)."""
-    counts = np.zeros(survey.surveyed.size, dtype=np.int32)
-    for cells in footprints(survey, stations):
-        counts[cells] += 1
-    return counts.reshape(survey.surveyed.shape)
+    return Cover.of(survey, stations).counts.reshape(survey.surveyed.shape)
+
+
+@dataclass
+class Cover:
+    """A station set with every station's seen cells and every cell's seen count, edited in place."""
+
+    survey: Survey
+    xy: list[tuple[float, float]] = field(default_factory=list)
+    cells: list[NDArray[np.intp]] = field(default_factory=list)
+    alive: list[bool] = field(default_factory=list)
+    counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
+
+    @classmethod
+    def of(cls, survey: Survey, stations: NDArray[np.float64]) -> Cover:
+        cover = cls(survey, counts=np.zeros(survey.surveyed.size, dtype=np.int32))
+        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
+        for xy, cells in zip(stations, footprints(survey, stations), strict=True):
+            cover._put(xy, cells)
+        return cover
+
+    def add_nearby(self, xy: NDArray[np.float64]) -> None:
+        """Stations added at ``xy`` (K×2, grid units), all within a few radii of each other."""
+        for j0 in range(0, len(xy), NEARBY_BATCH):
+            batch = xy[j0 : j0 + NEARBY_BATCH]
+            for station, cells in zip(batch, seen_by_each(self.survey, batch), strict=True):
+                self._put(station, cells)
+
+    def _put(self, xy: NDArray[np.float64], cells: NDArray[np.intp]) -> None:
+        self.xy.append((float(xy[0]), float(xy[1])))
+        self.cells.append(cells)
+        self.alive.append(True)
+        self.counts[cells] += 1
+
+    def remove(self, index: NDArray[np.intp]) -> None:
+        for i in index:
+            self.alive[i] = False
+            self.counts[self.cells[i]] -= 1
+
+    def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
+        """Indices of the live stations within ``reach`` of (x, y)."""
+        xy, idx = self._live()
+        return idx[np.hypot(xy[:, 0] - x, xy[:, 1] - y) <= reach]
+
+    def unseen_near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
+        """Flat indices of the unseen surveyed cells within ``reach`` of (x, y)."""
+        survey = self.survey
+        rows, cols = window_slices(survey, x, y, reach)
+        b = survey.bathy
+        ys = b.y0 + b.dy * np.arange(rows.start, rows.stop)
+        xs = b.x0 + b.dx * np.arange(cols.start, cols.stop)
+        near = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2 <= reach * reach
+        unseen = survey.surveyed[rows, cols] & (self.counts.reshape(survey.surveyed.shape)[rows, cols] == 0)
+        rr, cc = np.nonzero(near & unseen)
+        return (rr + rows.start) * survey.surveyed.shape[1] + (cc + cols.start)
+
+    def stations(self) -> NDArray[np.float64]:
+        return self._live()[0]
+
+    def unseen_patches(self) -> list[NDArray[np.intp]]:
+        """Flat indices of each connected patch of unseen surveyed cells."""
+        shape = self.survey.surveyed.shape
+        unseen = self.survey.surveyed & (self.counts.reshape(shape) == 0)
+        labels, n = ndimage.label(unseen, structure=np.ones((3, 3), dtype=bool))
+        if n == 0:
+            return []
+        flat = np.flatnonzero(labels)
+        order = np.argsort(labels.ravel()[flat], kind='stable')
+        return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
+
+    def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+        idx = np.flatnonzero(self.alive)
+        return np.asarray(self.xy, dtype=np.float64).reshape(-1, 2)[idx], idx
 
 
 def n_star(survey: Survey) -> float:

@@ -91,7 +91,7 @@ def water_leg(
             '--boundary to survey one basin)'
         )
     rows, cols = path[:, 0] + r0, path[:, 1] + c0
-    cells = np.column_stack([bathy.x0 + cols * bathy.dx, bathy.y0 + rows * bathy.dy])
+    cells = bathy.centres(rows, cols)
     return _taut(survey, navigable, np.vstack([a, cells[1:-1], b]))[1:-1]
 
 

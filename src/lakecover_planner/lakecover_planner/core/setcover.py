@@ -12,92 +12,18 @@ back. Every element stays covered, so coverage never falls.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy import ndimage
 from scipy.optimize import linprog
 from scipy.sparse import csc_matrix, csr_matrix
 
-from lakecover_planner.core.coverage import footprints, seen_by_each, window_slices
+from lakecover_planner.core.coverage import Cover, seen_by_each
 from lakecover_planner.core.survey import Survey
 
 CANDIDATE_PITCH = 1.0 / 3.0  # candidate lattice pitch, in local radii
 CANDIDATE_MARGIN = 0.7  # candidates reach this many local radii beyond the window's stations
 FOOTPRINT_BATCH = 128  # candidates whose footprints are computed together
-
-
-@dataclass
-class Cover:
-    """A station set with every station's seen cells and every cell's seen count, edited in place."""
-
-    survey: Survey
-    xy: list[tuple[float, float]] = field(default_factory=list)
-    cells: list[NDArray[np.intp]] = field(default_factory=list)
-    alive: list[bool] = field(default_factory=list)
-    counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
-
-    @classmethod
-    def of(cls, survey: Survey, stations: NDArray[np.float64]) -> Cover:
-        cover = cls(survey, counts=np.zeros(survey.surveyed.size, dtype=np.int32))
-        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
-        for xy, cells in zip(stations, footprints(survey, stations), strict=True):
-            cover._put(xy, cells)
-        return cover
-
-    def add_nearby(self, xy: NDArray[np.float64]) -> None:
-        """Stations added at ``xy`` (K×2, grid units), all within a few radii of each other."""
-        for j0 in range(0, len(xy), FOOTPRINT_BATCH):
-            batch = xy[j0 : j0 + FOOTPRINT_BATCH]
-            for station, cells in zip(batch, seen_by_each(self.survey, batch), strict=True):
-                self._put(station, cells)
-
-    def _put(self, xy: NDArray[np.float64], cells: NDArray[np.intp]) -> None:
-        self.xy.append((float(xy[0]), float(xy[1])))
-        self.cells.append(cells)
-        self.alive.append(True)
-        self.counts[cells] += 1
-
-    def remove(self, index: NDArray[np.intp]) -> None:
-        for i in index:
-            self.alive[i] = False
-            self.counts[self.cells[i]] -= 1
-
-    def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
-        """Indices of the live stations within ``reach`` of (x, y)."""
-        xy, idx = self._live()
-        return idx[np.hypot(xy[:, 0] - x, xy[:, 1] - y) <= reach]
-
-    def unseen_near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
-        """Flat indices of the unseen surveyed cells within ``reach`` of (x, y)."""
-        survey = self.survey
-        rows, cols = window_slices(survey, x, y, reach)
-        b = survey.bathy
-        ys = b.y0 + b.dy * np.arange(rows.start, rows.stop)
-        xs = b.x0 + b.dx * np.arange(cols.start, cols.stop)
-        near = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2 <= reach * reach
-        unseen = survey.surveyed[rows, cols] & (self.counts.reshape(survey.surveyed.shape)[rows, cols] == 0)
-        rr, cc = np.nonzero(near & unseen)
-        return (rr + rows.start) * survey.surveyed.shape[1] + (cc + cols.start)
-
-    def stations(self) -> NDArray[np.float64]:
-        return self._live()[0]
-
-    def unseen_patches(self) -> list[NDArray[np.intp]]:
-        """Flat indices of each connected patch of unseen surveyed cells."""
-        shape = self.survey.surveyed.shape
-        unseen = self.survey.surveyed & (self.counts.reshape(shape) == 0)
-        labels, n = ndimage.label(unseen, structure=np.ones((3, 3), dtype=bool))
-        if n == 0:
-            return []
-        flat = np.flatnonzero(labels)
-        order = np.argsort(labels.ravel()[flat], kind='stable')
-        return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
-
-    def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        idx = np.flatnonzero(self.alive)
-        return np.asarray(self.xy, dtype=np.float64).reshape(-1, 2)[idx], idx
 
 
 def resolve_window(
@@ -119,7 +45,7 @@ def resolve_window(
     if elements.size == 0:
         return -len(window)
     rows, cols = np.unravel_index(unseen, survey.surveyed.shape)
-    at_cells = np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+    at_cells = b.centres(rows, cols)
     centre = survey.snap_to_navigable(np.array([[x, y]]))
     candidates = np.vstack([old, at_cells, centre, _lattice(survey, np.vstack([old, at_cells, centre]), radius)])
     matrix = _distinct_rows(_cover_matrix(survey, candidates, elements))
@@ -143,8 +69,7 @@ def _lattice(survey: Survey, around: NDArray[np.float64], radius: float) -> NDAr
     pts = pts[survey.over_water(pts)]
     rows, cols = b.cell_of(pts[:, 0], pts[:, 1])
     flat = np.unique(rows * survey.surveyed.shape[1] + cols)
-    rows, cols = np.unravel_index(flat, survey.surveyed.shape)
-    return np.column_stack([b.x0 + cols * b.dx, b.y0 + rows * b.dy])
+    return b.centres(*np.unravel_index(flat, survey.surveyed.shape))
 
 
 def _cover_matrix(survey: Survey, candidates: NDArray[np.float64], elements: NDArray[np.intp]) -> csr_matrix:

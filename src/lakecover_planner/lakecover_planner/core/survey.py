@@ -61,7 +61,7 @@ class Survey:
         nav = np.flatnonzero(self.navigable)
         nr, nc = np.unravel_index(nav, self.navigable.shape)
         b = self.bathy
-        centres = np.column_stack([b.x0 + nc * b.dx, b.y0 + nr * b.dy])
+        centres = b.centres(nr, nc)
         return centres, cKDTree(centres)
 
     def over_water(self, pts: NDArray[np.float64], navigable: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:

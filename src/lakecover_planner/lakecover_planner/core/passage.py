@@ -18,6 +18,7 @@ from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from lakecover_common.errors import LakecoverError
+from lakecover_planner.core.route import route_length
 from lakecover_planner.core.survey import Survey
 
 SAMPLES_PER_CELL = 4  # a leg is checked at this many points per cell it crosses
@@ -33,7 +34,7 @@ class Route:
 
     @property
     def length(self) -> float:
-        return float(np.sum(np.hypot(*np.diff(self.xy, axis=0).T))) if len(self.xy) > 1 else 0.0
+        return route_length(self.xy, None, False)
 
 
 def water_route(survey: Survey, points: NDArray[np.float64], is_station: NDArray[np.bool_]) -> Route:

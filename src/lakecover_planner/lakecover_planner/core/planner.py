@@ -71,9 +71,13 @@ class Plan:
     planning_time_s: float
     datum: Datum | None
     map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
-    lonlat: NDArray[np.float64] | None  # stations
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid  # where the boat may go, in the map frame
+
+    @property
+    def lonlat(self) -> NDArray[np.float64] | None:
+        """WGS 84 lon/lat of the stations, in tour order (None without a CRS)."""
+        return None if self.route_lonlat is None else self.route_lonlat[self.route.is_station]
 
     @property
     def tour_length(self) -> float:
@@ -176,7 +180,6 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         say(f'{passes} pass points keep the route off land and shallows')
     counts = seen_counts(survey, stations)
     datum, map_route, route_lonlat = _georeference(bathy, route.xy)
-    lonlat = None if route_lonlat is None else route_lonlat[route.is_station]
     return Plan(
         opts,
         survey,
@@ -189,7 +192,6 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         time.perf_counter() - t0,
         datum,
         map_route,
-        lonlat,
         route_lonlat,
         navigable_grid(survey, datum),
     )

@@ -99,7 +99,7 @@ class Monitor:
         self.path = list(poses)
         self._xy = np.array([(p.x, p.y) for p in self.path], dtype=np.float64).reshape(-1, 2)
         self._obstacles = self.map.obstacles()
-        self.result = reroute(self.path, self._obstacles, self.options['clearance'], self._xy, self.water)
+        self.result = self._reroute(self._obstacles)
         self.safe = self.result.poses
         return self.safe
 
@@ -109,7 +109,7 @@ class Monitor:
         self.water = grid
         if not self.path:
             return None
-        result = reroute(self.path, self._obstacles, self.options['clearance'], self._xy, grid)
+        result = self._reroute(self._obstacles)
         changed = not result.same_as(self.result)
         self.result, self.safe = result, result.poses
         return self.safe if changed else None
@@ -127,11 +127,14 @@ class Monitor:
         changed = None
         if self.path and obstacles != self._obstacles:
             self._obstacles = obstacles
-            result = reroute(self.path, obstacles, self.options['clearance'], self._xy, self.water)
+            result = self._reroute(obstacles)
             if not result.same_as(self.result):
                 self.result, self.safe = result, result.poses
                 changed = self.safe
         return Update(changed, self.stop_needed(pose, obstacles), False, obstacles, self.result.skipped)
+
+    def _reroute(self, obstacles: Sequence[Obstacle]) -> Reroute:
+        return reroute(self.path, obstacles, self.options['clearance'], self._xy, self.water)
 
     def status(self, update: Update) -> tuple[bool, str, dict[str, object]]:
         """(healthy?, one-line text, key values) for diagnostics after ``update``."""

@@ -91,3 +91,12 @@ def test_azimuth_sign_and_offset():
     flipped = ScanConfig(azimuth_sign=-1.0, azimuth_offset=math.radians(5.0))
     assert flipped.angle(t) == pytest.approx(math.radians(-15.0))
     assert build_scan([t], flipped).ranges[45] == 5.0  # −15° is reading 45
+
+
+def test_azimuth_sign_is_plus_or_minus_one():
+    from dragonfly_radar_driver.core.pipeline import config_from
+    from lakecover_common.errors import LakecoverError
+
+    assert config_from({'azimuth_sign': -1.0})[1]['azimuth_sign'] == -1.0
+    with pytest.raises(LakecoverError, match=r'azimuth_sign must be one of 1\.0, -1\.0, got 0\.5'):
+        config_from({'azimuth_sign': 0.5})

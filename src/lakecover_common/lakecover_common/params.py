@@ -18,7 +18,7 @@ class ParamSpec:
     """One parameter: name, default (its type is the parameter's type), text and limits.
 
     ``low``/``high`` bound numbers (``open_low``/``open_high`` exclude the bound itself);
-    ``choices`` lists the allowed strings.
+    ``choices`` lists the allowed values (strings, or numbers such as the ±1 of a sign).
     """
 
     name: str
@@ -28,7 +28,7 @@ class ParamSpec:
     high: float | None = None
     open_low: bool = False
     open_high: bool = False
-    choices: tuple[str, ...] = ()
+    choices: tuple[str | float, ...] = ()
 
     def check(self, value: Any) -> Any:
         """``value`` converted to this parameter's type, or LakecoverError saying why not."""
@@ -46,7 +46,7 @@ class ParamSpec:
         elif not isinstance(value, str):
             raise LakecoverError(f'{self.name} must be a string, got {value!r}')
         if self.choices and value not in self.choices:
-            raise LakecoverError(f'{self.name} must be one of {", ".join(self.choices)}, got {value!r}')
+            raise LakecoverError(f'{self.name} must be one of {", ".join(map(str, self.choices))}, got {value!r}')
         if kind in (int, float) and not (isinstance(value, float) and math.isnan(value)):
             if self.low is not None and (value < self.low or (self.open_low and value == self.low)):
                 raise LakecoverError(f'{self.name} must be {">" if self.open_low else ">="} {self.low}, got {value}')

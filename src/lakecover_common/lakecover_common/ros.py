@@ -42,7 +42,7 @@ DEFAULT_QOS = 10
 def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
     text = spec.description
     if spec.choices:
-        text += f' (one of: {", ".join(spec.choices)})'
+        text += f' (one of: {", ".join(map(str, spec.choices))})'
     desc = ParameterDescriptor(name=spec.name, description=text)
     bounded = spec.low is not None and spec.high is not None
     if type(spec.default) is float and bounded:

@@ -57,3 +57,11 @@ def test_ros_params_file(tmp_path):
     with pytest.raises(LakecoverError, match='no section'):
         f.write_text('other:\n  ros__parameters: {}\n')
         load_ros_params(f, 'node')
+
+
+def test_numeric_choices_such_as_a_sign():
+    spec = ParamSpec('sign', 1.0, 'a sign', low=-1.0, high=1.0, choices=(1.0, -1.0))
+    assert validate([spec], {'sign': -1})['sign'] == -1.0
+    with pytest.raises(LakecoverError, match=r'sign must be one of 1.0, -1.0, got 0.5'):
+        validate([spec], {'sign': 0.5})
+

@@ -89,3 +89,12 @@ def test_time_reference_and_mag():
     (m,) = st.update(p.MagneticField(1e-5, 2e-5, 3e-5, 0.0), 7)
     assert m.field == (1e-5, 2e-5, 3e-5)
     assert not isinstance(m, FixReading)
+
+
+def test_yaw_sign_is_plus_or_minus_one():
+    from lakecover_common.errors import LakecoverError
+    from wit_gps_driver.core.pipeline import config_from
+
+    assert config_from({'yaw_sign': -1.0})[1]['yaw_sign'] == -1.0
+    with pytest.raises(LakecoverError, match=r'yaw_sign must be one of 1\.0, -1\.0, got 0\.5'):
+        config_from({'yaw_sign': 0.5})

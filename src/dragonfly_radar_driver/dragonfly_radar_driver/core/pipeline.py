@@ -41,6 +41,7 @@ PARAMS: tuple[ParamSpec, ...] = (
         '+1 if the radar azimuth is counter-clockwise positive, -1 if clockwise',
         low=-1.0,
         high=1.0,
+        choices=(1.0, -1.0),
     ),
     ParamSpec('azimuth_offset', 0.0, 'mount yaw added to every azimuth (rad)', low=-math.pi, high=math.pi),
 )
@@ -59,8 +60,6 @@ class Config:
 def config_from(values: Mapping[str, Any]) -> tuple[Config, dict[str, Any]]:
     """The decoding config and all checked parameter values."""
     v = validate(PARAMS, values)
-    if v['azimuth_sign'] not in (-1.0, 1.0):
-        raise LakecoverError(f'azimuth_sign must be 1 or -1, got {v["azimuth_sign"]}')
     if v['angle_max'] <= v['angle_min']:
         raise LakecoverError('angle_max must be greater than angle_min')
     if v['range_max'] <= v['range_min']:

@@ -7,7 +7,6 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from lakecover_common.errors import LakecoverError
 from lakecover_common.params import ParamSpec, validate
 from wit_gps_driver.core.protocol import Scaling, StreamDecoder
 from wit_gps_driver.core.state import GpsImuState, Reading, Settings
@@ -45,7 +44,14 @@ PARAMS: tuple[ParamSpec, ...] = (
         'dop_format', 'hundredths', 'DOP packing (SDKs: v/100; one datasheet: v/32768)', choices=('hundredths', 'q15')
     ),
     ParamSpec('mag_scale', 1.0e-7, 'tesla per magnetometer count (module dependent)', low=0.0, high=1.0, open_low=True),
-    ParamSpec('yaw_sign', 1.0, '+1 if the module yaw grows counter-clockwise, -1 if clockwise', low=-1.0, high=1.0),
+    ParamSpec(
+        'yaw_sign',
+        1.0,
+        '+1 if the module yaw grows counter-clockwise, -1 if clockwise',
+        low=-1.0,
+        high=1.0,
+        choices=(1.0, -1.0),
+    ),
     ParamSpec(
         'yaw_zero_deg', 90.0, 'ENU yaw (deg, CCW from east) of the module yaw 0 (90 = north)', low=-360.0, high=360.0
     ),
@@ -69,8 +75,6 @@ class Config:
 def config_from(values: Mapping[str, Any]) -> tuple[Config, dict[str, Any]]:
     """The decoding config and all checked parameter values (unset ones at their defaults)."""
     v = validate(PARAMS, values)
-    if v['yaw_sign'] not in (-1.0, 1.0):
-        raise LakecoverError(f'yaw_sign must be 1 or -1, got {v["yaw_sign"]}')
     config = Config(
         Scaling(course=v['course_format'], dop=v['dop_format'], mag_tesla_per_count=v['mag_scale']),
         Settings(

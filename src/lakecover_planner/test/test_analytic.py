@@ -7,9 +7,9 @@ import pytest
 
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, report, seen_by, seen_counts
-from lakecover_planner.core.lattice import warped_hex
-from lakecover_planner.core.search import minimal_count
-from lakecover_planner.core.sigma import sigma_1d, stations_1d
+from lakecover_planner.core.stations.lattice import warped_hex
+from lakecover_planner.core.stations.search import minimal_count
+from lakecover_planner.core.stations.sigma import sigma_1d, stations_1d
 from lakecover_planner.core.survey import make_survey
 
 

@@ -3,9 +3,9 @@
 import numpy as np
 import pytest
 
-from lakecover_planner.core import adaptive, sigma, uniform
 from lakecover_planner.core.coverage import report
 from lakecover_planner.core.samples import load_sample
+from lakecover_planner.core.stations import adaptive, sigma, uniform
 from lakecover_planner.core.survey import make_survey
 
 

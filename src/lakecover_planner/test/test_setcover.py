@@ -4,11 +4,11 @@ on a real grid (coverage never lost, counts kept exact)."""
 import numpy as np
 from scipy.sparse import csr_matrix
 
-from lakecover_planner.core.adaptive import close_holes
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import Cover, seen_counts
-from lakecover_planner.core.lattice import SQRT3
-from lakecover_planner.core.setcover import _fewest, _greedy, resolve_window
+from lakecover_planner.core.stations.adaptive import close_holes
+from lakecover_planner.core.stations.lattice import SQRT3
+from lakecover_planner.core.stations.setcover import _fewest, _greedy, resolve_window
 from lakecover_planner.core.survey import make_survey
 
 

@@ -15,13 +15,13 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
-from lakecover_planner.core import adaptive, sigma, uniform
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
+from lakecover_planner.core.stations import adaptive, sigma, uniform
 from lakecover_planner.core.survey import Survey, make_survey
 
 METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.coverage import seen_counts
-from lakecover_planner.core.search import minimal_count
+from lakecover_planner.core.stations.search import minimal_count
 from lakecover_planner.core.survey import Survey
 
 

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from lakecover_planner.core.adaptive import repair
-from lakecover_planner.core.lattice import warped_hex
+from lakecover_planner.core.stations.adaptive import repair
+from lakecover_planner.core.stations.lattice import warped_hex
 from lakecover_planner.core.survey import Survey
 
 

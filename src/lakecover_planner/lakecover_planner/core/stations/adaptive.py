@@ -30,8 +30,8 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
-from lakecover_planner.core.lattice import warped_hex
-from lakecover_planner.core.setcover import resolve_window
+from lakecover_planner.core.stations.lattice import warped_hex
+from lakecover_planner.core.stations.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
 
 Say = Callable[[str], None]

@@ -1,8 +1,12 @@
+import sys
 from glob import glob
 
 from setuptools import find_packages, setup
 
 package_name = 'dragonfly_radar_driver'
+# `ros2 run` finds lib/<package>/<short name>, written by colcon's `setup.py install` (or develop);
+# a pip wheel only gets the package-named commands, so no two packages clash on PATH.
+ROS2_RUN_NAMES = ['driver = dragonfly_radar_driver.node:main'] if {'install', 'develop'} & set(sys.argv) else []
 
 setup(
     name=package_name,
@@ -24,8 +28,9 @@ setup(
     python_requires='>=3.10',
     entry_points={
         'console_scripts': [
-            'driver = dragonfly_radar_driver.node:main',
+            'dragonfly-radar-driver = dragonfly_radar_driver.node:main',
             'dragonfly-radar-decode = dragonfly_radar_driver.cli:main',
+            *ROS2_RUN_NAMES,
         ],
     },
 )

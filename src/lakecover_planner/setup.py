@@ -1,8 +1,12 @@
+import sys
 from glob import glob
 
 from setuptools import find_packages, setup
 
 package_name = 'lakecover_planner'
+# `ros2 run` finds lib/<package>/<short name>, written by colcon's `setup.py install` (or develop);
+# a pip wheel only gets the package-named commands, so no two packages clash on PATH.
+ROS2_RUN_NAMES = ['plan = lakecover_planner.node:main'] if {'install', 'develop'} & set(sys.argv) else []
 
 setup(
     name=package_name,
@@ -35,8 +39,9 @@ setup(
     python_requires='>=3.10',
     entry_points={
         'console_scripts': [
-            'plan = lakecover_planner.node:main',
+            'lakecover-plan-node = lakecover_planner.node:main',
             'lakecover-plan = lakecover_planner.cli:main',
+            *ROS2_RUN_NAMES,
         ],
     },
 )

@@ -1,8 +1,12 @@
+import sys
 from glob import glob
 
 from setuptools import find_packages, setup
 
 package_name = 'obstacle_monitor'
+# `ros2 run` finds lib/<package>/<short name>, written by colcon's `setup.py install` (or develop);
+# a pip wheel only gets the package-named commands, so no two packages clash on PATH.
+ROS2_RUN_NAMES = ['monitor = obstacle_monitor.node:main'] if {'install', 'develop'} & set(sys.argv) else []
 
 setup(
     name=package_name,
@@ -24,8 +28,9 @@ setup(
     python_requires='>=3.10',
     entry_points={
         'console_scripts': [
-            'monitor = obstacle_monitor.node:main',
+            'obstacle-monitor = obstacle_monitor.node:main',
             'obstacle-monitor-replay = obstacle_monitor.replay:main',
+            *ROS2_RUN_NAMES,
         ],
     },
 )

@@ -1,8 +1,12 @@
+import sys
 from glob import glob
 
 from setuptools import find_packages, setup
 
 package_name = 'wit_gps_driver'
+# `ros2 run` finds lib/<package>/<short name>, written by colcon's `setup.py install` (or develop);
+# a pip wheel only gets the package-named commands, so no two packages clash on PATH.
+ROS2_RUN_NAMES = ['driver = wit_gps_driver.node:main'] if {'install', 'develop'} & set(sys.argv) else []
 
 setup(
     name=package_name,
@@ -24,8 +28,9 @@ setup(
     python_requires='>=3.10',
     entry_points={
         'console_scripts': [
-            'driver = wit_gps_driver.node:main',
+            'wit-gps-driver = wit_gps_driver.node:main',
             'wit-gps-decode = wit_gps_driver.cli:main',
+            *ROS2_RUN_NAMES,
         ],
     },
 )

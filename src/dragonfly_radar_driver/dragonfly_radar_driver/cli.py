@@ -16,15 +16,7 @@ from pathlib import Path
 import can
 
 from dragonfly_radar_driver.core.pipeline import assembler, config_from
-from dragonfly_radar_driver.messages import (
-    FRAMES_TOPIC,
-    SCAN_TOPIC,
-    TARGETS_TOPIC,
-    cycle_json,
-    frame_fields,
-    scan_msg,
-    targets_msg,
-)
+from dragonfly_radar_driver.messages import FRAMES_TOPIC, cycle_json, cycle_messages, frame_fields
 from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
@@ -78,10 +70,8 @@ def _main(argv: Sequence[str] | None) -> int:
             if bag is None:
                 print(json.dumps(cycle_json(cycle, config.scan)))
             else:
-                bag.write(SCAN_TOPIC, scan_msg(backend, cycle, config.scan, config.frame_id), cycle.stamp, qos='sensor')
-                bag.write(
-                    TARGETS_TOPIC, targets_msg(backend, cycle, config.scan, config.frame_id), cycle.stamp, qos='sensor'
-                )
+                for topic, msg in cycle_messages(backend, cycle, config.scan, config.frame_id):
+                    bag.write(topic, msg, cycle.stamp, qos='sensor')
     print(
         f'dragonfly-radar-decode: {asm.cycles} cycles, {asm.incomplete} incomplete, {asm.foreign} foreign frames',
         file=sys.stderr,

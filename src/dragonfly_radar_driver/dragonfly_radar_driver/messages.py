@@ -50,6 +50,14 @@ def targets_msg(backend: MessageBackend, cycle: Cycle, cfg: ScanConfig, frame_id
     return backend.new('radar_msgs/msg/RadarScan', header=header(backend, cycle.stamp, frame_id), returns=returns)
 
 
+def cycle_messages(backend: MessageBackend, cycle: Cycle, cfg: ScanConfig, frame_id: str) -> list[tuple[str, Any]]:
+    """(topic, message) of a closed cycle, as the node publishes them: the scan, then the targets."""
+    return [
+        (SCAN_TOPIC, scan_msg(backend, cycle, cfg, frame_id)),
+        (TARGETS_TOPIC, targets_msg(backend, cycle, cfg, frame_id)),
+    ]
+
+
 def frame_msg(backend: MessageBackend, can_id: int, data: bytes, stamp: int, frame_id: str) -> Any:
     """One classic CAN frame as can_msgs/Frame."""
     payload = bytes(data[:8]).ljust(8, b'\0')

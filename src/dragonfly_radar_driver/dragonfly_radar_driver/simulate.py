@@ -2,9 +2,36 @@
 
 from __future__ import annotations
 
+import math
+from collections.abc import Sequence
+
 from dragonfly_radar_driver.core.protocol import Target, cycle_frames
 
 START_S = 1_700_000_000.0
+HALF_FOV_DEG = 60.0
+
+
+def targets_from(
+    points: Sequence[tuple[float, float]],
+    x: float,
+    y: float,
+    yaw: float,
+    *,
+    range_max: float,
+    power_db: Sequence[float] | None = None,
+) -> list[Target]:
+    """The targets a radar at (x, y) facing ``yaw`` (rad, CCW) returns for points in the same
+    frame (m): those within ``range_max`` and the ±60° field of view, range to the centimetre
+    and azimuth (CCW positive) to the tenth of a degree, slots in order."""
+    targets: list[Target] = []
+    for i, (px, py) in enumerate(points):
+        rng = math.hypot(px - x, py - y)
+        bearing = math.atan2(py - y, px - x) - yaw
+        az = math.degrees(math.atan2(math.sin(bearing), math.cos(bearing)))
+        if rng <= range_max and abs(az) <= HALF_FOV_DEG:
+            power = 0.0 if power_db is None else float(power_db[i])
+            targets.append(Target(len(targets), round(rng, 2), 0.0, 0.0, round(az, 1), power))
+    return targets
 
 
 def scene(k: int) -> list[Target]:

@@ -23,7 +23,7 @@ from rosbags.interfaces import (
     QosReliability,
     QosTime,
 )
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 
 from lakecover_common.errors import LakecoverError
 from lakecover_common.types import typestore
@@ -68,10 +68,12 @@ class BagWriter:
     """Writes messages to a new bag directory; topics are registered on first write.
 
     The bag is written under ``.PATH.partial/`` and moved to ``PATH`` when closed without error,
-    so a failed run never leaves a half-written bag under the final name.
+    so a failed run never leaves a half-written bag under the final name. With ``compress`` the
+    storage file is zstd-compressed whole (rosbag2 ``compression_mode: file``), as the bags
+    committed to the repository are.
     """
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, *, compress: bool = False) -> None:
         self.path = Path(path)
         if self.path.exists():
             raise LakecoverError(f'{self.path} already exists; choose a new bag directory')
@@ -81,6 +83,8 @@ class BagWriter:
         self._scratch.mkdir(parents=True)
         self._store = typestore()
         self._writer = Writer(self._scratch / self.path.name, version=8, storage_plugin=StoragePlugin.MCAP)
+        if compress:
+            self._writer.set_compression(CompressionMode.FILE, CompressionFormat.ZSTD)
         self._connections: dict[str, Any] = {}
 
     def __enter__(self) -> BagWriter:
@@ -105,8 +109,26 @@ class BagWriter:
         self._writer.write(conn, int(stamp), self._store.serialize_cdr(msg, msgtype))
 
 
+@dataclass(frozen=True)
+class RawMessage:
+    """One recorded message as stored: topic, type, receive time (ns), CDR bytes, and whether
+    the topic was offered transient-local (latched) or best-effort (sensor data)."""
+
+    topic: str
+    msgtype: str
+    stamp: int
+    data: bytes
+    qos: QosName
+
+
 def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[BagMessage]:
     """Every message of ``topics`` (all when None) in receive-time order."""
+    for m in read_raw(path, topics):
+        yield BagMessage(m.topic, m.msgtype, m.stamp, typestore().deserialize_cdr(m.data, m.msgtype))
+
+
+def read_raw(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
+    """Every message of ``topics`` (all when None) in receive-time order, still serialised."""
     path = Path(path)
     if not (path / 'metadata.yaml').exists() and not path.is_file():
         raise LakecoverError(f'{path} is not a rosbag2 bag (no metadata.yaml)')
@@ -114,7 +136,19 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
     try:
         with AnyReader([path], default_typestore=typestore()) as reader:
             conns = [c for c in reader.connections if wanted is None or c.topic in wanted]
+            qos = {c.id: _qos_name(c) for c in conns}
             for conn, stamp, raw in reader.messages(connections=conns):
-                yield BagMessage(conn.topic, conn.msgtype, stamp, reader.deserialize(raw, conn.msgtype))
+                yield RawMessage(conn.topic, conn.msgtype, stamp, bytes(raw), qos[conn.id])
     except (OSError, ValueError) as exc:
         raise LakecoverError(f'cannot read bag {path}: {exc}') from exc
+
+
+def _qos_name(conn: Any) -> QosName:
+    """The QoS class a bag connection was offered with (default when the bag does not say)."""
+    profiles = getattr(conn.ext, 'offered_qos_profiles', None) or []
+    if not profiles or isinstance(profiles, str):
+        return 'default'
+    first = profiles[0]
+    if first.durability == QosDurability.TRANSIENT_LOCAL:
+        return 'latched'
+    return 'sensor' if first.reliability == QosReliability.BEST_EFFORT else 'default'

@@ -11,10 +11,11 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
-from lakecover_common.bag import BagWriter, read_bag
+from lakecover_common.bag import BagMessage, BagWriter, QosName, read_bag
 from lakecover_common.gridmap import water_grid
 from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
 from lakecover_common.params import load_ros_params
@@ -40,52 +41,71 @@ NODE_NAME = 'obstacle_monitor'
 INPUTS = (PATH_TOPIC, NAVIGABLE_TOPIC, DATUM_TOPIC, SCAN_TOPIC, FIX_TOPIC, IMU_TOPIC, VEL_TOPIC)
 
 
+Output = tuple[str, Any, int, QosName]  # topic, message, receive stamp, QoS
+
+
+class MonitorReplay:
+    """The monitor over recorded messages in time order: what the node would publish, each
+    with the receive stamp of the message that caused it."""
+
+    def __init__(self, monitor: Monitor) -> None:
+        self.monitor = monitor
+        self.backend = RosbagsBackend(typestore())
+        self.frame = 'map'
+        self.stop_state: bool | None = None
+        self.last_diag = 0
+        self.scans = 0
+        self.changes = 0
+
+    def feed(self, m: BagMessage) -> list[Output]:
+        """The outputs one input message (any topic of :data:`INPUTS`) causes."""
+        backend, monitor = self.backend, self.monitor
+        if m.topic == PATH_TOPIC:
+            self.frame = m.msg.header.frame_id or self.frame
+            safe = monitor.on_path(path_poses(m.msg))
+            return [(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), self.frame, safe), m.stamp, 'latched')]
+        if m.topic == NAVIGABLE_TOPIC:
+            safe = monitor.on_water(water_grid(m.msg))
+            if safe is None:
+                return []
+            return [(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), self.frame, safe), m.stamp, 'latched')]
+        up = apply_input(monitor, m.topic, m.msg)
+        if up is None:
+            return []
+        out: list[Output] = []
+        self.scans += 1
+        stamp = stamp_ns(m.msg.header.stamp)
+        if up.path_safe is not None:
+            self.changes += 1
+            out.append((SAFE_TOPIC, path_msg(backend, stamp, self.frame, up.path_safe), m.stamp, 'latched'))
+            skipped = [monitor.path[i] for i in up.skipped]
+            markers = markers_msg(backend, stamp, self.frame, up.obstacles, monitor.options['clearance'], skipped)
+            out.append((MARKERS_TOPIC, markers, m.stamp, 'default'))
+        if up.stop != self.stop_state:
+            self.stop_state = up.stop
+            out.append((STOP_TOPIC, bool_msg(backend, up.stop), m.stamp, 'default'))
+        if m.stamp - self.last_diag >= 1_000_000_000:
+            self.last_diag = m.stamp
+            ok, text, values = monitor.status(up)
+            status = ('obstacle_monitor', NODE_NAME, DIAG_OK if ok else DIAG_WARN, text, values)
+            out.append(('/diagnostics', diagnostic_array_msg(backend, m.stamp, [status]), m.stamp, 'default'))
+        return out
+
+
 def _main(argv: Sequence[str] | None) -> int:
     ap = argparse.ArgumentParser(prog='obstacle-monitor-replay', description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('bag', type=Path, help='input rosbag2 bag')
     ap.add_argument('--out', type=Path, required=True, metavar='OUT_BAG', help='output bag (must not exist)')
     ap.add_argument('--params', type=Path, metavar='FILE', help=f'ROS 2 parameters file (node {NODE_NAME})')
     args = ap.parse_args(argv)
-    monitor = Monitor.from_params(load_ros_params(args.params, NODE_NAME) if args.params else {})
-    backend = RosbagsBackend(typestore())
-    frame = 'map'
-    stop_state, last_diag, scans, changes = None, 0, 0, 0
+    replay = MonitorReplay(Monitor.from_params(load_ros_params(args.params, NODE_NAME) if args.params else {}))
     with BagWriter(args.out) as out:
         for m in read_bag(args.bag, INPUTS):
-            if m.topic == PATH_TOPIC:
-                frame = m.msg.header.frame_id or frame
-                safe = monitor.on_path(path_poses(m.msg))
-                out.write(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), frame, safe), m.stamp, 'latched')
-                continue
-            if m.topic == NAVIGABLE_TOPIC:
-                safe = monitor.on_water(water_grid(m.msg))
-                if safe is not None:
-                    stamp = stamp_ns(m.msg.header.stamp)
-                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, safe), m.stamp, 'latched')
-                continue
-            up = apply_input(monitor, m.topic, m.msg)
-            if up is not None:
-                scans += 1
-                stamp = stamp_ns(m.msg.header.stamp)
-                if up.path_safe is not None:
-                    changes += 1
-                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, up.path_safe), m.stamp, 'latched')
-                    skipped = [monitor.path[i] for i in up.skipped]
-                    out.write(
-                        MARKERS_TOPIC,
-                        markers_msg(backend, stamp, frame, up.obstacles, monitor.options['clearance'], skipped),
-                        m.stamp,
-                    )
-                if up.stop != stop_state:
-                    stop_state = up.stop
-                    out.write(STOP_TOPIC, bool_msg(backend, up.stop), m.stamp)
-                if m.stamp - last_diag >= 1_000_000_000:
-                    last_diag = m.stamp
-                    ok, text, values = monitor.status(up)
-                    status = ('obstacle_monitor', NODE_NAME, DIAG_OK if ok else DIAG_WARN, text, values)
-                    out.write('/diagnostics', diagnostic_array_msg(backend, m.stamp, [status]), m.stamp)
+            for topic, msg, stamp, qos in replay.feed(m):
+                out.write(topic, msg, stamp, qos)
     print(
-        f'obstacle-monitor-replay: {scans} scans, {changes} path changes, {monitor.stale_scans} scans without a pose',
+        f'obstacle-monitor-replay: {replay.scans} scans, {replay.changes} path changes, '
+        f'{replay.monitor.stale_scans} scans without a pose',
         file=sys.stderr,
     )
     return 0

@@ -16,9 +16,10 @@ from pathlib import Path
 
 import numpy as np
 
-from dragonfly_radar_driver.core.protocol import Cycle, Target
+from dragonfly_radar_driver.core.protocol import Cycle
 from dragonfly_radar_driver.core.scan import ScanConfig
 from dragonfly_radar_driver.messages import scan_msg
+from dragonfly_radar_driver.simulate import targets_from
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.geodesy import Datum, EnuFrame
@@ -109,10 +110,6 @@ def write_scenario(scenario: str, path: str | Path) -> Path:
                     status=STATUS_NO_FIX if lost else STATUS_FIX,
                 )
                 bag.write(FIX_TOPIC, fix, stamp, 'sensor')
-            targets = []
-            for px, py in obstacle_points(scenario, t, rng):
-                rng_m, az = math.hypot(px - x, py), math.degrees(math.atan2(py, px - x))
-                if rng_m <= cfg.range_max and abs(az) <= 60.0:
-                    targets.append(Target(len(targets), round(rng_m, 2), 0.0, 0.0, round(az, 1), 0.0))
+            targets = targets_from(obstacle_points(scenario, t, rng), x, 0.0, 0.0, range_max=cfg.range_max)
             bag.write(SCAN_TOPIC, scan_msg(backend, Cycle(stamp, tuple(targets)), cfg, 'radar_link'), stamp, 'sensor')
     return path

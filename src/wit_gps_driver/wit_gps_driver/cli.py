@@ -19,7 +19,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
 from wit_gps_driver.core.pipeline import WitPipeline, config_from
-from wit_gps_driver.messages import RAW_TOPIC, raw_bytes, reading_json, reading_message
+from wit_gps_driver.messages import RAW_TOPIC, raw_bytes, reading_json
 
 NODE_NAME = 'wit_gps_driver'
 CHUNK = 64  # bytes per synthetic read of a capture
@@ -69,8 +69,7 @@ def _main(argv: Sequence[str] | None) -> int:
         backend = RosbagsBackend(typestore())
         with BagWriter(args.out) as bag:
             for data, stamp in chunks:
-                for r in pipeline.feed(data, stamp):
-                    topic, msg = reading_message(backend, r, config.frames)
+                for topic, msg in pipeline.messages(backend, data, stamp):
                     bag.write(topic, msg, stamp, qos='sensor')
     s = pipeline.stream
     print(f'wit-gps-decode: {s.good} packets, {s.bad} rejected candidates, {s.skipped} bytes skipped', file=sys.stderr)

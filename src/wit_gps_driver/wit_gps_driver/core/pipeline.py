@@ -7,10 +7,11 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from lakecover_common.backend import MessageBackend
 from lakecover_common.params import ParamSpec, validate
 from wit_gps_driver.core.protocol import Scaling, StreamDecoder
 from wit_gps_driver.core.state import GpsImuState, Reading, Settings
-from wit_gps_driver.messages import Frames
+from wit_gps_driver.messages import Frames, reading_message
 
 PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('port', '/dev/ttyUSB0', 'serial device of the module'),
@@ -109,3 +110,7 @@ class WitPipeline:
         for rec in self.stream.feed(data):
             out.extend(self.state.update(rec, stamp))
         return out
+
+    def messages(self, backend: MessageBackend, data: bytes, stamp: int) -> list[tuple[str, Any]]:
+        """(topic, message) of every reading the bytes complete, as the node publishes them."""
+        return [reading_message(backend, r, self.config.frames) for r in self.feed(data, stamp)]

@@ -129,9 +129,7 @@ def read_bag(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
 
 def read_raw(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[RawMessage]:
     """Every message of ``topics`` (all when None) in receive-time order, still serialised."""
-    path = Path(path)
-    if not (path / 'metadata.yaml').exists() and not path.is_file():
-        raise LakecoverError(f'{path} is not a rosbag2 bag (no metadata.yaml)')
+    path = _bag_path(path)
     wanted = None if topics is None else set(topics)
     try:
         with AnyReader([path], default_typestore=typestore()) as reader:
@@ -141,6 +139,23 @@ def read_raw(path: str | Path, topics: Iterable[str] | None = None) -> Iterator[
                 yield RawMessage(conn.topic, conn.msgtype, stamp, bytes(raw), qos[conn.id])
     except (OSError, ValueError) as exc:
         raise LakecoverError(f'cannot read bag {path}: {exc}') from exc
+
+
+def bag_topics(path: str | Path) -> dict[str, str]:
+    """Topic → message type of every connection of a bag (nothing is read but the index)."""
+    path = _bag_path(path)
+    try:
+        with AnyReader([path], default_typestore=typestore()) as reader:
+            return {c.topic: c.msgtype for c in reader.connections}
+    except (OSError, ValueError) as exc:
+        raise LakecoverError(f'cannot read bag {path}: {exc}') from exc
+
+
+def _bag_path(path: str | Path) -> Path:
+    path = Path(path)
+    if not (path / 'metadata.yaml').exists() and not path.is_file():
+        raise LakecoverError(f'{path} is not a rosbag2 bag (no metadata.yaml)')
+    return path
 
 
 def _qos_name(conn: Any) -> QosName:

@@ -50,26 +50,38 @@ class WaterGrid:
 
 def occupancy_grid_msg(backend: MessageBackend, stamp: int, frame_id: str, grid: WaterGrid) -> Any:
     """``grid`` as nav_msgs/OccupancyGrid (row-major from the origin, 0 free, 100 blocked)."""
-    rows, cols = grid.water.shape
-    origin = backend.new(
+    cells = np.where(grid.water, FREE, BLOCKED).astype(np.int8)
+    return grid_values_msg(backend, stamp, frame_id, (grid.origin_x, grid.origin_y), grid.resolution, cells)
+
+
+def grid_values_msg(
+    backend: MessageBackend,
+    stamp: int,
+    frame_id: str,
+    origin: tuple[float, float],
+    resolution: float,
+    values: NDArray[np.int8],
+) -> Any:
+    """nav_msgs/OccupancyGrid of int8 ``values`` (rows north from the lower-left ``origin``, m)."""
+    rows, cols = values.shape
+    pose = backend.new(
         'geometry_msgs/msg/Pose',
-        position=backend.new('geometry_msgs/msg/Point', x=float(grid.origin_x), y=float(grid.origin_y), z=0.0),
+        position=backend.new('geometry_msgs/msg/Point', x=float(origin[0]), y=float(origin[1]), z=0.0),
         orientation=yaw_quaternion(backend, 0.0),
     )
     info = backend.new(
         'nav_msgs/msg/MapMetaData',
         map_load_time=time_msg(backend, stamp),
-        resolution=float(grid.resolution),
+        resolution=float(resolution),
         width=int(cols),
         height=int(rows),
-        origin=origin,
+        origin=pose,
     )
-    cells = np.where(grid.water, FREE, BLOCKED).astype(np.int8).ravel()
     return backend.new(
         'nav_msgs/msg/OccupancyGrid',
         header=header(backend, stamp, frame_id),
         info=info,
-        data=backend.array('int8', cells.tolist()),
+        data=backend.array('int8', np.asarray(values, dtype=np.int8).ravel().tolist()),
     )
 
 

@@ -112,6 +112,12 @@ def navsatfix_msg(
     )
 
 
+def fix_fields(msg: Any) -> tuple[int, float, float, bool]:
+    """(stamp ns, latitude, longitude, valid) of a NavSatFix of either runtime: valid means
+    STATUS_FIX or better."""
+    return stamp_ns(msg.header.stamp), float(msg.latitude), float(msg.longitude), int(msg.status.status) >= 0
+
+
 def diagnostic_array_msg(
     backend: MessageBackend,
     stamp: int,

@@ -16,8 +16,9 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from lakecover_common import cli
-from lakecover_sim.core.scenario import SAMPLE_DRIVE, simulate
+from lakecover_sim.core.scenario import SAMPLE_DRIVE
 from lakecover_sim.record import write_drive_bag
+from lakecover_sim.run import simulate
 
 MODES = ('stations',)
 

@@ -18,24 +18,17 @@ from dragonfly_radar_driver.messages import FRAMES_TOPIC, frame_msg
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, QosName
 from lakecover_common.types import typestore
-from lakecover_planner.messages import plan_datum, plan_navigable, plan_path
 from lakecover_sim.core.radar import frame_stamps
-from lakecover_sim.core.scenario import Drive
+from lakecover_sim.run import RADAR_FRAME_ID, Drive
 from wit_gps_driver.messages import RAW_TOPIC, raw_message
-
-PATH_TOPIC = '/lakecover/path'
-DATUM_TOPIC = '/lakecover/datum'
-NAVIGABLE_TOPIC = '/lakecover/navigable'
-RADAR_FRAME_ID = 'radar_link'
 
 
 def drive_messages(drive: Drive) -> Iterator[tuple[int, str, Any, QosName]]:
-    """(stamp, topic, message, QoS) of the drive in receive-time order (ties: plan, GPS, radar)."""
+    """(stamp, topic, message, QoS) of the drive in receive-time order (ties: plan, GPS, radar),
+    the order the closed loop fed them to the pipeline."""
     b = RosbagsBackend(typestore())
-    t0 = drive.scenario.t0_ns
-    yield t0, PATH_TOPIC, plan_path(b, drive.plan, t0), 'latched'
-    yield t0, DATUM_TOPIC, plan_datum(b, drive.plan, t0), 'latched'
-    yield t0, NAVIGABLE_TOPIC, plan_navigable(b, drive.plan, t0), 'latched'
+    for topic, msg in drive.planner:
+        yield drive.scenario.t0_ns, topic, msg, 'latched'
     gps = ((stamp, 0, i, RAW_TOPIC, data) for i, (stamp, data) in enumerate(drive.wit))
     frames = (
         (stamp, 1, i, FRAMES_TOPIC, frame)

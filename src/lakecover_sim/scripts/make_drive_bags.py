@@ -6,16 +6,16 @@ python src/lakecover_sim/scripts/make_drive_bags.py
 import shutil
 from pathlib import Path
 
-from lakecover_sim.core.scenario import simulate
+from lakecover_sim.core.scenario import DRIVE_PARAMS
 from lakecover_sim.record import write_drive_bag
 from lakecover_sim.replay import node_params, replay_bag
+from lakecover_sim.run import simulate
 
 if __name__ == '__main__':
-    here = Path(__file__).resolve().parents[1]
-    bags = here.parents[1] / 'bags'
+    bags = Path(__file__).resolve().parents[3] / 'bags'
     drive_bag, expected = bags / 'drive_sample', bags / 'drive_sample_expected'
     for target in (drive_bag, expected):
         shutil.rmtree(target, ignore_errors=True)
     print(write_drive_bag(simulate(), drive_bag, compress=True))
-    replay_bag(drive_bag, expected, node_params(here / 'config' / 'drive.yaml'), compress=True)
+    replay_bag(drive_bag, expected, node_params(DRIVE_PARAMS), compress=True)
     print(expected)

@@ -4,15 +4,15 @@ from collections import Counter
 from pathlib import Path
 
 import pytest
-from lakecover_sim.cli import main as sim_main
-from lakecover_sim.replay import main as replay_main
 
 from lakecover_common.bag import read_raw
+from lakecover_sim.cli import main as sim_main
+from lakecover_sim.replay import main as replay_main
 
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
 DRIVE = BAGS / 'drive_sample'
 EXPECTED = BAGS / 'drive_sample_expected'
-PARAMS = Path(__file__).resolve().parents[1] / 'config' / 'drive.yaml'
+PARAMS = Path(__file__).resolve().parents[1] / 'lakecover_sim' / 'data' / 'drive.yaml'
 
 
 def records(path):

@@ -4,12 +4,12 @@ import math
 
 import numpy as np
 import pytest
-from lakecover_sim.core.drive import STEP_S, BoatModel, Waypoint, drive
-from lakecover_sim.core.gps import GpsFaults, GpsNoise, wit_reads
-from lakecover_sim.core.radar import Scene, radar_cycles, shore_points
 
 from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
+from lakecover_sim.core.drive import STEP_S, Boat, BoatModel, NavError, Waypoint, drive
+from lakecover_sim.core.gps import GpsFaults, GpsNoise, WitSensor
+from lakecover_sim.core.radar import Scene, cycles_in_step, radar_cycle, shore_points
 from wit_gps_driver.core.pipeline import WitPipeline, config_from
 from wit_gps_driver.core.state import FixReading, ImuReading
 
@@ -60,27 +60,39 @@ def decode(reads):
     return out, pipe
 
 
+def states(path, **kw):
+    boat = Boat(path, BoatModel(), **kw)
+    out = []
+    while not boat.finished or len(out) < 10:
+        out.append(boat.step())
+    return out + [boat.step() for _ in range(250)]
+
+
 def test_wit_stream_rates_noise_dropout_and_outage():
     enu = EnuFrame(Datum(34.05, -81.2, 0.0))
-    track = drive([Waypoint(0.0, 0.0), Waypoint(120.0, 0.0)], BoatModel(), tail=5.0)
+    track = states([Waypoint(0.0, 0.0), Waypoint(120.0, 0.0)], nav=NavError(sigma=0.8, tau=60.0))
     faults = GpsFaults(dropout=(10.0, 12.0), outage=(20.0, 25.0))
-    readings, pipe = decode(wit_reads(track, enu, T0, noise=GpsNoise(sigma=0.8, white=0.3), faults=faults))
+    sensor = WitSensor(enu, T0, noise=GpsNoise(white=0.3), faults=faults)
+    readings, pipe = decode([sensor.read(s) for s in track])
     assert pipe.stream.bad == 0
     fixes = [r for r in readings if isinstance(r, FixReading)]
     imus = [r for r in readings if isinstance(r, ImuReading)]
-    seconds = track.duration
-    assert len(imus) == len(track.t) and len(imus) / seconds == pytest.approx(50.0, rel=0.01)
+    seconds = len(track) * STEP_S
+    assert len(imus) == len(track)  # 50 Hz
     t = np.array([(f.stamp - T0) / 1e9 for f in fixes])
     assert not np.any((t >= 10.0) & (t < 12.0))  # the dropout sends nothing
-    assert len(fixes) == pytest.approx(10.0 * (seconds - 2.0), abs=2)
+    assert len(fixes) == round(10.0 * (seconds - 2.0))  # 10 Hz otherwise
     out = [f for f, s in zip(fixes, t, strict=True) if 20.0 <= s < 25.0]
     assert len(out) == 50 and all(f.status < 0 for f in out)
     assert len({(f.latitude, f.longitude) for f in out}) == 1  # the last position, repeated
-    good = [f for f, s in zip(fixes, t, strict=True) if not 20.0 <= s < 25.0]
-    e, n, _ = enu.to_enu([f.longitude for f in good], [f.latitude for f in good])
-    k = np.rint((np.array([(f.stamp - T0) / 1e9 for f in good])) / STEP_S).astype(int)
-    err = np.hypot(e - track.x[k], n - track.y[k])
-    assert 0.2 < float(np.sqrt(np.mean(err**2))) < 3.0  # noisy, but metres, not tens
+    good = [(f, round(s / STEP_S)) for f, s in zip(fixes, t, strict=True) if not 20.0 <= s < 25.0]
+    e, n, _ = enu.to_enu([f.longitude for f, _ in good], [f.latitude for f, _ in good])
+    # the fix is the truth + the offset the autopilot steered on + 0.3 m white noise
+    wander = np.array([(track[k].x + track[k].ex, track[k].y + track[k].ey) for _, k in good])
+    white = np.hypot(e - wander[:, 0], n - wander[:, 1])
+    assert float(np.sqrt(np.mean(white**2))) == pytest.approx(0.3 * math.sqrt(2), rel=0.15)
+    offset = np.hypot([s.ex for s in track], [s.ey for s in track])
+    assert 0.1 < float(np.sqrt(np.mean(offset**2))) < 3.0
 
 
 def test_radar_sees_shore_and_buoy_through_the_driver_encoding():
@@ -89,8 +101,8 @@ def test_radar_sees_shore_and_buoy_through_the_driver_encoding():
     grid = WaterGrid(0.0, 0.0, 1.0, water)
     pts = shore_points(grid, 30.0, 100.0, 0.0, 100.0)  # 40 m to the shore ahead, 80 m at ±60°
     assert len(pts) == 13 and all(70.0 <= x <= 70.5 for x, _ in pts)
-    track = drive([Waypoint(30.0, 100.0), Waypoint(31.5, 100.0)], BoatModel(), tail=0.5)
-    cycles = radar_cycles(track, Scene(buoys=((40.0, 100.0),), water=grid, mount=(0.0, 0.0, 0.0)), T0)
-    assert [c[0] for c in cycles[:3]] == [T0, T0 + 50_000_000, T0 + 100_000_000]
-    frames = cycles[0][1]
+    state = states([Waypoint(30.0, 100.0), Waypoint(31.5, 100.0)])[0]
+    frames = radar_cycle(state, Scene(buoys=((40.0, 100.0),), water=grid, mount=(0.0, 0.0, 0.0)))
     assert len(frames) == 1 + 13 + 1 and frames[-1][0] == 0x500 + 63
+    # 20 Hz cycles over 50 Hz steps: 0, 50, 100 ms start in steps 0, 2 (40-60 ms), 5 (100-120 ms)
+    assert [list(cycles_in_step(k)) for k in range(6)] == [[0], [], [1], [], [], [2]]

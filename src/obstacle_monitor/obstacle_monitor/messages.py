@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from lakecover_common.backend import MessageBackend
-from lakecover_common.messages import Pose2D, header, quaternion_yaw, stamp_ns, yaw_quaternion
+from lakecover_common.messages import Pose2D, fix_fields, header, quaternion_yaw, stamp_ns, yaw_quaternion
 from obstacle_monitor.core.monitor import Monitor, ScanData, Update
 from obstacle_monitor.core.obstacles import Obstacle
 
@@ -32,11 +32,6 @@ def scan_data(msg: Any) -> ScanData:
         float(msg.range_max),
         [float(r) for r in msg.ranges],
     )
-
-
-def fix_data(msg: Any) -> tuple[int, float, float, bool]:
-    """(stamp, latitude, longitude, valid): valid means STATUS_FIX or better."""
-    return stamp_ns(msg.header.stamp), float(msg.latitude), float(msg.longitude), int(msg.status.status) >= 0
 
 
 def imu_yaw(msg: Any) -> tuple[int, float] | None:
@@ -120,7 +115,7 @@ def apply_input(monitor: Monitor, topic: str, msg: Any) -> Update | None:
     if topic == DATUM_TOPIC:
         monitor.on_datum(msg.latitude, msg.longitude, msg.altitude)
     elif topic == FIX_TOPIC:
-        monitor.tracker.on_fix(*fix_data(msg))
+        monitor.tracker.on_fix(*fix_fields(msg))
     elif topic == IMU_TOPIC:
         yaw = imu_yaw(msg)
         if yaw is not None:

@@ -8,6 +8,7 @@ and nodata are NaN. Grid coordinates are the file's own (CRS units, metres once 
 from __future__ import annotations
 
 import json
+import math
 import re
 from dataclasses import dataclass, replace
 from functools import lru_cache
@@ -363,6 +364,35 @@ def boundary_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
             part = hit if k == 0 else part & ~hit
         inside |= part
     return inside.reshape(bathy.shape)
+
+
+def seen_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
+    """Cells a seen-count raster (``lakecover-progress`` seen.tif) marks as seen (count > 0).
+
+    The raster must lie on the bathymetry's own grid (same shape, cell corners and CRS)."""
+    import rasterio
+    from rasterio.errors import RasterioError
+
+    try:
+        with rasterio.open(path) as ds:
+            counts = ds.read(1)
+            t, crs = ds.transform, ds.crs
+    except (OSError, RasterioError) as exc:
+        raise LakecoverError(f'cannot read seen raster {path}: {exc}') from exc
+    x0, y0 = bathy.x0 - bathy.dx / 2, bathy.y0 - bathy.dy / 2
+    same = (
+        counts.shape == bathy.shape
+        and all(
+            math.isclose(a, b, abs_tol=1e-6 * abs(bathy.dx))
+            for a, b in ((t.c, x0), (t.f, y0), (t.a, bathy.dx), (t.e, bathy.dy))
+        )
+        and (bathy.crs is None or (crs is not None and _parse_crs(crs.to_wkt()) == _parse_crs(bathy.crs)))
+    )
+    if not same:
+        raise LakecoverError(
+            f'seen raster {path} is not on the bathymetry grid ({bathy.shape[1]} x {bathy.shape[0]} cells)'
+        )
+    return np.asarray(counts) > 0
 
 
 def _polygons(doc: dict) -> list[list[list[list[float]]]]:

@@ -15,7 +15,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
-from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
+from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry, seen_mask
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
@@ -36,6 +36,7 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
+    ParamSpec('seen', '', 'raster of cells already seen (lakecover-progress seen.tif): plan only the rest'),
     ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
     ParamSpec(
         'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
@@ -148,13 +149,22 @@ def place_stations(survey: Survey, method: str, points: int, say: Callable[[str]
     return sigma.plan_sigma2d_sqrt(survey, points=points)
 
 
-def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = None) -> Plan:
-    """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines."""
+def make_plan(
+    values: Mapping[str, Any], say: Callable[[str], None] | None = None, seen: NDArray[np.bool_] | None = None
+) -> Plan:
+    """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines.
+
+    Cells already seen (``seen``, on the bathymetry grid, or the ``seen`` raster option) are
+    left out of the survey: only the rest is planned (the boat still navigates over them)."""
     say = say or (lambda _text: None)
     t0 = time.perf_counter()
     opts = resolve_options(values)
     bathy = load_input(opts)
     mask = boundary_mask(bathy, opts['boundary']) if opts['boundary'] else None
+    if opts['seen']:
+        seen = seen_mask(bathy, opts['seen']) | (False if seen is None else seen)
+    if seen is not None:
+        mask = ~seen if mask is None else mask & ~seen
     survey = make_survey(
         bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
     )

@@ -12,6 +12,7 @@ from when it first comes within the arrival radius. Ground velocity = water velo
 from __future__ import annotations
 
 import math
+import random
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -45,6 +46,14 @@ class BoatModel:
 
 
 @dataclass(frozen=True)
+class NavError:
+    """The GPS position's wandering offset: sigma (m, each axis) and correlation time (s)."""
+
+    sigma: float = 0.8
+    tau: float = 60.0
+
+
+@dataclass(frozen=True)
 class Track:
     """The boat's true state every ``STEP_S`` from ``t[0] = 0``: position (m), yaw (rad, ENU),
     yaw rate (rad/s), ground velocity (m/s), surge acceleration (m/s²), and which waypoint it
@@ -60,14 +69,151 @@ class Track:
     accel: NDArray[np.float64]
     target: NDArray[np.int64]
     holding: NDArray[np.bool_]
+    ex: NDArray[np.float64]  # GPS offset (m) the autopilot steered on
+    ey: NDArray[np.float64]
 
     @property
     def duration(self) -> float:
         return float(self.t[-1])
 
 
+@dataclass(frozen=True)
+class BoatState:
+    """One step of the track (see :class:`Track`)."""
+
+    t: float
+    x: float
+    y: float
+    yaw: float
+    yaw_rate: float
+    vx: float
+    vy: float
+    accel: float
+    target: int
+    holding: bool
+    ex: float
+    ey: float
+
+
 def _wrap(a: float) -> float:
     return math.atan2(math.sin(a), math.cos(a))
+
+
+class Boat:
+    """The boat stepped ``STEP_S`` at a time along a path that may be replaced on the way."""
+
+    def __init__(
+        self,
+        path: Sequence[Waypoint],
+        model: BoatModel,
+        *,
+        start: tuple[float, float, float] | None = None,
+        nav: NavError | None = None,
+        seed: int = 1,
+    ) -> None:
+        if not path:
+            raise ValueError('an empty path')
+        self.path = list(path)
+        self.model = model
+        self.i = 0
+        if start is None:  # at the first waypoint (done), facing the second
+            nxt = path[1] if len(path) > 1 else path[0]
+            start = (path[0].x, path[0].y, math.atan2(nxt.y - path[0].y, nxt.x - path[0].x))
+            self.i = 1 if path[0].dwell == 0 else 0
+        self.x, self.y, self.yaw = start
+        self.r = self.u = 0.0
+        self.held, self.holding = 0.0, False
+        self.prev = (self.x, self.y)
+        self.k = 0
+        self.done: list[Waypoint] = list(path[: self.i])  # waypoints reached, in order
+        self._rng = random.Random(seed)
+        sigma = 0.0 if nav is None else nav.sigma
+        self._decay = 1.0 if nav is None else math.exp(-STEP_S / nav.tau)
+        self._kick = sigma * math.sqrt(1.0 - self._decay**2)
+        self.ex, self.ey = self._rng.gauss(0.0, sigma), self._rng.gauss(0.0, sigma)
+
+    @property
+    def finished(self) -> bool:
+        return self.i >= len(self.path)
+
+    def set_path(self, path: Sequence[Waypoint], target: int) -> None:
+        """Follow ``path`` from its waypoint ``target``; a dwell under way goes on if its
+        waypoint is still on the new path at or after ``target``."""
+        current = self.path[self.i] if self.i < len(self.path) else None
+        new = list(path)
+        keep = next((j for j in range(target, len(new)) if new[j] == current), None) if self.holding else None
+        self.path = new
+        if keep is not None:
+            self.i = keep
+            return
+        self.i, self.holding = target, False
+        self.prev = (new[target - 1].x, new[target - 1].y) if 0 < target <= len(new) else (self.x, self.y)
+
+    def step(self) -> BoatState:
+        """The state now, then move on by one step."""
+        m = self.model
+        cx, cy = m.current
+        t = self.k * STEP_S
+        rng = self._rng
+        self.ex = self._decay * self.ex + rng.gauss(0.0, self._kick)
+        self.ey = self._decay * self.ey + rng.gauss(0.0, self._kick)
+        gx, gy = self.x + self.ex, self.y + self.ey  # where the GPS says the boat is
+        path = self.path
+        if self.i < len(path):
+            wp = path[self.i]
+            if not self.holding and math.hypot(wp.x - gx, wp.y - gy) <= m.arrive_radius:
+                self.holding, self.held = wp.dwell > 0, 0.0
+                if not self.holding:
+                    self._reached(wp)
+            if self.holding and self.held >= wp.dwell:
+                self.holding = False
+                self._reached(wp)
+        if self.holding:
+            wp = path[self.i]
+            wx, wy = -cx + m.hold_gain * (wp.x - gx), -cy + m.hold_gain * (wp.y - gy)
+            norm = math.hypot(wx, wy)
+            if norm > m.speed:
+                wx, wy = wx * m.speed / norm, wy * m.speed / norm
+            yaw_cmd = math.atan2(-cy, -cx) if math.hypot(cx, cy) > 1e-6 else self.yaw
+            r_cmd = max(-m.max_yaw_rate, min(m.max_yaw_rate, _wrap(yaw_cmd - self.yaw) / m.yaw_time_constant))
+            u_new = math.hypot(wx, wy)
+            self.held += STEP_S
+        else:
+            if self.i < len(path):
+                wp = path[self.i]
+                aim = _lookahead(self.prev, (wp.x, wp.y), (gx, gy), m.lookahead)
+                yaw_cmd = math.atan2(aim[1] - gy, aim[0] - gx)
+                dist = math.hypot(wp.x - gx, wp.y - gy)
+                slow = wp.dwell > 0 or self.i == len(path) - 1
+                u_cmd = min(m.speed, math.sqrt(2 * m.max_accel * dist)) if slow else m.speed
+                u_cmd *= max(0.2, math.cos(_wrap(yaw_cmd - self.yaw)))  # slow down in a sharp turn
+            else:
+                yaw_cmd, u_cmd = self.yaw, 0.0
+            r_cmd = max(-m.max_yaw_rate, min(m.max_yaw_rate, 2.0 * _wrap(yaw_cmd - self.yaw)))
+            du = max(-m.max_accel * STEP_S, min(m.max_accel * STEP_S, u_cmd - self.u))
+            u_new = self.u + du
+            wx, wy = u_new * math.cos(self.yaw), u_new * math.sin(self.yaw)
+        self.r += (r_cmd - self.r) * min(1.0, STEP_S / m.yaw_time_constant)
+        accel = (u_new - self.u) / STEP_S
+        self.u = u_new
+        vx, vy = wx + cx, wy + cy
+        target = self.i if self.i < len(path) else -1
+        state = BoatState(t, self.x, self.y, self.yaw, self.r, vx, vy, accel, target, self.holding, self.ex, self.ey)
+        self.x, self.y = self.x + vx * STEP_S, self.y + vy * STEP_S
+        self.yaw = _wrap(self.yaw + self.r * STEP_S)
+        self.k += 1
+        return state
+
+    def _reached(self, wp: Waypoint) -> None:
+        self.done.append(wp)
+        self.prev, self.i = (wp.x, wp.y), self.i + 1
+
+
+def track_of(states: Sequence[BoatState]) -> Track:
+    """The states as a :class:`Track` of arrays."""
+    cols = {f: [getattr(s, f) for s in states] for f in BoatState.__dataclass_fields__}
+    kinds = {'target': np.int64, 'holding': bool}
+    return Track(**{f: np.asarray(v, dtype=kinds.get(f, np.float64)) for f, v in cols.items()})
 
 
 def drive(
@@ -77,73 +223,22 @@ def drive(
     start: tuple[float, float, float] | None = None,
     max_time: float = 36_000.0,
     tail: float = 2.0,
+    nav: NavError | None = None,
+    seed: int = 1,
 ) -> Track:
     """Drive ``path`` from ``start`` (x, y, yaw; default: at the first waypoint facing the
-    second), ending ``tail`` s after the last waypoint is done (or at ``max_time``)."""
-    if not path:
-        raise ValueError('an empty path')
-    if start is None:
-        nxt = path[1] if len(path) > 1 else path[0]
-        start = (path[0].x, path[0].y, math.atan2(nxt.y - path[0].y, nxt.x - path[0].x))
-    x, y, yaw = start
-    r = u = 0.0
-    i, held, holding = 0, 0.0, False
-    prev = (x, y)
-    cx, cy = boat.current
-    rows: list[tuple[float, ...]] = []
+    second), ending ``tail`` s after the last waypoint is done (or at ``max_time``), steering
+    on a GPS position off by ``nav`` (None: on the truth); ``seed`` seeds that offset."""
+    b = Boat(path, boat, start=start, nav=nav, seed=seed)
+    states = []
     done_at = None
-    steps = round(max_time / STEP_S)
-    for k in range(steps + 1):
-        t = k * STEP_S
-        if done_at is not None and t - done_at >= tail:
+    while b.k * STEP_S <= max_time:
+        if done_at is None and b.finished:
+            done_at = b.k * STEP_S
+        if done_at is not None and b.k * STEP_S - done_at >= tail:
             break
-        if i < len(path):
-            wp = path[i]
-            dx, dy = wp.x - x, wp.y - y
-            dist = math.hypot(dx, dy)
-            if not holding and dist <= boat.arrive_radius:
-                holding, held = wp.dwell > 0, 0.0
-                if not holding:
-                    prev, i = (wp.x, wp.y), i + 1
-            if holding and held >= wp.dwell:
-                holding, prev, i = False, (wp.x, wp.y), i + 1
-        if i >= len(path) and done_at is None:
-            done_at = t
-        if holding:
-            wp = path[i]
-            wx, wy = -cx + boat.hold_gain * (wp.x - x), -cy + boat.hold_gain * (wp.y - y)
-            norm = math.hypot(wx, wy)
-            if norm > boat.speed:
-                wx, wy = wx * boat.speed / norm, wy * boat.speed / norm
-            yaw_cmd = math.atan2(-cy, -cx) if math.hypot(cx, cy) > 1e-6 else yaw
-            r_cmd = max(-boat.max_yaw_rate, min(boat.max_yaw_rate, _wrap(yaw_cmd - yaw) / boat.yaw_time_constant))
-            u_new = math.hypot(wx, wy)
-            held += STEP_S
-        else:
-            if i < len(path):
-                wp = path[i]
-                aim = _lookahead(prev, (wp.x, wp.y), (x, y), boat.lookahead)
-                yaw_cmd = math.atan2(aim[1] - y, aim[0] - x)
-                dist = math.hypot(wp.x - x, wp.y - y)
-                slow = wp.dwell > 0 or i == len(path) - 1
-                u_cmd = min(boat.speed, math.sqrt(2 * boat.max_accel * dist)) if slow else boat.speed
-                u_cmd *= max(0.2, math.cos(_wrap(yaw_cmd - yaw)))  # slow down in a sharp turn
-            else:
-                yaw_cmd, u_cmd = yaw, 0.0
-            r_cmd = max(-boat.max_yaw_rate, min(boat.max_yaw_rate, 2.0 * _wrap(yaw_cmd - yaw)))
-            du = max(-boat.max_accel * STEP_S, min(boat.max_accel * STEP_S, u_cmd - u))
-            u_new = u + du
-            wx, wy = u_new * math.cos(yaw), u_new * math.sin(yaw)
-        r += (r_cmd - r) * min(1.0, STEP_S / boat.yaw_time_constant)
-        accel = (u_new - u) / STEP_S
-        u = u_new
-        vx, vy = wx + cx, wy + cy
-        rows.append((t, x, y, yaw, r, vx, vy, accel, i if i < len(path) else -1, holding))
-        x, y = x + vx * STEP_S, y + vy * STEP_S
-        yaw = _wrap(yaw + r * STEP_S)
-    cols = list(zip(*rows, strict=True))
-    f = [np.asarray(c, dtype=np.float64) for c in cols[:8]]
-    return Track(*f, np.asarray(cols[8], dtype=np.int64), np.asarray(cols[9], dtype=bool))
+        states.append(b.step())
+    return track_of(states)
 
 
 def _lookahead(

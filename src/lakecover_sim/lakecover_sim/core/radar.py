@@ -16,7 +16,7 @@ import numpy as np
 from dragonfly_radar_driver.core.protocol import cycle_frames
 from dragonfly_radar_driver.simulate import HALF_FOV_DEG, targets_from
 from lakecover_common.gridmap import WaterGrid
-from lakecover_sim.core.drive import STEP_S, Track
+from lakecover_sim.core.drive import STEP_S, BoatState
 
 CYCLE_PERIOD_NS = 50_000_000  # 20 Hz
 FRAME_GAP_NS = 200_000  # between the frames of one cycle
@@ -70,32 +70,29 @@ def shore_points(water: WaterGrid, x: float, y: float, yaw: float, range_max: fl
     return out
 
 
-def radar_cycles(track: Track, scene: Scene, t0_ns: int) -> list[tuple[int, list[tuple[int, bytes]]]]:
-    """(stamp of the first frame, [(can_id, data)]) of every 20 Hz cycle along ``track``."""
+def radar_cycle(s: BoatState, scene: Scene) -> list[tuple[int, bytes]]:
+    """The (can_id, data) frames of the cycle the radar sends at the boat state ``s``."""
     mx, my, myaw = scene.mount
-    out = []
-    period_s = CYCLE_PERIOD_NS / 1e9
-    for c in range(int(track.duration / period_s) + 1):
-        t = c * period_s
-        k = min(len(track.t) - 1, round(t / STEP_S))
-        yaw = float(track.yaw[k])
-        rx = float(track.x[k]) + mx * math.cos(yaw) - my * math.sin(yaw)
-        ry = float(track.y[k]) + mx * math.sin(yaw) + my * math.cos(yaw)
-        ryaw = yaw + myaw
-        points = list(scene.buoys)
-        power = [BUOY_DB] * len(points)
-        for boat in scene.boats:
-            p = boat.at(t)
-            if p is not None:
-                points.append(p)
-                power.append(BOAT_DB)
-        if scene.water is not None:
-            shore = shore_points(scene.water, rx, ry, ryaw, scene.range_max)
-            points += shore
-            power += [SHORE_DB] * len(shore)
-        targets = targets_from(points, rx, ry, ryaw, range_max=scene.range_max, power_db=power)
-        out.append((t0_ns + c * CYCLE_PERIOD_NS, cycle_frames(targets)))
-    return out
+    c, sn = math.cos(s.yaw), math.sin(s.yaw)
+    rx, ry, ryaw = s.x + mx * c - my * sn, s.y + mx * sn + my * c, s.yaw + myaw
+    points = list(scene.buoys)
+    power = [BUOY_DB] * len(points)
+    for boat in scene.boats:
+        p = boat.at(s.t)
+        if p is not None:
+            points.append(p)
+            power.append(BOAT_DB)
+    if scene.water is not None:
+        shore = shore_points(scene.water, rx, ry, ryaw, scene.range_max)
+        points += shore
+        power += [SHORE_DB] * len(shore)
+    return cycle_frames(targets_from(points, rx, ry, ryaw, range_max=scene.range_max, power_db=power))
+
+
+def cycles_in_step(k: int) -> range:
+    """The radar cycles that start during boat step ``k`` (20 Hz cycles, 50 Hz steps)."""
+    step_ns, period = round(STEP_S * 1e9), CYCLE_PERIOD_NS
+    return range(-(-k * step_ns // period), -(-(k + 1) * step_ns // period))
 
 
 def frame_stamps(start: int, frames: Sequence[tuple[int, bytes]]) -> list[int]:

@@ -1,32 +1,34 @@
 """A survey drive: a planner plan on the sample lake, the boat driving it, and what it meets.
 
-The plan comes from the planner core (any mode whose route marks its dwell points); the
-boat drives its route, holding station ``dwell`` s at every station. The scene puts a moored
+The plan comes from the planner core (any mode whose route marks its dwell points: a
+generic path of waypoints, dwelling ``dwell`` s at every station). The scene puts a moored
 buoy on one leg, sends a boat across the route, and lets the radar see the shoreline.
 """
 
 from __future__ import annotations
 
 import itertools
-import json
 import math
-import tempfile
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
 from lakecover_common.errors import LakecoverError
-from lakecover_common.geodesy import EnuFrame
 from lakecover_planner.core.navmap import navigable_grid
-from lakecover_planner.core.planner import Plan, load_input, make_plan
+from lakecover_planner.core.planner import Plan, make_plan
 from lakecover_planner.core.samples import SAMPLE_LAKE_ORIGIN
 from lakecover_planner.core.survey import make_survey
-from lakecover_sim.core.drive import BoatModel, Track, Waypoint, drive
-from lakecover_sim.core.gps import GpsFaults, GpsNoise, wit_reads
-from lakecover_sim.core.radar import MovingBoat, Scene, radar_cycles
+from lakecover_sim.core.drive import BoatModel, NavError, Waypoint
+from lakecover_sim.core.gps import GpsFaults, GpsNoise
+from lakecover_sim.core.radar import MovingBoat, Scene
 
 T0_NS = 1_781_000_000 * 1_000_000_000  # 2026-06-09 10:13:20 UTC
+# x 198..240 m, y 194..228 m from the sample lake's lower-left corner, east of the big island
+DRIVE_AREA = Path(str(resources.files('lakecover_sim') / 'data' / 'drive_area.geojson'))
+# the nodes' parameters on the simulated boat (the monitor knows the radar mount)
+DRIVE_PARAMS = Path(str(resources.files('lakecover_sim') / 'data' / 'drive.yaml'))
 
 
 @dataclass(frozen=True)
@@ -34,8 +36,8 @@ class DriveScenario:
     """Everything a drive depends on; the same scenario gives the same drive, byte for byte."""
 
     plan_options: Mapping[str, Any]
-    area: tuple[float, float, float, float] | None  # x0, x1, y0, y1 (m from the sample lake's corner) or None
     boat: BoatModel = field(default_factory=BoatModel)
+    nav: NavError = field(default_factory=NavError)
     noise: GpsNoise = field(default_factory=GpsNoise)
     faults: GpsFaults = field(default_factory=GpsFaults)
     buoy_leg: int | None = None  # a moored buoy half-way along this leg of the route
@@ -54,8 +56,8 @@ SAMPLE_DRIVE = DriveScenario(
         'speed': 1.5,
         'start_x': SAMPLE_LAKE_ORIGIN[0] + 196.0,
         'start_y': SAMPLE_LAKE_ORIGIN[1] + 192.0,
+        'boundary': str(DRIVE_AREA),
     },
-    area=(198.0, 240.0, 194.0, 228.0),
     boat=BoatModel(speed=1.5, current=(0.12, -0.08)),
     faults=GpsFaults(dropout=(30.0, 32.0), outage=(50.0, 54.0)),
     buoy_leg=4,
@@ -63,41 +65,9 @@ SAMPLE_DRIVE = DriveScenario(
 )
 
 
-@dataclass(frozen=True)
-class Drive:
-    """A simulated drive: the plan, the boat's true track, and what the sensors sent."""
-
-    scenario: DriveScenario
-    plan: Plan
-    mission: list[Waypoint]
-    track: Track
-    scene: Scene
-    wit: list[tuple[int, bytes]]  # (stamp, bytes) of each serial read
-    radar: list[tuple[int, list[tuple[int, bytes]]]]  # (first-frame stamp, frames) of each cycle
-
-
-def area_geojson(plan_options: Mapping[str, Any], area: tuple[float, float, float, float], path: Path) -> Path:
-    """Write the survey area (a rectangle of the sample lake, m from its corner) as GeoJSON lon/lat."""
-    bathy = load_input({'sample': plan_options.get('sample', ''), 'bathymetry': plan_options.get('bathymetry', '')})
-    ox, oy = SAMPLE_LAKE_ORIGIN
-    x0, x1, y0, y1 = area
-    xs = [ox + x0, ox + x1, ox + x1, ox + x0, ox + x0]
-    ys = [oy + y0, oy + y0, oy + y1, oy + y1, oy + y0]
-    lon, lat = bathy.to_lonlat(xs, ys)
-    ring = [[round(float(a), 8), round(float(b), 8)] for a, b in zip(lon, lat, strict=True)]
-    doc = {'type': 'Polygon', 'coordinates': [ring]}
-    path.write_text(json.dumps(doc))
-    return path
-
-
 def plan_drive(scenario: DriveScenario) -> Plan:
-    """The scenario's plan (the planner core, restricted to its area)."""
-    opts = dict(scenario.plan_options)
-    if scenario.area is None:
-        return make_plan(opts)
-    with tempfile.TemporaryDirectory() as tmp:
-        opts['boundary'] = str(area_geojson(opts, scenario.area, Path(tmp) / 'area.geojson'))
-        return make_plan(opts)
+    """The scenario's plan (the planner core)."""
+    return make_plan(scenario.plan_options)
 
 
 def mission(plan: Plan) -> list[Waypoint]:
@@ -144,17 +114,3 @@ def _crossing_boat(route: list[Waypoint], t_cross: float, v: float, speed: float
             return MovingBoat(cx - 30.0 * nx, cy - 30.0 * ny, v * nx, v * ny, t_cross - half, t_cross + half)
         left -= need
     raise LakecoverError('the route is empty')
-
-
-def simulate(scenario: DriveScenario = SAMPLE_DRIVE, plan: Plan | None = None) -> Drive:
-    """Plan (unless given), drive and record one scenario."""
-    plan = plan or plan_drive(scenario)
-    if plan.datum is None:
-        raise LakecoverError('the drive simulator needs a georeferenced bathymetry (a datum)')
-    route = mission(plan)
-    track = drive(route, scenario.boat)
-    scene = make_scene(scenario, plan, route)
-    enu = EnuFrame(plan.datum)
-    wit = wit_reads(track, enu, scenario.t0_ns, noise=scenario.noise, faults=scenario.faults, seed=scenario.seed)
-    radar = radar_cycles(track, scene, scenario.t0_ns)
-    return Drive(scenario, plan, route, track, scene, wit, radar)

@@ -1,0 +1,108 @@
+"""``lakecover-progress``: how much of the lakebed a recorded drive saw, and what is left.
+
+    lakecover-progress BAG (--bathymetry FILE | --sample lake) --out DIR [--params-file YAML] [options]
+
+BAG is a drive bag: decoded (gps/fix, the planner's path and datum, the monitor's safe path)
+or raw (gps/raw and radar CAN frames, replayed through the drivers and the monitor first).
+DIR gets progress.json (fraction seen, stations visited and skipped and why, boat time
+against the plan's estimate), seen.png, holes.geojson (the unseen cells) and seen.tif, which
+``lakecover-plan --seen DIR/seen.tif`` takes as the area already covered. Options are the
+planner's (the same sensor model, from the same parameters file) and the progress node's.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+from lakecover_common import cli
+from lakecover_common.errors import LakecoverError
+from lakecover_common.params import load_ros_params
+from lakecover_planner.core.samples import SAMPLES
+from lakecover_progress.bagfeed import apply, drive_messages
+from lakecover_progress.core.progress import PARAMS, Progress
+from lakecover_progress.export import write_outputs
+from lakecover_sim.replay import node_params
+
+NODE_NAME = 'lakecover_progress'
+_SPECIAL = {'bathymetry', 'sample', 'start_x', 'start_y', 'seen'}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog='lakecover-progress', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    p.add_argument('bag', type=Path, help='drive bag (decoded or raw)')
+    p.add_argument('--bathymetry', help='bathymetry file the drive was planned on')
+    p.add_argument('--sample', choices=sorted(SAMPLES), help='or the bundled sample lakebed it was planned on')
+    p.add_argument('--out', type=Path, required=True, metavar='DIR', help='output directory')
+    p.add_argument('--params-file', type=Path, metavar='YAML', help=f'ROS 2 parameters file (node {NODE_NAME})')
+    p.add_argument('--no-plot', action='store_true', help='skip seen.png')
+    for spec in PARAMS:
+        if spec.name in _SPECIAL:
+            continue
+        flag = '--' + spec.name.replace('_', '-')
+        if isinstance(spec.default, bool):
+            p.add_argument(flag, action='store_true', default=None, help=spec.description)
+        elif spec.choices:
+            p.add_argument(flag, choices=spec.choices, help=spec.description)
+        else:
+            p.add_argument(flag, type=type(spec.default), help=f'{spec.description} (default {spec.default!r})')
+    return p
+
+
+def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
+    """Progress options: sample defaults < parameters file < command line."""
+    values: dict[str, Any] = {}
+    if args.sample:
+        values.update(SAMPLES[args.sample].defaults)
+        values['sample'] = args.sample
+    if args.params_file:
+        values.update(load_ros_params(args.params_file, NODE_NAME))
+    for spec in PARAMS:
+        given = getattr(args, spec.name, None)
+        if spec.name not in _SPECIAL and given is not None:
+            values[spec.name] = given
+    if args.bathymetry:
+        values['bathymetry'] = args.bathymetry
+    return values
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    args = build_parser().parse_args(argv)
+    if not args.bag.exists():
+        raise LakecoverError(f'{args.bag} does not exist')
+    progress = Progress(options_from_args(args))
+    estimate = None
+    replay = node_params(args.params_file) if args.params_file else None
+    for m in drive_messages(args.bag, replay):
+        apply(progress, m)
+        if estimate is None and progress.poses and progress.frames is not None:
+            estimate = progress.remaining_time()
+    if progress.frames is None:
+        raise LakecoverError(f'{args.bag} has no datum (/lakecover/datum): the track cannot be placed on the map')
+    if not progress.track:
+        raise LakecoverError(f'{args.bag} has no valid GPS fix')
+    written = write_outputs(args.out, progress, estimate, plot=not args.no_plot)
+    s = progress.summary()
+    print(
+        f'{100 * s.fraction_seen:.2f} % of the surveyed lakebed seen ({s.seen_cells} of {s.surveyed_cells} cells); '
+        f'{s.visited} stations visited, {s.passed} passed, {s.skipped} skipped, {s.pending} left'
+    )
+    est = 'no plan estimate' if estimate is None else f'plan estimate {estimate:.0f} s'
+    print(f'boat time {s.boat_time_s:.0f} s ({est}), {s.distance_m:.0f} m driven, {s.remaining_time_s:.0f} s left')
+    for h in progress.history:
+        if h['state'] == 'skipped':
+            print(f'skipped ({h["pose"].x:.1f}, {h["pose"].y:.1f}): {h["reason"]}')
+    for path in written:
+        print(path)
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    return cli.run(_main, argv)
+
+
+if __name__ == '__main__':
+    sys.exit(main())

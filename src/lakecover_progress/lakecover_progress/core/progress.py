@@ -1,0 +1,294 @@
+"""Coverage progress along the boat's real track: which lakebed cells the sensor has seen.
+
+Grids are metric (the planner's georeferenced grids are: UTM), so grid units are metres.
+The sensor model is the planner's (a cone of ``half_angle_deg`` from ``draft`` sees a disc of
+radius ``(depth − draft)·tanθ``; water shallower than ``min_depth`` is not surveyed), on the
+same bathymetry grid, so "seen" means what the planner means by it.
+
+* ``stations`` mode: a waypoint of the path is being surveyed while valid fixes put the boat
+  within ``dwell_tolerance`` m of it (fixes outside it, or none, for up to 1 s do not break
+  the dwell, but do not count either); once it has stayed there ``dwell`` s the station is
+  *visited* and the cells seen from the mean of those fixes count one more time. A waypoint the
+  boat comes near but leaves sooner is *passed* (pass points are passed by design); waypoints
+  the boat leaves behind without coming near are *skipped*, with the reason (the obstacle
+  monitor dropped them from its safe path, or the boat did not come within the tolerance).
+* ``lines`` mode: every valid fix sees its footprint; a cell's count goes up once per pass
+  (fixes in a row that see it count once).
+
+Waypoints are the path's poses in order; what is left is the pending waypoints from the
+first one not yet done, and the time it takes at survey ``speed`` with ``dwell`` at each.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.spatial import cKDTree
+
+from lakecover_common.errors import LakecoverError
+from lakecover_common.geodesy import Datum
+from lakecover_common.messages import Pose2D
+from lakecover_common.params import ParamSpec, validate
+from lakecover_planner.core.bathymetry import boundary_mask
+from lakecover_planner.core.coverage import seen_by
+from lakecover_planner.core.planner import PARAMS as PLAN_PARAMS
+from lakecover_planner.core.planner import Plan, load_input, make_plan, resolve_options
+from lakecover_planner.core.survey import Survey, make_survey
+from lakecover_progress.core.frames import GridFrames
+
+MODES = ('stations', 'lines')
+PENDING, VISITED, PASSED, SKIPPED = 0, 1, 2, 3
+MAX_FIX_GAP_NS = 1_000_000_000  # a dwell survives fixes outside the tolerance, or none, this long
+NEAREST = 8  # waypoints looked at around each fix
+
+PARAMS: tuple[ParamSpec, ...] = (
+    *PLAN_PARAMS,
+    ParamSpec(
+        'dwell_tolerance', 2.0, 'a station counts while the boat is within this of it (m)', low=0.0, open_low=True
+    ),
+    ParamSpec('mode', 'stations', 'stations: seen while dwelling; lines: seen along the whole track', choices=MODES),
+)
+
+
+@dataclass(frozen=True)
+class Summary:
+    """What has been done so far."""
+
+    fraction_seen: float  # of the surveyed cells
+    seen_cells: int
+    surveyed_cells: int
+    visited: int  # stations dwelt at
+    passed: int  # waypoints come near without the dwell
+    skipped: int
+    pending: int
+    remaining_time_s: float  # at survey speed, dwells included
+    boat_time_s: float  # from the first valid fix to the last
+    distance_m: float  # along the valid fixes
+
+    def as_dict(self) -> dict[str, float | int]:
+        return dict(vars(self))
+
+
+@dataclass
+class _Dwell:
+    index: int
+    start: int
+    last: int
+    sx: float = 0.0
+    sy: float = 0.0
+    n: int = 0
+
+
+class Progress:
+    """Seen cells, waypoint states and what is left; fed the datum, the path and fixes in time order."""
+
+    def __init__(self, values: Mapping[str, Any], survey: Survey | None = None) -> None:
+        own = {s.name for s in PARAMS} - {s.name for s in PLAN_PARAMS}
+        v = validate(PARAMS, values)
+        self.options = v
+        self.plan_options = resolve_options({k: x for k, x in v.items() if k not in own})
+        self.survey = survey or survey_of(self.plan_options)
+        self.counts = np.zeros(self.survey.surveyed.shape, dtype=np.int32)
+        self._last_pass = np.full(self.counts.size, -2, dtype=np.int64)
+        self._fix_index = 0
+        self.frames: GridFrames | None = None
+        self.poses: list[Pose2D] = []
+        self.grid_xy = np.zeros((0, 2))
+        self.state = np.zeros(0, dtype=np.int8)
+        self.reasons: dict[int, str] = {}
+        self.cursor = 0
+        self.dropped: set[int] = set()  # waypoints the monitor's safe path leaves out
+        self.totals = {'visited': 0, 'passed': 0, 'skipped': 0}
+        self.history: list[dict[str, Any]] = []  # visited / skipped waypoints of earlier paths too
+        self.position: tuple[float, float] | None = None  # grid units
+        self.track: list[tuple[float, float]] = []  # every valid fix, grid units
+        self._tree: cKDTree | None = None
+        self._dwell: _Dwell | None = None
+        self._first: int | None = None
+        self._last: int | None = None
+        self.distance = 0.0
+
+    # inputs -------------------------------------------------------------------------------------
+
+    def on_datum(self, latitude: float, longitude: float, altitude: float = 0.0) -> None:
+        self.frames = GridFrames(self.survey.bathy, Datum(float(latitude), float(longitude), float(altitude)))
+        if self.poses:
+            self.on_path(self.poses)
+
+    def on_path(self, poses: Sequence[Pose2D]) -> None:
+        """A new path to follow (the plan, or a replanned remainder): its waypoints start pending."""
+        self.poses = list(poses)
+        n = len(self.poses)
+        self.state = np.zeros(n, dtype=np.int8)
+        self.reasons = {}
+        self.cursor = 0
+        self.dropped = set()
+        self._dwell = None
+        if self.frames is None or n == 0:
+            self.grid_xy, self._tree = np.zeros((0, 2)), None
+            return
+        self.grid_xy = self.frames.map_to_grid([p.x for p in self.poses], [p.y for p in self.poses])
+        self._tree = cKDTree(self.grid_xy)
+
+    def on_safe_path(self, poses: Sequence[Pose2D]) -> None:
+        """The monitor's safe path: waypoints missing from it are being skipped for an obstacle."""
+        kept = {(round(p.x, 3), round(p.y, 3)) for p in poses}
+        self.dropped = {i for i, p in enumerate(self.poses) if (round(p.x, 3), round(p.y, 3)) not in kept}
+
+    def on_fix(self, stamp: int, latitude: float, longitude: float, valid: bool) -> None:
+        """One GPS fix (ns, deg); fixes without a valid position only break a dwell."""
+        if not valid or self.frames is None:
+            return
+        x, y = self.frames.fix_to_grid(longitude, latitude)[0]
+        x, y = float(x), float(y)
+        if self.position is not None and self._last is not None:
+            self.distance += math.hypot(x - self.position[0], y - self.position[1])
+        self.position = (x, y)
+        self.track.append(self.position)
+        self._first = stamp if self._first is None else self._first
+        self._last = stamp
+        self._fix_index += 1
+        if self.options['mode'] == 'lines':
+            self._see_along(x, y)
+        near = self._near(x, y)
+        if self.options['mode'] == 'lines':
+            if near is not None:
+                self._finish(near, VISITED)
+            return
+        self._dwell_at(near, x, y, stamp)
+
+    # the two modes ------------------------------------------------------------------------------
+
+    def _see_along(self, x: float, y: float) -> None:
+        cells = seen_by(self.survey, x, y)
+        new = cells[self._last_pass[cells] < self._fix_index - 1]
+        self.counts.ravel()[new] += 1
+        self._last_pass[cells] = self._fix_index
+
+    def _near(self, x: float, y: float) -> int | None:
+        """The first pending waypoint within the tolerance (None if none)."""
+        if self._tree is None:
+            return None
+        tol = self.options['dwell_tolerance']
+        k = min(NEAREST, len(self.poses))
+        dist, idx = self._tree.query((x, y), k=k, distance_upper_bound=tol)
+        found = [int(i) for d, i in zip(np.atleast_1d(dist), np.atleast_1d(idx), strict=True) if math.isfinite(d)]
+        pending = sorted(i for i in found if self.state[i] == PENDING)
+        return pending[0] if pending else None
+
+    def _dwell_at(self, near: int | None, x: float, y: float, stamp: int) -> None:
+        d = self._dwell
+        if d is not None and near != d.index:
+            if near is None and stamp - d.last <= MAX_FIX_GAP_NS:
+                return  # a fix just outside the tolerance (GPS noise) does not end the dwell
+            self._finish(d.index, PASSED)  # left before the dwell was done
+            d = self._dwell = None
+        if near is None:
+            return
+        if d is not None and stamp - d.last > MAX_FIX_GAP_NS:
+            d = self._dwell = _Dwell(near, stamp, stamp)  # no valid fix for a while: start again
+        if d is None:
+            d = self._dwell = _Dwell(near, stamp, stamp)
+        d.last = stamp
+        d.sx, d.sy, d.n = d.sx + x, d.sy + y, d.n + 1
+        if (stamp - d.start) / 1e9 >= self.options['dwell']:
+            cells = seen_by(self.survey, d.sx / d.n, d.sy / d.n)
+            self.counts.ravel()[cells] += 1
+            self._dwell = None
+            self._finish(d.index, VISITED)
+
+    def _finish(self, index: int, state: int) -> None:
+        """Waypoint ``index`` is done (visited or passed); pending ones before it are skipped.
+        One the monitor had dropped and the boat only passed counts as skipped for it."""
+        if state == PASSED and index in self.dropped:
+            self._skip(index, 'dropped by the obstacle monitor')
+            self.cursor = max(self.cursor, index + 1)
+            return
+        self.state[index] = state
+        self.totals['visited' if state == VISITED else 'passed'] += 1
+        self.history.append({'pose': self.poses[index], 'state': 'visited' if state == VISITED else 'passed'})
+        for i in range(self.cursor, index):
+            if self.state[i] == PENDING:
+                self._skip(
+                    i, 'dropped by the obstacle monitor' if i in self.dropped else 'not reached within tolerance'
+                )
+        self.cursor = max(self.cursor, index + 1)
+
+    def _skip(self, index: int, why: str) -> None:
+        self.state[index] = SKIPPED
+        self.reasons[index] = why
+        self.totals['skipped'] += 1
+        self.history.append({'pose': self.poses[index], 'state': 'skipped', 'reason': why})
+
+    # outputs ------------------------------------------------------------------------------------
+
+    def seen(self) -> NDArray[np.bool_]:
+        """Surveyed cells seen at least once."""
+        return self.survey.surveyed & (self.counts > 0)
+
+    def remaining(self) -> list[Pose2D]:
+        """The pending waypoints from the first one not yet done, in order."""
+        return [p for i, p in enumerate(self.poses) if i >= self.cursor and self.state[i] == PENDING]
+
+    def remaining_time(self) -> float:
+        """Seconds to drive the remaining waypoints from the boat at survey speed, with the dwells."""
+        rest = [i for i in range(self.cursor, len(self.poses)) if self.state[i] == PENDING]
+        if not rest:
+            return 0.0
+        pts = self.grid_xy[rest]
+        if self.position is not None:
+            pts = np.vstack([self.position, pts])
+        length = float(np.hypot(*np.diff(pts, axis=0).T).sum())
+        dwell = self.options['dwell'] if self.options['mode'] == 'stations' else 0.0
+        return length / self.options['speed'] + dwell * len(rest)
+
+    def summary(self) -> Summary:
+        seen = int(self.seen().sum())
+        total = int(self.survey.surveyed.sum())
+        pending = int(np.count_nonzero(self.state[self.cursor :] == PENDING))
+        boat = 0.0 if self._first is None else (self._last - self._first) / 1e9
+        return Summary(
+            seen / total,
+            seen,
+            total,
+            self.totals['visited'],
+            self.totals['passed'],
+            self.totals['skipped'],
+            pending,
+            self.remaining_time(),
+            boat,
+            self.distance,
+        )
+
+    # replanning ---------------------------------------------------------------------------------
+
+    def replan(self, say: Callable[[str], None] | None = None) -> Plan:
+        """Plan the still-unseen cells from the boat's position with the planner core and the
+        same options (its route, ``map_route``, in this path's map frame)."""
+        if self.position is None or self.frames is None:
+            raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
+        if not (self.survey.surveyed & ~self.seen()).any():
+            raise LakecoverError('every surveyed cell has been seen: nothing left to plan')
+        opts = dict(self.plan_options, start_x=self.position[0], start_y=self.position[1], closed=False)
+        plan = make_plan(opts, say, seen=self.seen())
+        xy = self.frames.grid_to_map(plan.route.xy[:, 0], plan.route.xy[:, 1])
+        return dataclasses.replace(plan, datum=self.frames.datum, map_route=xy)
+
+
+def survey_of(plan_options: Mapping[str, Any]) -> Survey:
+    """The planner's survey (sensor model, masks) for the options."""
+    bathy = load_input(plan_options)
+    mask = boundary_mask(bathy, plan_options['boundary']) if plan_options['boundary'] else None
+    return make_survey(
+        bathy,
+        half_angle_deg=plan_options['half_angle_deg'],
+        draft=plan_options['draft'],
+        min_depth=plan_options['min_depth'],
+        boundary=mask,
+    )

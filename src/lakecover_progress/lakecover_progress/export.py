@@ -1,0 +1,102 @@
+"""Progress outputs: the seen-count raster (the planner's ``--seen``), the holes as GeoJSON, the report."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_progress.core.progress import Progress
+
+
+def _transform(bathy: Bathymetry) -> Any:
+    from rasterio.transform import Affine
+
+    return Affine(bathy.dx, 0.0, bathy.x0 - bathy.dx / 2, 0.0, bathy.dy, bathy.y0 - bathy.dy / 2)
+
+
+def write_seen_raster(path: str | Path, bathy: Bathymetry, counts: NDArray[np.int32]) -> Path:
+    """Seen counts (uint16, 0 = unseen) on the bathymetry's grid, with its CRS."""
+    import rasterio
+
+    path = Path(path)
+    with rasterio.open(
+        path,
+        'w',
+        driver='GTiff',
+        width=bathy.shape[1],
+        height=bathy.shape[0],
+        count=1,
+        dtype='uint16',
+        crs=bathy.crs,
+        transform=_transform(bathy),
+        compress='deflate',
+    ) as ds:
+        ds.write(np.clip(counts, 0, 65535).astype(np.uint16), 1)
+        ds.update_tags(1, meaning='times each lakebed cell was seen by the sensor')
+    return path
+
+
+def holes_geojson(bathy: Bathymetry, unseen: NDArray[np.bool_]) -> dict[str, Any]:
+    """The unseen surveyed cells as GeoJSON polygons (WGS 84 lon/lat), with their area (m²)."""
+    from rasterio.features import shapes
+
+    features = []
+    for geom, _value in shapes(unseen.astype(np.uint8), mask=unseen, transform=_transform(bathy), connectivity=8):
+        rings = []
+        for ring in geom['coordinates']:
+            xy = np.asarray(ring, dtype=float)
+            lon, lat = bathy.to_lonlat(xy[:, 0], xy[:, 1])
+            rings.append([[round(float(a), 8), round(float(b), 8)] for a, b in zip(lon, lat, strict=True)])
+        outer = np.asarray(geom['coordinates'][0], dtype=float)
+        area = 0.5 * abs(float(np.dot(outer[:-1, 0], outer[1:, 1]) - np.dot(outer[1:, 0], outer[:-1, 1])))
+        features.append(
+            {
+                'type': 'Feature',
+                'properties': {'area_m2': round(area, 2)},
+                'geometry': {'type': 'Polygon', 'coordinates': rings},
+            }
+        )
+    return {'type': 'FeatureCollection', 'features': features}
+
+
+def report(progress: Progress, plan_estimate_s: float | None) -> dict[str, Any]:
+    """The progress as a JSON-able dict: the summary, and every skipped waypoint with its reason."""
+    skipped = [
+        {'x': h['pose'].x, 'y': h['pose'].y, 'reason': h['reason']} for h in progress.history if h['state'] == 'skipped'
+    ]
+    out: dict[str, Any] = dict(progress.summary().as_dict())
+    out['plan_estimate_s'] = plan_estimate_s
+    out['skipped_waypoints'] = skipped
+    out['options'] = {
+        k: progress.options[k]
+        for k in ('mode', 'half_angle_deg', 'draft', 'min_depth', 'dwell', 'dwell_tolerance', 'speed')
+    }
+    return out
+
+
+def write_outputs(
+    out: str | Path, progress: Progress, plan_estimate_s: float | None, *, plot: bool = True
+) -> list[Path]:
+    """progress.json, seen.tif, holes.geojson and (with ``plot``) seen.png in ``out``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    bathy = progress.survey.bathy
+    unseen = progress.survey.surveyed & ~progress.seen()
+    written = [
+        out / 'progress.json',
+        write_seen_raster(out / 'seen.tif', bathy, progress.counts),
+        out / 'holes.geojson',
+    ]
+    written[0].write_text(json.dumps(report(progress, plan_estimate_s), indent=1))
+    written[2].write_text(json.dumps(holes_geojson(bathy, unseen)))
+    if plot:
+        from lakecover_progress.plot import plot_progress
+
+        plot_progress(progress, out / 'seen.png')
+        written.append(out / 'seen.png')
+    return written

@@ -1,0 +1,147 @@
+"""Progress from hand-made tracks, against cells counted by hand; the remainder replanned."""
+
+import math
+
+import numpy as np
+import pytest
+
+from lakecover_common.geodesy import Datum
+from lakecover_common.messages import Pose2D
+from lakecover_planner.core.bathymetry import load_bathymetry, write_depth_geotiff
+from lakecover_planner.core.coverage import seen_counts
+from lakecover_progress.core.frames import GridFrames
+from lakecover_progress.core.progress import Progress
+
+NS = 1_000_000_000
+ORIGIN = (481_500.0, 3_767_600.0)  # UTM 17N, lower-left corner
+SIZE = 40  # cells of 1 m
+DEPTH = 2.5  # m: at θ = 45° every footprint has a 2.5 m radius
+
+
+@pytest.fixture
+def flat_lake(tmp_path):
+    """(path of a 40 m × 40 m, 2.5 m deep lake GeoTIFF, its datum at the centre, its Bathymetry)."""
+    path = tmp_path / 'flat.tif'
+    write_depth_geotiff(path, np.full((SIZE, SIZE), DEPTH), 'EPSG:32617', (ORIGIN[0], ORIGIN[1] + SIZE), 1.0)
+    bathy = load_bathymetry(path, all_water=True)
+    lon, lat = bathy.to_lonlat(ORIGIN[0] + SIZE / 2, ORIGIN[1] + SIZE / 2)
+    return path, Datum(float(lat), float(lon), 0.0), bathy
+
+
+T0 = 1_781_000_000 * NS
+
+
+def options(path, **kw):
+    return dict(bathymetry=str(path), all_water=True, half_angle_deg=45.0, dwell=4.0, speed=1.0, **kw)
+
+
+def disc(cx, cy, r=2.5):
+    """Hand count: cells (row, col) whose centre is within r of (cx, cy), grid offset from the corner."""
+    cells = set()
+    for row in range(SIZE):
+        for col in range(SIZE):
+            x, y = col + 0.5, SIZE - row - 0.5  # row 0 is the top
+            if (x - cx) ** 2 + (y - cy) ** 2 <= r * r:
+                cells.add((row, col))
+    return cells
+
+
+class Feeder:
+    def __init__(self, progress, frames):
+        self.p, self.frames, self.t = progress, frames, T0
+
+    def at(self, x, y, seconds, valid=True, step=0.1):
+        """Fixes at corner-relative (x, y) m for ``seconds`` at 10 Hz."""
+        for _ in range(round(seconds / step)):
+            lon, lat = self.frames.bathy.to_lonlat(ORIGIN[0] + x, ORIGIN[1] + y)
+            self.p.on_fix(self.t, float(lat), float(lon), valid)
+            self.t += round(step * NS)
+
+    def line(self, a, b, speed=1.0, step=0.1):
+        n = round(math.hypot(b[0] - a[0], b[1] - a[1]) / (speed * step))
+        for i in range(n + 1):
+            f = i / n
+            self.at(a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]), step)
+
+
+def start(path, datum, poses_xy, **kw):
+    p = Progress(options(path, **kw))
+    p.on_datum(datum.latitude, datum.longitude)
+    frames = GridFrames(p.survey.bathy, datum)
+    m = frames.grid_to_map([ORIGIN[0] + x for x, _ in poses_xy], [ORIGIN[1] + y for _, y in poses_xy])
+    p.on_path([Pose2D(float(x), float(y), 0.0) for x, y in m])
+    return p, Feeder(p, frames)
+
+
+def seen_cells(p):
+    return {(int(r), int(c)) for r, c in zip(*np.nonzero(p.counts), strict=True)}
+
+
+def test_stations_seen_while_dwelling_match_the_hand_count(flat_lake):
+    path, datum, _ = flat_lake
+    a, b, c, d, e = (10.5, 10.5), (20.5, 10.5), (30.5, 10.5), (30.5, 30.5), (10.5, 30.5)
+    p, feed = start(path, datum, [a, b, c, d, e])
+    assert len(disc(*a)) == 21  # 5 + 2·5 + 2·3 cells within 2.5 m of a cell centre
+    feed.at(*a, 2.0)
+    feed.at(*a, 0.5, valid=False)  # a short stretch without a fix does not break the dwell
+    feed.at(*a, 2.5)
+    feed.line(a, b, speed=3.0)
+    feed.line(b, (25.5, 20.5), speed=3.0)  # passes b without stopping (1.3 s near it), never comes near c
+    feed.line((25.5, 20.5), d, speed=3.0)
+    for dx, dy in [(0.5, 0.0), (-0.5, 0.0), (0.0, 0.5), (0.0, -0.5)] * 12:
+        feed.at(d[0] + dx, d[1] + dy, 0.1)  # 4.8 s wandering ±0.5 m: the mean is d
+    assert seen_cells(p) == disc(*a) | disc(*d)
+    assert p.counts.max() == 1
+    s = p.summary()
+    assert (s.visited, s.passed, s.skipped, s.pending) == (2, 1, 1, 1)
+    assert p.reasons == {2: 'not reached within tolerance'}
+    assert s.seen_cells == 42 and s.fraction_seen == pytest.approx(42 / SIZE**2)
+    # what is left: e, 20 m from the boat's last fix near d, at 1 m/s, plus the 4 s dwell
+    left = p.remaining()
+    assert len(left) == 1 and s.remaining_time_s == pytest.approx(20.0 + 4.0, abs=0.6)
+    assert left[0].x == pytest.approx(p.poses[4].x)
+
+
+def test_a_station_the_monitor_dropped_is_skipped_for_it(flat_lake):
+    path, datum, _ = flat_lake
+    a, b, c = (10.5, 10.5), (20.5, 10.5), (30.5, 10.5)
+    p, feed = start(path, datum, [a, b, c])
+    p.on_safe_path([p.poses[0], p.poses[2]])
+    feed.at(*a, 4.5)
+    feed.line(a, c, speed=4.0)  # the dwell at c is the mean of its fixes: a fast approach hardly moves it
+    feed.at(*c, 4.5)
+    assert p.reasons == {1: 'dropped by the obstacle monitor'}
+    assert seen_cells(p) == disc(*a) | disc(*c)
+
+
+def test_lines_mode_sees_the_swath_once_per_pass(flat_lake):
+    path, datum, _ = flat_lake
+    p, feed = start(path, datum, [(5.5, 20.5), (25.5, 20.5)], mode='lines')
+    feed.line((5.5, 20.5), (25.5, 20.5), speed=1.5)
+    # a 5-row band over the segment (5 rows × 21 columns) and two end caps of 5 + 3 cells
+    swath = {
+        (row, col)
+        for row in range(SIZE)
+        for col in range(SIZE)
+        if math.dist((min(max(col + 0.5, 5.5), 25.5), 20.5), (col + 0.5, SIZE - row - 0.5)) <= 2.5
+    }
+    assert len(swath) == 5 * 21 + 2 * (5 + 3)
+    assert seen_cells(p) == swath and p.counts.max() == 1
+    feed.line((25.5, 20.5), (5.5, 20.5), speed=1.5)  # back along the same line: a second pass
+    assert p.counts.max() == 2 and seen_cells(p) == swath
+    assert p.summary().visited == 2  # both ends reached
+
+
+def test_remainder_plus_seen_covers_everything(flat_lake):
+    path, datum, _ = flat_lake
+    a, d = (10.5, 10.5), (30.5, 30.5)
+    p, feed = start(path, datum, [a, d])
+    feed.at(*a, 4.5)
+    feed.line(a, (20.5, 20.5))
+    plan = p.replan()
+    assert plan.start == pytest.approx(p.position)
+    assert plan.coverage.surveyed_cells == SIZE**2 - 21  # only the unseen cells were planned
+    planned = seen_counts(p.survey, plan.stations) > 0
+    assert (p.seen() | planned)[p.survey.surveyed].all()
+    p.on_path([Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route])
+    assert len(p.remaining()) == len(plan.map_route)

@@ -88,13 +88,21 @@ def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: node.get_parameter(s.name).value for s in specs}
 
 
-def spin(make_node: Callable[[], Node], args: list[str] | None = None) -> None:
-    """Initialise rclpy, spin the node, shut down cleanly on Ctrl-C or external shutdown."""
+def spin(make_node: Callable[[], Node], args: list[str] | None = None, *, threads: int = 1) -> None:
+    """Initialise rclpy, spin the node, shut down cleanly on Ctrl-C or external shutdown.
+
+    With ``threads`` > 1 a multi-threaded executor runs callbacks of different callback
+    groups side by side (a long service call does not hold up the subscriptions)."""
     rclpy.init(args=args)
     node = None
     try:
         node = make_node()
-        rclpy.spin(node)
+        if threads > 1:
+            from rclpy.executors import MultiThreadedExecutor
+
+            rclpy.spin(node, executor=MultiThreadedExecutor(num_threads=threads))
+        else:
+            rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

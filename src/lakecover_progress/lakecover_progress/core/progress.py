@@ -104,7 +104,7 @@ class Progress:
         self.reasons: dict[int, str] = {}
         self.cursor = 0
         self.dropped: set[int] = set()  # waypoints the monitor's safe path leaves out
-        self.totals = {'visited': 0, 'passed': 0, 'skipped': 0}
+        self.totals = {'visited': 0, 'passed': 0, 'skipped': 0, 'dropped': 0}  # dropped: skipped for the monitor
         self.history: list[dict[str, Any]] = []  # visited / skipped waypoints of earlier paths too
         self.position: tuple[float, float] | None = None  # grid units
         self.track: list[tuple[float, float]] = []  # every valid fix, grid units
@@ -224,6 +224,7 @@ class Progress:
         self.state[index] = SKIPPED
         self.reasons[index] = why
         self.totals['skipped'] += 1
+        self.totals['dropped'] += index in self.dropped
         self.history.append({'pose': self.poses[index], 'state': 'skipped', 'reason': why})
 
     # outputs ------------------------------------------------------------------------------------
@@ -269,16 +270,28 @@ class Progress:
     # replanning ---------------------------------------------------------------------------------
 
     def replan(self, say: Callable[[str], None] | None = None) -> Plan:
-        """Plan the still-unseen cells from the boat's position with the planner core and the
-        same options (its route, ``map_route``, in this path's map frame)."""
+        """Plan the still-unseen cells from the boat's position (see :func:`replan_rest`)."""
         if self.position is None or self.frames is None:
             raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-        if not (self.survey.surveyed & ~self.seen()).any():
-            raise LakecoverError('every surveyed cell has been seen: nothing left to plan')
-        opts = dict(self.plan_options, start_x=self.position[0], start_y=self.position[1], closed=False)
-        plan = make_plan(opts, say, seen=self.seen())
-        xy = self.frames.grid_to_map(plan.route.xy[:, 0], plan.route.xy[:, 1])
-        return dataclasses.replace(plan, datum=self.frames.datum, map_route=xy)
+        return replan_rest(self.survey, self.plan_options, self.frames, self.position, self.seen(), say)
+
+
+def replan_rest(
+    survey: Survey,
+    plan_options: Mapping[str, Any],
+    frames: GridFrames,
+    position: tuple[float, float],
+    seen: NDArray[np.bool_],
+    say: Callable[[str], None] | None = None,
+) -> Plan:
+    """Plan the cells not ``seen`` from ``position`` (grid units) with the planner core and the
+    same options; the plan's ``map_route`` is in the map frame of ``frames``."""
+    if not (survey.surveyed & ~seen).any():
+        raise LakecoverError('every surveyed cell has been seen: nothing left to plan')
+    opts = dict(plan_options, start_x=position[0], start_y=position[1], closed=False)
+    plan = make_plan(opts, say, seen=seen)
+    xy = frames.grid_to_map(plan.route.xy[:, 0], plan.route.xy[:, 1])
+    return dataclasses.replace(plan, datum=frames.datum, map_route=xy)
 
 
 def survey_of(plan_options: Mapping[str, Any]) -> Survey:

@@ -1,0 +1,174 @@
+"""``ros2 run lakecover_progress progress``: coverage progress along the real track, and replanning.
+
+Subscribes gps/fix (sensor-data QoS), lakecover/path, lakecover/datum and
+lakecover/path_safe (transient-local). Publishes, transient-local, lakecover/seen
+(nav_msgs/OccupancyGrid in map: times each cell was seen, −1 where there is no lakebed to
+survey), lakecover/progress (std_msgs/String, one JSON line) and lakecover/path_remaining
+(nav_msgs/Path), and /diagnostics, at most every ``publish_period`` s and only when they
+changed. The service ``~/replan`` (std_srvs/Trigger) plans the still-unseen cells from the
+boat's position with the planner core and the planner's options (this node declares the
+planner's parameters too), and publishes the new remainder; with ``replan_on_skip`` the same
+happens once the boat has left behind a station the obstacle monitor dropped. Remap the
+monitor's ``lakecover/path`` to ``lakecover/path_remaining`` and it follows the remainder.
+"""
+
+from __future__ import annotations
+
+import threading
+from typing import Any
+
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+
+from lakecover_common import ros
+from lakecover_common.backend import RclpyBackend
+from lakecover_common.errors import LakecoverError
+from lakecover_common.messages import Pose2D, fix_fields, path_poses
+from lakecover_common.params import ParamSpec
+from lakecover_progress.core.mapgrid import MapGrid
+from lakecover_progress.core.progress import PARAMS, Progress, replan_rest
+from lakecover_progress.messages import (
+    DATUM_TOPIC,
+    FIX_TOPIC,
+    PATH_TOPIC,
+    PROGRESS_TOPIC,
+    REMAINING_TOPIC,
+    SAFE_TOPIC,
+    SEEN_TOPIC,
+    diagnostics_msg,
+    progress_msg,
+    progress_text,
+    remaining_msg,
+    seen_msg,
+)
+
+NODE_NAME = 'lakecover_progress'
+NODE_PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec('publish_period', 1.0, 'seconds between publications of what changed', low=0.05, high=60.0),
+    ParamSpec('replan_on_skip', True, 'replan once the boat has left a station the monitor dropped'),
+)
+
+
+def _topic(name: str) -> str:
+    return name.lstrip('/')
+
+
+class ProgressNode(Node):
+    """Thin wrapper around :class:`Progress`."""
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME)
+        self._b = RclpyBackend()
+        values = ros.declare(self, PARAMS + NODE_PARAMS)
+        self._node_opts = {s.name: values.pop(s.name) for s in NODE_PARAMS}
+        self._progress = Progress(values)
+        self._frame = values['frame_id']
+        self._grid: MapGrid | None = None
+        self._lock = threading.Lock()
+        self._replanning = False
+        self._published: tuple[Any, ...] | None = None
+        self._seen_version = self._published_seen = -1
+        self._skips_seen = 0
+        cls = self._b.msg_class
+        self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, ros.SENSOR_QOS)
+        self.create_subscription(cls('nav_msgs/msg/Path'), _topic(PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
+        self.create_subscription(cls('nav_msgs/msg/Path'), _topic(SAFE_TOPIC), self._on_safe, ros.LATCHED_QOS)
+        self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(DATUM_TOPIC), self._on_datum, ros.LATCHED_QOS)
+        self._seen_pub = self.create_publisher(cls('nav_msgs/msg/OccupancyGrid'), _topic(SEEN_TOPIC), ros.LATCHED_QOS)
+        self._progress_pub = self.create_publisher(cls('std_msgs/msg/String'), _topic(PROGRESS_TOPIC), ros.LATCHED_QOS)
+        self._remaining_pub = self.create_publisher(cls('nav_msgs/msg/Path'), _topic(REMAINING_TOPIC), ros.LATCHED_QOS)
+        self._diag_pub = self.create_publisher(
+            cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
+        )
+        from std_srvs.srv import Trigger
+
+        self.create_service(Trigger, '~/replan', self._on_replan, callback_group=MutuallyExclusiveCallbackGroup())
+        self.create_timer(self._node_opts['publish_period'], self._publish)
+
+    def _on_datum(self, msg: Any) -> None:
+        try:
+            with self._lock:
+                self._progress.on_datum(msg.latitude, msg.longitude, msg.altitude)
+                self._grid = MapGrid.of(self._progress.frames)
+                self._seen_version += 1
+        except LakecoverError as exc:
+            self.get_logger().error(f'datum ignored: {exc}')
+
+    def _on_path(self, msg: Any) -> None:
+        with self._lock:
+            self._frame = msg.header.frame_id or self._frame
+            self._progress.on_path(path_poses(msg))
+
+    def _on_safe(self, msg: Any) -> None:
+        with self._lock:
+            self._progress.on_safe_path(path_poses(msg))
+
+    def _on_fix(self, msg: Any) -> None:
+        with self._lock:
+            p = self._progress
+            before = p.totals['visited']
+            p.on_fix(*fix_fields(msg))
+            if p.options['mode'] == 'lines' or p.totals['visited'] != before:
+                self._seen_version += 1
+            dropped = p.totals['dropped']
+        if dropped > self._skips_seen and self._node_opts['replan_on_skip']:
+            self._skips_seen = dropped
+            threading.Thread(target=self._replan, name='replan', daemon=True).start()
+
+    def _replan(self) -> tuple[bool, str]:
+        """Plan the unseen rest and follow it; (success, message)."""
+        with self._lock:
+            if self._replanning:
+                return False, 'a replan is already running'
+            self._replanning = True
+        try:
+            with self._lock:
+                p = self._progress
+                if p.position is None or p.frames is None:
+                    raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
+                args = (p.survey, p.plan_options, p.frames, p.position, p.seen())
+            plan = replan_rest(*args)
+        except LakecoverError as exc:
+            return False, str(exc)
+        finally:
+            with self._lock:
+                self._replanning = False
+        poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
+        with self._lock:
+            self._progress.on_path(poses)
+        rep = plan.report()
+        text = (
+            f'replanned {rep["surveyed_cells"]} unseen cells: {rep["stations"]} stations, {rep["survey_time_s"]:.0f} s'
+        )
+        self.get_logger().info(text)
+        self._publish()
+        return True, text
+
+    def _on_replan(self, _request: Any, response: Any) -> Any:
+        response.success, response.message = self._replan()
+        return response
+
+    def _publish(self) -> None:
+        with self._lock:
+            p = self._progress
+            if p.frames is None or not p.poses:
+                return
+            stamp = self.get_clock().now().nanoseconds
+            remaining = p.remaining()
+            state = (progress_text(p), tuple((q.x, q.y) for q in remaining))
+            if state != self._published:
+                self._published = state
+                self._progress_pub.publish(progress_msg(self._b, p))
+                self._remaining_pub.publish(remaining_msg(self._b, p, stamp, self._frame))
+            if self._grid is not None and self._seen_version != self._published_seen:
+                self._published_seen = self._seen_version
+                self._seen_pub.publish(seen_msg(self._b, p, self._grid, stamp, self._frame))
+            self._diag_pub.publish(diagnostics_msg(self._b, p, stamp))
+
+
+def main(args: list[str] | None = None) -> None:
+    ros.spin(ProgressNode, args, threads=2)
+
+
+if __name__ == '__main__':
+    main()

@@ -102,7 +102,10 @@ class RadarNode(Node):
         self._status = why
         if not connected:
             self._bus_errors += 1
-        (self.get_logger().info if connected else self.get_logger().warning)(why)
+        if connected:  # one severity per logging call site (rclpy insists)
+            self.get_logger().info(why)
+        else:
+            self.get_logger().warning(why)
 
     def _check_cycle(self) -> None:
         with self._lock:
@@ -144,9 +147,9 @@ class RadarNode(Node):
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    ros.spin(RadarNode, args)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(RadarNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

@@ -13,6 +13,7 @@ Builders in every package take a :class:`MessageBackend` and call ``backend.new(
 from __future__ import annotations
 
 import array
+import importlib
 from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
@@ -133,19 +134,34 @@ def _check_field(msgtype: str, name: str, desc: tuple[Any, Any], value: Any) -> 
             raise TypeError(f'{where} must have {length} elements, got {len(value)}')
 
 
+def interface_class(name: str) -> Any:
+    """The generated Python class of an interface ``pkg/msg/Name`` or ``pkg/srv/Name``."""
+    try:
+        package, kind, cls = name.split('/')
+    except ValueError:
+        raise LakecoverError(f'{name!r} is not an interface name like pkg/msg/Name') from None
+    try:
+        module = importlib.import_module(f'{package}.{kind}')
+    except ModuleNotFoundError:
+        debian = 'ros-jazzy-' + package.replace('_', '-')
+        raise LakecoverError(f'{name}: interface package {package} is not installed (apt install {debian})') from None
+    try:
+        return getattr(module, cls)
+    except AttributeError:
+        raise LakecoverError(f'{package} has no {kind} {cls}') from None
+
+
 class RclpyBackend:
     """Builds rclpy messages (ROS 2 runtime only)."""
 
     def __init__(self) -> None:
-        from rosidl_runtime_py.utilities import get_message
-
-        self._get_message = get_message
         self._classes: dict[str, Any] = {}
 
     def msg_class(self, msgtype: str) -> Any:
-        """The rclpy class for ``pkg/msg/Name`` (cached)."""
+        """The rclpy class for ``pkg/msg/Name`` (cached); a LakecoverError naming the package if
+        that interface package is not installed."""
         if msgtype not in self._classes:
-            self._classes[msgtype] = self._get_message(msgtype)
+            self._classes[msgtype] = interface_class(msgtype)
         return self._classes[msgtype]
 
     def new(self, msgtype: str, **fields: Any) -> Any:
@@ -161,4 +177,4 @@ class RclpyBackend:
         return bytes([int(value)])
 
 
-__all__ = ['MessageBackend', 'RclpyBackend', 'RosbagsBackend']
+__all__ = ['MessageBackend', 'RclpyBackend', 'RosbagsBackend', 'interface_class']

@@ -6,7 +6,8 @@ Imports rclpy, so only the ``node`` modules import this (never a core or a CLI).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import rclpy
@@ -88,16 +89,38 @@ def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: node.get_parameter(s.name).value for s in specs}
 
 
-def spin(make_node: Callable[[], Node], args: list[str] | None = None) -> None:
-    """Initialise rclpy, spin the node, shut down cleanly on Ctrl-C or external shutdown."""
+@contextmanager
+def unless_shut_down(node: Node) -> Iterator[None]:
+    """Wrap publishing from a device thread: once rclpy's SIGINT/SIGTERM handler has shut the
+    context down, a publish fails before the node gets to stop the thread; that failure is
+    dropped (the node is on its way out), any other error is raised as usual."""
+    try:
+        yield
+    except Exception:
+        if node.context.ok():
+            raise
+
+
+def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
+    """Initialise rclpy, spin the node, shut down cleanly; the process exit code.
+
+    0 after Ctrl-C, SIGTERM or an external shutdown; 2 with one logged line when the node
+    cannot start (an invalid parameter, a missing interface package). The node is destroyed,
+    and with it its threads stopped, before rclpy shuts down.
+    """
     rclpy.init(args=args)
     node = None
+    code = 0
     try:
         node = make_node()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except LakecoverError as exc:
+        rclpy.logging.get_logger(name).fatal(str(exc))
+        code = 2
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    return code

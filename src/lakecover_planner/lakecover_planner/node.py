@@ -88,9 +88,9 @@ class PlannerNode(Node):
             self._diagnostics = plan_diagnostics(self._backend, plan, stamp)
 
 
-def main(args: list[str] | None = None) -> None:
-    ros.spin(PlannerNode, args)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(PlannerNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

@@ -101,9 +101,9 @@ class MonitorNode(Node):
         self._diag_pub.publish(diagnostic_array_msg(self._b, stamp, [status]))
 
 
-def main(args: list[str] | None = None) -> None:
-    ros.spin(MonitorNode, args)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(MonitorNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

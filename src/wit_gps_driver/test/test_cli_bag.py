@@ -41,7 +41,10 @@ def test_expected_bag_content():
     fixes = [m.msg for m in msgs if m.topic == '/gps/fix']
     assert fixes[0].status.status == 0 and abs(fixes[0].longitude - -81.2) < 1e-6
     assert fixes[0].altitude == pytest.approx(110.0)
-    assert any(f.status.status == -1 for f in fixes)  # the simulated 2-satellite stretch
+    # GPS epoch i is at 0.2 i s of the drive: the 2-satellite stretch from 8 s to 11 s, and
+    # nothing else, has no fix (each epoch judged on its own satellites)
+    assert len(fixes) == 100
+    assert [i for i, f in enumerate(fixes) if f.status.status == -1] == list(range(40, 55))
     assert all(f.position_covariance_type in (0, 1) for f in fixes)
 
 

@@ -20,21 +20,64 @@ from wit_gps_driver.core.state import (
 S = 1_000_000_000
 
 
+def epoch(st, stamp, lonlat=(-81.2, 34.05), sats=(9, 1.8, 0.9, 1.5), height=110.0):
+    """Feed one epoch in the module's order (position, motion, satellites); the fixes it completed."""
+    out = st.update(p.LonLat(*lonlat), stamp)
+    out += st.update(p.GpsMotion(height, 0.0, 0.0), stamp + 1000)
+    if sats is not None:
+        out += st.update(p.Satellites(*sats), stamp + 2000)
+    return [r for r in out if isinstance(r, FixReading)]
+
+
 def test_fix_status_covariance_and_altitude():
     st = GpsImuState(Settings(uere_m=4.0, geoid_separation_m=-31.0))
-    first = st.update(p.LonLat(-81.2, 34.05), 0)[0]
+    assert st.update(p.LonLat(-81.2, 34.05), 0) == []  # held until its epoch is complete
+    (first,) = st.flush()
     assert first.status == FIX and math.isnan(first.altitude) and first.covariance_type == 0  # nothing known yet
-    st.update(p.Satellites(9, 1.8, 0.9, 1.5), 1 * S)
-    st.update(p.GpsMotion(110.0, 0.0, 0.0), 1 * S)
-    fix = st.update(p.LonLat(-81.2, 34.05), 1 * S)[0]
-    assert fix.status == FIX and fix.altitude == pytest.approx(79.0)
+    (fix,) = epoch(st, 1 * S)
+    assert fix.stamp == 1 * S  # stamped when the position arrived
+    assert fix.status == FIX and fix.altitude == pytest.approx(79.0)  # this epoch's height
     assert fix.covariance[0] == pytest.approx((0.9 * 4.0) ** 2) and fix.covariance[8] == pytest.approx((1.5 * 4.0) ** 2)
     assert fix.covariance_type == 1
-    st.update(p.Satellites(2, 9.0, 9.0, 9.0), 2 * S)
-    assert st.update(p.LonLat(-81.2, 34.05), 2 * S)[0].status == NO_FIX  # too few satellites
-    st.update(p.Satellites(9, 1.8, 0.9, 1.5), 3 * S)
-    assert st.update(p.LonLat(0.0, 0.0), 3 * S)[0].status == NO_FIX  # a zero position is never valid
-    assert st.update(p.LonLat(-81.2, 34.05), 10 * S)[0].status == NO_FIX  # satellite count is stale
+    assert epoch(st, 2 * S, sats=(2, 9.0, 9.0, 9.0))[0].status == NO_FIX  # too few satellites
+    assert epoch(st, 3 * S, lonlat=(0.0, 0.0))[0].status == NO_FIX  # a zero position is never valid
+    assert epoch(st, 10 * S, sats=None) == []  # waits for the 0x5A that ends its epochs
+    (late,) = st.flush()  # the line went quiet: judged on the last satellites, which are stale
+    assert late.status == NO_FIX and late.stamp == 10 * S and st.flush() == []
+
+
+def test_each_fix_is_judged_on_its_own_epoch():
+    st = GpsImuState()
+    assert epoch(st, 0)[0].status == FIX
+    # outage: the module repeats its last position, but the epoch's own 0x5A says 2 satellites
+    assert epoch(st, 1 * S, sats=(2, 9.0, 9.0, 9.0))[0].status == NO_FIX
+    assert epoch(st, 2 * S, sats=(2, 9.0, 9.0, 9.0))[0].status == NO_FIX
+    # the first good epoch after the outage is a fix at once
+    assert epoch(st, 3 * S)[0].status == FIX
+
+
+def test_a_module_not_sending_satellites_is_not_waited_for():
+    st = GpsImuState()
+    imu = [p.Acceleration(0.0, 0.0, 9.8, 20.0), p.Angles(0.0, 0.0, 0.0, 0)]
+    for rec in imu:
+        st.update(rec, 0)
+    assert epoch(st, 0, sats=None) == []  # the epoch's end is not known yet
+    assert [type(r) for r in st.update(imu[0], S // 10)] == [FixReading]  # the next epoch began
+    for rec in imu[1:]:
+        st.update(rec, S // 10)
+    (fix,) = epoch(st, S // 5, sats=None)  # the epoch ends with 0x58 now: let go without waiting
+    assert fix.stamp == S // 5 and fix.status == FIX
+
+
+def test_pipeline_lets_a_held_position_go_after_the_hold_time():
+    from wit_gps_driver.core.pipeline import WitPipeline, config_from
+
+    pipe = WitPipeline(config_from({})[0], baud=115200)
+    assert pipe.hold_ns == round((0.01 + 330 / 115200) * 1e9)
+    assert pipe.feed(p.encode_record(p.LonLat(-81.2, 34.05)), 5 * S) == []
+    assert pipe.flush(5 * S + pipe.hold_ns - 1) == []
+    (fix,) = pipe.flush(5 * S + pipe.hold_ns)
+    assert fix.stamp == 5 * S and fix.longitude == pytest.approx(-81.2)
 
 
 def test_velocity_east_north():

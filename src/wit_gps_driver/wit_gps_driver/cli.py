@@ -55,23 +55,21 @@ def _main(argv: Sequence[str] | None) -> int:
     config, checked = config_from(values)
     if not args.capture.exists():
         raise LakecoverError(f'{args.capture} does not exist')
+    baud = args.baud or checked['baud']
     if args.bag:
         chunks = bag_chunks(args.capture)
     else:
-        baud = args.baud or checked['baud']
         chunks = capture_chunks(args.capture, baud, round(args.start_time * 1e9))
-    pipeline = WitPipeline(config)
+    pipeline = WitPipeline(config, baud)
     if args.jsonl:
-        for data, stamp in chunks:
-            for r in pipeline.feed(data, stamp):
-                print(json.dumps(reading_json(r)))
+        for r in pipeline.decode(chunks):
+            print(json.dumps(reading_json(r)))
     else:
         backend = RosbagsBackend(typestore())
         with BagWriter(args.out) as bag:
-            for data, stamp in chunks:
-                for r in pipeline.feed(data, stamp):
-                    topic, msg = reading_message(backend, r, config.frames)
-                    bag.write(topic, msg, stamp, qos='sensor')
+            for r in pipeline.decode(chunks):
+                topic, msg = reading_message(backend, r, config.frames)
+                bag.write(topic, msg, r.stamp, qos='sensor')
     s = pipeline.stream
     print(f'wit-gps-decode: {s.good} packets, {s.bad} rejected candidates, {s.skipped} bytes skipped', file=sys.stderr)
     return 0

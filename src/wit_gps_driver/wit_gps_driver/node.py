@@ -18,6 +18,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN, diagnostic_array_msg
 from wit_gps_driver.core.pipeline import PARAMS, WitPipeline, config_from
+from wit_gps_driver.core.state import Reading
 from wit_gps_driver.messages import (
     FIX_TOPIC,
     IMU_TOPIC,
@@ -52,7 +53,7 @@ class WitGpsNode(Node):
             lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
         )
         self._config, _ = config_from(values)
-        self._pipeline = WitPipeline(self._config)
+        self._pipeline = WitPipeline(self._config, values['baud'])
         self._lock = threading.Lock()
         cls = self._backend.msg_class
         self._pubs = {t: self.create_publisher(cls(m), t.lstrip('/'), ros.SENSOR_QOS) for t, m in TYPES.items()}
@@ -76,20 +77,34 @@ class WitGpsNode(Node):
             clock=lambda: self.get_clock().now().nanoseconds,
         )
         self.create_timer(1.0, self._publish_diagnostics)
+        self.create_timer(self._pipeline.hold_ns / 2e9, self._flush)
         self._reader.start()
 
     def _on_data(self, data: bytes, stamp: int) -> None:
-        if self._raw_pub is not None:
-            self._raw_pub.publish(raw_message(self._backend, data))
+        with ros.unless_shut_down(self):
+            if self._raw_pub is not None:
+                self._raw_pub.publish(raw_message(self._backend, data))
+            with self._lock:
+                readings = self._pipeline.feed(data, stamp)
+            self._publish(readings)
+
+    def _flush(self) -> None:
+        """Let a held position go once its epoch has gone quiet (see WitPipeline.flush)."""
         with self._lock:
-            readings = self._pipeline.feed(data, stamp)
+            readings = self._pipeline.flush(self.get_clock().now().nanoseconds)
+        self._publish(readings)
+
+    def _publish(self, readings: list[Reading]) -> None:
         for r in readings:
             topic, msg = reading_message(self._backend, r, self._config.frames)
             self._pubs[topic].publish(msg)
 
     def _on_status(self, connected: bool, why: str) -> None:
         self._status = why
-        (self.get_logger().info if connected else self.get_logger().warning)(why)
+        if connected:  # one severity per logging call site (rclpy insists)
+            self.get_logger().info(why)
+        else:
+            self.get_logger().warning(why)
 
     def _publish_diagnostics(self) -> None:
         with self._lock:
@@ -115,9 +130,9 @@ class WitGpsNode(Node):
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    ros.spin(WitGpsNode, args)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(WitGpsNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

@@ -38,11 +38,11 @@ def drive_capture(seconds: float = 20.0, rate_hz: float = 10.0, *, glitches: boo
             lat = lat0 + north / 111_000.0
             lon = lon0 + east / (111_000.0 * math.cos(math.radians(lat0)))
             pkts += [
-                p.Satellites(2 if no_fix else 9, 1.8, 0.9, 1.5),
-                p.GpsMotion(110.0, math.degrees(0.05 * t) % 360.0, 5.0),
                 p.LonLat(lon, lat),
+                p.GpsMotion(110.0, math.degrees(0.05 * t) % 360.0, 5.0),
+                p.Satellites(2 if no_fix else 9, 1.8, 0.9, 1.5),
             ]
-        for rec in pkts:
+        for rec in sorted(pkts, key=lambda rec: p.PACKET_TYPES[type(rec)]):  # the module's order
             out += p.encode_record(rec)
         if glitches and k == steps // 4:
             bad = bytearray(p.encode_record(p.LonLat(0.0, 0.0)))

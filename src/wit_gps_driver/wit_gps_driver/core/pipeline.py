@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -97,15 +97,34 @@ def config_from(values: Mapping[str, Any]) -> tuple[Config, dict[str, Any]]:
 
 class WitPipeline:
     """Feeds bytes through the stream decoder and the state; every packet of a chunk gets the
-    chunk's receive stamp."""
+    chunk's receive stamp. A position waits for the rest of its epoch (see
+    :class:`GpsImuState`); :meth:`flush` lets it go once the line has been quiet for
+    :attr:`hold_ns`, so a module that stops mid-epoch still gets its last fix published."""
 
-    def __init__(self, config: Config) -> None:
+    def __init__(self, config: Config, baud: int = 115200) -> None:
         self.config = config
         self.stream = StreamDecoder(config.scaling)
         self.state = GpsImuState(config.settings)
+        # the rest of an epoch after its position: at most three 11-byte packets (10 bits a byte)
+        self.hold_ns = round((0.01 + 3 * 11 * 10 / baud) * 1e9)
 
     def feed(self, data: bytes, stamp: int) -> list[Reading]:
         out: list[Reading] = []
         for rec in self.stream.feed(data):
             out.extend(self.state.update(rec, stamp))
         return out
+
+    def decode(self, chunks: Iterable[tuple[bytes, int]]) -> Iterator[Reading]:
+        """Every reading of a recorded stream of (bytes, receive stamp) chunks, as the node
+        would publish them: each chunk fed, then held positions let go as time passes."""
+        for data, stamp in chunks:
+            yield from self.feed(data, stamp)
+            yield from self.flush(stamp)
+        yield from self.flush()
+
+    def flush(self, now: int | None = None) -> list[Reading]:
+        """The held position, if it arrived :attr:`hold_ns` before ``now`` (ns; None: at once)."""
+        held = self.state.held
+        if held is None or (now is not None and now - held[1] < self.hold_ns):
+            return []
+        return self.state.flush()

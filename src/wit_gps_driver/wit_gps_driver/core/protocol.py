@@ -163,6 +163,21 @@ Packet = (
 )
 
 
+PACKET_TYPES: dict[type, int] = {
+    UtcTime: PacketType.TIME,
+    Acceleration: PacketType.ACCEL,
+    AngularVelocity: PacketType.GYRO,
+    Angles: PacketType.ANGLES,
+    MagneticField: PacketType.MAG,
+    PortStatus: PacketType.PORT,
+    Pressure: PacketType.PRESSURE,
+    LonLat: PacketType.LONLAT,
+    GpsMotion: PacketType.GPS,
+    Quaternion: PacketType.QUATERNION,
+    Satellites: PacketType.SATELLITES,
+}
+
+
 def checksum(data: bytes) -> int:
     """The packet checksum of bytes 0..9."""
     return sum(data[:10]) & 0xFF

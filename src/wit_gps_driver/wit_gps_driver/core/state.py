@@ -110,7 +110,15 @@ def euler_from_quaternion(w: float, x: float, y: float, z: float) -> tuple[float
 
 @dataclass
 class GpsImuState:
-    """Keeps the latest of each packet and emits readings as packets complete them."""
+    """Keeps the latest of each packet and emits readings as packets complete them.
+
+    The module sends each epoch's packets in ascending type order, so the satellites and DOP
+    (0x5A) and the GPS height (0x58) of an epoch arrive after its position (0x57). A position is
+    therefore held until its epoch is over and judged on that epoch's own satellites: the epoch
+    ends with a 0x5A, with the type that ended the last complete epoch holding a position (a
+    module set not to send 0x5A), when a type repeats or falls (the next epoch began), or when
+    the line goes quiet (:meth:`flush`).
+    """
 
     settings: Settings = field(default_factory=Settings)
     satellites: p.Satellites | None = None
@@ -120,14 +128,48 @@ class GpsImuState:
     gyro: p.AngularVelocity | None = None
     fix_status: int = NO_FIX
     counts: dict[str, int] = field(default_factory=dict)
+    held: tuple[p.LonLat, int] | None = None  # a position (and its receive stamp) awaiting its epoch
+    epoch_end: int | None = None  # type of the last packet of an epoch with a position, once seen
+    _last_type: int = 0
+    _epoch_has_position: bool = False
 
     def update(self, rec: p.Packet, stamp: int) -> list[Reading]:
         """Readings completed by ``rec`` received at ``stamp`` (ns)."""
         name = type(rec).__name__
         self.counts[name] = self.counts.get(name, 0) + 1
-        s = self.settings
+        kind = p.PACKET_TYPES[type(rec)]
+        out: list[Reading] = []
+        if kind <= self._last_type:  # a new epoch began
+            if self._epoch_has_position:
+                self.epoch_end = self._last_type
+            out += self._release()
+        self._last_type = kind
         if isinstance(rec, p.LonLat):
-            return [self._fix(rec, stamp)]
+            self._epoch_has_position = True
+            self.held = (rec, stamp)
+        else:
+            out += self._reading(rec, stamp)
+        if kind in (p.PacketType.SATELLITES, self.epoch_end):
+            out += self._release()
+        return out
+
+    def flush(self) -> list[Reading]:
+        """The line went quiet: the held position as a fix, judged on what its epoch brought.
+        An epoch cut short like this teaches nothing about where epochs end."""
+        out = self._release()
+        self._last_type = 0
+        return out
+
+    def _release(self) -> list[Reading]:
+        self._epoch_has_position = False
+        if self.held is None:
+            return []
+        rec, stamp = self.held
+        self.held = None
+        return [self._fix(rec, stamp)]
+
+    def _reading(self, rec: p.Packet, stamp: int) -> list[Reading]:
+        s = self.settings
         if isinstance(rec, p.Satellites):
             self.satellites, self.satellites_stamp = rec, stamp
         elif isinstance(rec, p.GpsMotion):

@@ -1,0 +1,90 @@
+"""The installed driver as its own process on a real ROS 2 graph, with a pty playing the module.
+
+Fixes flow; the device vanishes (diagnostics ERROR, node alive) and comes back at the same path
+(fixes resume); a driver started before its device opens it when it appears; SIGINT and SIGTERM,
+idle and while data flows, end it with exit code 0 and no traceback.
+"""
+
+import signal
+import threading
+
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from sensor_msgs.msg import NavSatFix
+
+from lakecover_common import ros
+from lakecover_common.graph_testing import NodeProcess, Probe
+from lakecover_common.testing import PtyDevice
+from wit_gps_driver.core import protocol as p
+
+ERROR = b'\x02'
+
+
+# one module epoch in its ascending type order: position, motion, then satellites
+EPOCH = b''.join(
+    p.encode_record(r) for r in (p.LonLat(-81.2, 34.05), p.GpsMotion(110.0, 45.0, 2.0), p.Satellites(9, 1.8, 0.9, 1.5))
+)
+
+
+class Module(threading.Thread):
+    """Sends an epoch every 0.1 s while the device is plugged in."""
+
+    def __init__(self, device: PtyDevice) -> None:
+        super().__init__(daemon=True)
+        self.device, self.done = device, threading.Event()
+
+    def run(self) -> None:
+        while not self.done.wait(0.1):
+            self.device.send(EPOCH)
+
+
+def driver_levels(diags: list) -> list[bytes]:
+    return [s.level for a in diags for s in a.status if s.name.startswith('wit_gps_driver')]
+
+
+@pytest.fixture
+def device(tmp_path):
+    dev = PtyDevice(tmp_path / 'wit', plugged=False)
+    module = Module(dev)
+    module.start()
+    yield dev
+    module.done.set()
+    module.join()
+    dev.unplug()
+
+
+def test_started_before_its_device_unplugged_and_replugged(device):
+    params = {'port': device.link, 'reconnect_interval': 0.2}
+    with Probe() as probe, NodeProcess('wit_gps_driver', 'driver', params=params) as node:
+        fixes = probe.subscribe('gps/fix', NavSatFix, ros.SENSOR_QOS)
+        diags = probe.subscribe('/diagnostics', DiagnosticArray, ros.DEFAULT_QOS)
+        assert probe.spin_until(lambda: ERROR in driver_levels(diags)), node.output
+        assert not fixes
+        device.plug()
+        assert probe.spin_until(lambda: len(fixes) >= 5), f'no fixes once the device appeared:\n{node.output}'
+        assert fixes[-1].status.status == 0 and fixes[-1].longitude == pytest.approx(-81.2, abs=1e-3)
+        device.unplug()
+        diags.clear()
+        assert probe.spin_until(lambda: ERROR in driver_levels(diags)), node.output
+        assert node.running
+        device.plug()
+        n = len(fixes)
+        assert probe.spin_until(lambda: len(fixes) >= n + 5), f'fixes did not resume:\n{node.output}'
+        assert node.output.count('open') >= 2  # opened twice, reported both times
+
+
+@pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])
+def test_stops_cleanly_idle_and_while_data_flows(device, sig):
+    with Probe() as probe:
+        idle = NodeProcess('wit_gps_driver', 'driver', params={'port': device.link}).start()
+        diags = probe.subscribe('/diagnostics', DiagnosticArray, ros.DEFAULT_QOS)
+        assert probe.spin_until(lambda: driver_levels(diags)), idle.output
+        idle.stop(sig)
+        idle.check_clean_exit()
+
+        device.plug()
+        busy = NodeProcess('wit_gps_driver', 'driver', params={'port': device.link, 'publish_raw': True}).start()
+        fixes = probe.subscribe('gps/fix', NavSatFix, ros.SENSOR_QOS)
+        assert probe.spin_until(lambda: len(fixes) >= 3), busy.output
+        busy.stop(sig)
+        busy.check_clean_exit()

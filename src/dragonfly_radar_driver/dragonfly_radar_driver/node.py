@@ -4,6 +4,10 @@ Publishes radar/scan (sensor_msgs/LaserScan) and radar/targets (radar_msgs/Radar
 sensor-data QoS, one each per closed cycle, optionally radar/can_frames (can_msgs/Frame), and
 /diagnostics. Frames come from a python-can bus, or from a can_msgs/Frame topic (behind
 ros2_socketcan) with ``interface: topic``. Parameters are read at start-up.
+
+Without radar_msgs (or can_msgs) installed the driver still runs: it warns once and leaves out
+radar/targets (or radar/can_frames); ``interface: topic`` needs can_msgs and stops with one error
+line and exit code 2 without it.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from dragonfly_radar_driver.messages import (
 )
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
+from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN, diagnostic_array_msg
 
 NODE_NAME = 'dragonfly_radar_driver'
@@ -52,14 +57,10 @@ class RadarNode(Node):
         self._last_cycles = 0
         cls = self._backend.msg_class
         self._scan_pub = self.create_publisher(cls('sensor_msgs/msg/LaserScan'), SCAN_TOPIC.lstrip('/'), ros.SENSOR_QOS)
-        self._targets_pub = self.create_publisher(
-            cls('radar_msgs/msg/RadarScan'), TARGETS_TOPIC.lstrip('/'), ros.SENSOR_QOS
-        )
-        self._frames_pub = (
-            self.create_publisher(cls('can_msgs/msg/Frame'), FRAMES_TOPIC.lstrip('/'), FRAME_QOS)
-            if values['publish_frames']
-            else None
-        )
+        self._targets_pub = self._optional_publisher('radar_msgs/msg/RadarScan', TARGETS_TOPIC, ros.SENSOR_QOS)
+        self._frames_pub = None
+        if values['publish_frames']:
+            self._frames_pub = self._optional_publisher('can_msgs/msg/Frame', FRAMES_TOPIC, FRAME_QOS)
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
@@ -84,6 +85,16 @@ class RadarNode(Node):
         self.create_timer(self._config.cycle_timeout / 3, self._check_cycle)
         self.create_timer(1.0, self._publish_diagnostics)
 
+    def _optional_publisher(self, msgtype: str, topic: str, qos: Any) -> Any:
+        """A publisher, or None with a warning when the interface package is missing: the scan
+        (sensor_msgs) is the driver's job, these outputs are extras it can run without."""
+        try:
+            cls = self._backend.msg_class(msgtype)
+        except LakecoverError as exc:
+            self.get_logger().warning(f'{exc}: {topic} is not published')
+            return None
+        return self.create_publisher(cls, topic.lstrip('/'), qos)
+
     def _on_frame_msg(self, msg: Any) -> None:
         fields = frame_fields(msg)
         if fields is not None:
@@ -92,11 +103,14 @@ class RadarNode(Node):
     def _on_frame(self, can_id: int, data: bytes, stamp: int) -> None:
         with self._lock:
             cycle = self._asm.feed(can_id, data, stamp)
-        if self._frames_pub is not None and self._asm.slot_of(can_id) is not None:
-            self._frames_pub.publish(frame_msg(self._backend, can_id, data, stamp, self._config.frame_id))
-        if cycle is not None:
-            self._scan_pub.publish(scan_msg(self._backend, cycle, self._config.scan, self._config.frame_id))
-            self._targets_pub.publish(targets_msg(self._backend, cycle, self._config.scan, self._config.frame_id))
+        frame_id = self._config.frame_id
+        with ros.unless_shut_down(self):
+            if self._frames_pub is not None and self._asm.slot_of(can_id) is not None:
+                self._frames_pub.publish(frame_msg(self._backend, can_id, data, stamp, frame_id))
+            if cycle is not None:
+                self._scan_pub.publish(scan_msg(self._backend, cycle, self._config.scan, frame_id))
+                if self._targets_pub is not None:
+                    self._targets_pub.publish(targets_msg(self._backend, cycle, self._config.scan, frame_id))
 
     def _on_status(self, connected: bool, why: str) -> None:
         self._status = why

@@ -1,7 +1,6 @@
 """Transports (SLCAN through a pty playing the adapter, python-can virtual bus) and bag replay."""
 
 import json
-import os
 import threading
 from pathlib import Path
 
@@ -11,7 +10,7 @@ from dragonfly_radar_driver.can_bus import CanReader
 from dragonfly_radar_driver.cli import main
 from dragonfly_radar_driver.core.protocol import CycleAssembler, Target, cycle_frames
 from dragonfly_radar_driver.messages import FRAMES_TOPIC, frame_msg
-from dragonfly_radar_driver.simulate import candump_lines
+from dragonfly_radar_driver.simulate import SlcanAdapter, candump_lines
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
 from lakecover_common.testing import wait_for
@@ -22,35 +21,8 @@ LOG = BAGS / 'dragonfly_sample.log'
 EXPECTED = BAGS / 'dragonfly_sample_expected'
 
 
-class SlcanAdapter(threading.Thread):
-    """Plays an SLCAN adapter on a pty: acknowledges commands with CR, sends frames as tIIILDD…"""
-
-    def __init__(self):
-        super().__init__(daemon=True)
-        self.master, slave = os.openpty()
-        self.port = os.ttyname(slave)
-        self.commands = []
-        self.done = threading.Event()
-
-    def run(self):
-        buf = b''
-        try:
-            while not self.done.is_set():
-                buf += os.read(self.master, 64)
-                while b'\r' in buf:
-                    cmd, buf = buf.split(b'\r', 1)
-                    self.commands.append(cmd.decode())
-                    os.write(self.master, b'\r')
-        except OSError:  # the test closed the pty
-            return
-
-    def send(self, can_id, data):
-        os.write(self.master, f't{can_id:03X}{len(data)}{data.hex().upper()}\r'.encode())
-
-
-def test_slcan_adapter_on_a_pty():
-    adapter = SlcanAdapter()
-    adapter.start()
+def test_slcan_adapter_on_a_pty(tmp_path):
+    adapter = SlcanAdapter(tmp_path / 'slcan')
     asm, cycles, lock = CycleAssembler(), [], threading.Lock()
 
     def on_frame(can_id, data, stamp):
@@ -59,7 +31,7 @@ def test_slcan_adapter_on_a_pty():
             if c is not None:
                 cycles.append(c)
 
-    reader = CanReader('slcan', adapter.port, 500_000, on_frame, lambda ok, why: None, reconnect_interval=0.1)
+    reader = CanReader('slcan', adapter.link, 500_000, on_frame, lambda ok, why: None, reconnect_interval=0.1)
     reader.start()
     try:
         assert wait_for(lambda: reader.connected and any(c.startswith('O') for c in adapter.commands))
@@ -71,8 +43,7 @@ def test_slcan_adapter_on_a_pty():
         assert (t.slot, t.range, t.azimuth_deg) == (4, pytest.approx(12.5), pytest.approx(-30.0))
     finally:
         reader.stop()
-        adapter.done.set()
-        os.close(adapter.master)
+        adapter.unplug()
 
 
 def test_bus_lost_and_reopened():

@@ -161,6 +161,18 @@ class NodeProcess:
             time.sleep(0.05)
         return text in self.output
 
+    def wait(self, timeout: float = 15.0) -> int | None:
+        """Wait up to ``timeout`` s for the process to exit by itself; its exit code (None if running)."""
+        assert self._proc is not None, 'not started'
+        try:
+            self._proc.wait(timeout)
+        except subprocess.TimeoutExpired:
+            return None
+        if self._pump is not None:
+            self._pump.join(5)
+        self.returncode = self._proc.returncode
+        return self.returncode
+
     def stop(self, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
         """Send ``sig``, wait for the exit (killing the group after ``timeout`` s); the exit code."""
         assert self._proc is not None, 'not started'
@@ -219,6 +231,7 @@ class Probe:
         self.node = rclpy.create_node(name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
+        self._param_clients: dict[str, Any] = {}
 
     def subscribe(self, topic: str, msg_class: Any, qos: Any) -> list[Any]:
         """A list the messages on ``topic`` are appended to as they arrive (while spinning)."""
@@ -251,14 +264,13 @@ class Probe:
         from rclpy.parameter import Parameter
         from rclpy.parameter_client import AsyncParameterClient
 
-        client = AsyncParameterClient(self.node, node_name)
-        try:
-            if not client.wait_for_services(timeout):
-                raise AssertionError(f'no parameter services of {node_name} within {timeout} s')
-            future = client.set_parameters([Parameter(k, value=v) for k, v in values.items()])
-            return list(self._wait(future, timeout, f'setting parameters of {node_name}').results)
-        finally:
-            client.destroy()
+        if node_name not in self._param_clients:  # kept: they go with the probe's node
+            self._param_clients[node_name] = AsyncParameterClient(self.node, node_name)
+        client = self._param_clients[node_name]
+        if not client.wait_for_services(timeout):
+            raise AssertionError(f'no parameter services of {node_name} within {timeout} s')
+        future = client.set_parameters([Parameter(k, value=v) for k, v in values.items()])
+        return list(self._wait(future, timeout, f'setting parameters of {node_name}').results)
 
     def call(self, srv_class: Any, service: str, request: Any, timeout: float = 10.0) -> Any:
         """Call a service and return its response."""

@@ -17,6 +17,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (
@@ -62,12 +63,18 @@ def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
 def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """Declare every parameter with its descriptor; return the checked values.
 
+    A start-up value outside the descriptor's range or of the wrong type is a LakecoverError
+    (one line: :func:`spin` logs it and exits with 2).
+
     Also installs an on-set callback that rejects values the table does not allow, so
     ``ros2 param set`` gets the same one-line reason the CLI prints.
     """
     by_name = {s.name: s for s in specs}
     for spec in specs:
-        node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+        try:
+            node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+        except (InvalidParameterValueException, InvalidParameterTypeException) as exc:
+            raise LakecoverError(f'parameter {spec.name}: {exc}') from None
 
     def on_set(params: list[Any]) -> SetParametersResult:
         for p in params:

@@ -3,7 +3,9 @@
 Publishes ``lakecover/path`` (nav_msgs/Path), ``lakecover/datum`` (sensor_msgs/NavSatFix,
 the geodetic origin of the map frame) and ``lakecover/navigable`` (nav_msgs/OccupancyGrid,
 where the boat may go), all transient-local, and the coverage report on
-``/diagnostics``. Planning runs in a worker thread so parameter services stay responsive.
+``/diagnostics``. Planning runs in a worker thread so parameter services stay responsive; a
+parameter change while planning abandons that plan (at its next progress line) and plans
+again with the new values, so a stale plan is never published.
 """
 
 from __future__ import annotations
@@ -21,6 +23,10 @@ from lakecover_planner.core.planner import PARAMS, Plan, make_plan
 from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 NODE_NAME = 'lakecover_planner'
+
+
+class _Abandoned(Exception):
+    """Raised inside a plan whose parameters changed meanwhile, or whose node is stopping."""
 
 
 class PlannerNode(Node):
@@ -41,6 +47,8 @@ class PlannerNode(Node):
         )
         self._lock = threading.Lock()
         self._pending = True
+        self._generation = 0  # counts parameter changes; a plan of an older one is abandoned
+        self._stopping = threading.Event()
         self._worker: threading.Thread | None = None
         self._diagnostics: Any = None
         self.add_post_set_parameters_callback(self._on_parameters_set)
@@ -49,30 +57,45 @@ class PlannerNode(Node):
     def _on_parameters_set(self, _params: list[Any]) -> None:
         with self._lock:
             self._pending = True
+            self._generation += 1
 
     def _tick(self) -> None:
         with self._lock:
             if self._pending and (self._worker is None or not self._worker.is_alive()):
                 self._pending = False
                 values = ros.current(self, PARAMS)
-                self._worker = threading.Thread(target=self._plan, args=(values,), daemon=True)
+                self._worker = threading.Thread(target=self._plan, args=(values, self._generation), daemon=True)
                 self._worker.start()
             diagnostics = self._diagnostics
         if diagnostics is not None:
             diagnostics.header.stamp = self.get_clock().now().to_msg()
             self._diag_pub.publish(diagnostics)
 
-    def _plan(self, values: dict[str, Any]) -> None:
+    def _say(self, generation: int, text: str) -> None:
+        """The planner's progress lines: logged, and the point where an outdated plan stops."""
+        if self._stopping.is_set() or generation != self._generation:
+            raise _Abandoned
+        self.get_logger().info(text)
+
+    def _plan(self, values: dict[str, Any], generation: int) -> None:
         stamp = self.get_clock().now().nanoseconds
         try:
-            plan = make_plan(values, lambda text: self.get_logger().info(text))
+            plan = make_plan(values, lambda text: self._say(generation, text))
+        except _Abandoned:
+            if not self._stopping.is_set():
+                self.get_logger().info('parameters changed while planning: planning again')
+            return
         except (LakecoverError, OSError) as exc:
             self.get_logger().error(f'planning failed: {exc}')
             status = (DIAGNOSTIC_NAME, NODE_NAME, DIAG_ERROR, str(exc), {})
             with self._lock:
                 self._diagnostics = diagnostic_array_msg(self._backend, stamp, [status])
             return
-        self._publish(plan, stamp)
+        with self._lock:
+            current = generation == self._generation
+        if current:
+            with ros.unless_shut_down(self):
+                self._publish(plan, stamp)
 
     def _publish(self, plan: Plan, stamp: int) -> None:
         self._path_pub.publish(plan_path(self._backend, plan, stamp))
@@ -86,6 +109,12 @@ class PlannerNode(Node):
         )
         with self._lock:
             self._diagnostics = plan_diagnostics(self._backend, plan, stamp)
+
+    def destroy_node(self) -> None:
+        self._stopping.set()
+        if self._worker is not None:
+            self._worker.join(30.0)
+        super().destroy_node()
 
 
 def main(args: list[str] | None = None) -> int:

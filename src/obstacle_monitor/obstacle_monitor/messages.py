@@ -6,7 +6,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from lakecover_common.backend import MessageBackend
-from lakecover_common.messages import Pose2D, header, quaternion_yaw, stamp_ns, yaw_quaternion
+from lakecover_common.messages import Pose2D, header, path_msg, quaternion_yaw, stamp_ns, yaw_quaternion
 from obstacle_monitor.core.monitor import Monitor, ScanData, Update
 from obstacle_monitor.core.obstacles import Obstacle
 
@@ -48,6 +48,14 @@ def imu_yaw(msg: Any) -> tuple[int, float] | None:
 
 def velocity(msg: Any) -> tuple[int, float, float]:
     return stamp_ns(msg.header.stamp), float(msg.twist.linear.x), float(msg.twist.linear.y)
+
+
+def safe_path_msg(backend: MessageBackend, monitor: Monitor, plan: Any, stamp: int) -> Any:
+    """lakecover/path_safe: the plan's own message, bit for bit, while nothing is rerouted; else
+    the rerouted poses in the plan's frame, stamped ``stamp`` (ns)."""
+    if monitor.result.untouched:
+        return plan
+    return path_msg(backend, stamp, plan.header.frame_id or 'map', monitor.safe)
 
 
 def bool_msg(backend: MessageBackend, value: bool) -> Any:

@@ -15,7 +15,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.gridmap import water_grid
-from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_poses, stamp_ns
 from obstacle_monitor import messages as om
 from obstacle_monitor.core.monitor import PARAMS, Monitor, Update
 
@@ -29,7 +29,7 @@ class MonitorNode(Node):
         super().__init__(NODE_NAME)
         self._b = RclpyBackend()
         self._monitor = Monitor.from_params(ros.declare(self, PARAMS))
-        self._frame = 'map'
+        self._plan: Any = None  # the lakecover/path message the safe path is made from
         self._update: Update | None = None
         cls = self._b.msg_class
 
@@ -60,9 +60,12 @@ class MonitorNode(Node):
         self.create_timer(1.0, self._publish_diagnostics)
 
     def _on_path(self, msg: Any) -> None:
-        self._frame = msg.header.frame_id or self._frame
-        safe = self._monitor.on_path(path_poses(msg))
-        self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
+        self._plan = msg
+        self._monitor.on_path(path_poses(msg))
+        self._publish_safe(stamp_ns(msg.header.stamp))
+
+    def _publish_safe(self, stamp: int) -> None:
+        self._safe_pub.publish(om.safe_path_msg(self._b, self._monitor, self._plan, stamp))
 
     def _on_water(self, msg: Any) -> None:
         try:
@@ -71,7 +74,7 @@ class MonitorNode(Node):
             self.get_logger().error(f'navigable grid ignored: {exc}')
             return
         if safe is not None:
-            self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
+            self._publish_safe(stamp_ns(msg.header.stamp))
 
     def _on_input(self, topic: str, msg: Any) -> None:
         try:
@@ -84,10 +87,11 @@ class MonitorNode(Node):
         stamp = stamp_ns(msg.header.stamp)
         self._update = up
         if up.path_safe is not None:
-            self._safe_pub.publish(path_msg(self._b, stamp, self._frame, up.path_safe))
+            self._publish_safe(stamp)
             skipped = [self._monitor.path[i] for i in up.skipped]
+            frame = self._plan.header.frame_id or 'map'
             self._markers_pub.publish(
-                om.markers_msg(self._b, stamp, self._frame, up.obstacles, self._monitor.options['clearance'], skipped)
+                om.markers_msg(self._b, stamp, frame, up.obstacles, self._monitor.options['clearance'], skipped)
             )
         self._stop_pub.publish(om.bool_msg(self._b, up.stop))
 

@@ -16,7 +16,7 @@ from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter, read_bag
 from lakecover_common.gridmap import water_grid
-from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_poses, stamp_ns
 from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
 from obstacle_monitor.core.monitor import Monitor
@@ -34,6 +34,7 @@ from obstacle_monitor.messages import (
     apply_input,
     bool_msg,
     markers_msg,
+    safe_path_msg,
 )
 
 NODE_NAME = 'obstacle_monitor'
@@ -48,20 +49,20 @@ def _main(argv: Sequence[str] | None) -> int:
     args = ap.parse_args(argv)
     monitor = Monitor.from_params(load_ros_params(args.params, NODE_NAME) if args.params else {})
     backend = RosbagsBackend(typestore())
-    frame = 'map'
+    plan = None
     stop_state, last_diag, scans, changes = None, 0, 0, 0
     with BagWriter(args.out) as out:
         for m in read_bag(args.bag, INPUTS):
             if m.topic == PATH_TOPIC:
-                frame = m.msg.header.frame_id or frame
-                safe = monitor.on_path(path_poses(m.msg))
-                out.write(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), frame, safe), m.stamp, 'latched')
+                plan = m.msg
+                monitor.on_path(path_poses(plan))
+                safe = safe_path_msg(backend, monitor, plan, stamp_ns(plan.header.stamp))
+                out.write(SAFE_TOPIC, safe, m.stamp, 'latched')
                 continue
             if m.topic == NAVIGABLE_TOPIC:
-                safe = monitor.on_water(water_grid(m.msg))
-                if safe is not None:
+                if monitor.on_water(water_grid(m.msg)) is not None:
                     stamp = stamp_ns(m.msg.header.stamp)
-                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, safe), m.stamp, 'latched')
+                    out.write(SAFE_TOPIC, safe_path_msg(backend, monitor, plan, stamp), m.stamp, 'latched')
                 continue
             up = apply_input(monitor, m.topic, m.msg)
             if up is not None:
@@ -69,7 +70,8 @@ def _main(argv: Sequence[str] | None) -> int:
                 stamp = stamp_ns(m.msg.header.stamp)
                 if up.path_safe is not None:
                     changes += 1
-                    out.write(SAFE_TOPIC, path_msg(backend, stamp, frame, up.path_safe), m.stamp, 'latched')
+                    frame = plan.header.frame_id or 'map'
+                    out.write(SAFE_TOPIC, safe_path_msg(backend, monitor, plan, stamp), m.stamp, 'latched')
                     skipped = [monitor.path[i] for i in up.skipped]
                     out.write(
                         MARKERS_TOPIC,

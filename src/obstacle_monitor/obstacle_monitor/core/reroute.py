@@ -33,6 +33,11 @@ class Reroute:
     detours: tuple[tuple[int, tuple[tuple[float, float], ...]], ...]  # (kept-leg index, inserted points)
     landlocked: tuple[int, ...] = ()  # kept-leg indices whose detour crosses land either way round
 
+    @property
+    def untouched(self) -> bool:
+        """Nothing skipped and no detour: the safe path is the plan itself."""
+        return not self.skipped and not self.detours
+
     def same_as(self, other: Reroute) -> bool:
         """Whether both give the same path (compares what changed, not every pose)."""
         return self.skipped == other.skipped and self.detours == other.detours and self.landlocked == other.landlocked

@@ -5,7 +5,7 @@ import os
 import pytest
 
 os.environ.setdefault('ROS_PYTHON_CHECK_FIELDS', '1')  # before any message module is imported
-import rclpy  # noqa: E402  (after the field check is switched on)
+import rclpy  # after the field check is switched on
 
 
 def test_node_publishes_scan_from_a_virtual_bus():

@@ -1,11 +1,11 @@
-"""The rclpy node on a real ROS 2 graph with a pty as the module ."""
+"""The rclpy node on a real ROS 2 graph with a pty as the module."""
 
 import os
 
 import pytest
 
 os.environ.setdefault('ROS_PYTHON_CHECK_FIELDS', '1')  # before any message module is imported
-import rclpy  # noqa: E402  (after the field check is switched on)
+import rclpy  # after the field check is switched on
 
 
 def test_node_publishes_fix_from_a_pty():

@@ -42,6 +42,17 @@ if ! "$python" -m pip show --quiet ros-jazzy-rclpy >/dev/null 2>&1; then
   exit 2
 fi
 
+for tool in cmake cc c++; do
+  if ! command -v "$tool" >/dev/null; then
+    echo "build_ros_interfaces.sh: $tool not found (Debian: apt-get install cmake g++)" >&2
+    exit 2
+  fi
+done
+if ! "$python" -c 'import os, sys, sysconfig; sys.exit(not os.path.isfile(sysconfig.get_paths()["include"] + "/Python.h"))'; then
+  echo "build_ros_interfaces.sh: the venv Python has no headers (Python.h; Debian: apt-get install python3-dev)" >&2
+  exit 2
+fi
+
 start=$SECONDS
 "$python" -m pip install --quiet --disable-pip-version-check "${build_wheels[@]}"
 rm -rf "$prefix" "$work"

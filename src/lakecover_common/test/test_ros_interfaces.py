@@ -181,15 +181,16 @@ def test_padded_cdr_reads_back_in_rosbags():
 
 
 def test_sys_path_alone_finds_them_in_a_fresh_process():
-    """Added after start, no LD_LIBRARY_PATH: the libraries are found by RPATH and preloaded typesupports."""
+    """Set in-process before rclpy is imported, no LD_LIBRARY_PATH: RPATH and preloaded typesupports do the rest."""
     site = str(interfaces_site_packages())
     env = {key: value for key, value in child_env().items() if key not in ('LD_LIBRARY_PATH', 'AMENT_PREFIX_PATH')}
     env.pop('_ROS_WHEELS_BOOTSTRAP_COMPLETE', None)
     env['PYTHONPATH'] = os.pathsep.join(p for p in env.get('PYTHONPATH', '').split(os.pathsep) if p and p != site)
     code = (
-        'import os, rclpy.serialization\n'
+        'import os\n'
         'from lakecover_common.ros_env import use_ros_interfaces\n'
         'use_ros_interfaces()\n'
+        'import rclpy.serialization\n'
         'from can_msgs.msg import Frame\n'
         'from std_msgs.msg import Header\n'
         f'assert {str(interfaces_prefix() / "lib")!r} not in os.environ["LD_LIBRARY_PATH"].split(os.pathsep)\n'

@@ -2,10 +2,13 @@
 
 Scans flow; the adapter is pulled out (diagnostics ERROR, node alive) and put back at the same
 path (scans resume); a driver started before its adapter opens it when it appears; SIGINT and
-SIGTERM, idle and while frames flow, end it with exit code 0 and no traceback.
+SIGTERM, idle and while frames flow, end it with exit code 0 and no traceback. With
+``interface: topic`` it decodes can_msgs/Frame messages into the scan and a radar_msgs/RadarScan
+(both interfaces built by scripts/build_ros_interfaces.sh); without them it runs degraded.
 """
 
 import math
+import os
 import signal
 import threading
 
@@ -17,6 +20,11 @@ from dragonfly_radar_driver.core.protocol import Target, cycle_frames
 from dragonfly_radar_driver.simulate import SlcanAdapter
 from lakecover_common import ros
 from lakecover_common.graph_testing import NodeProcess, Probe
+from lakecover_common.ros_env import interfaces_site_packages, use_ros_interfaces
+
+use_ros_interfaces()  # can_msgs and radar_msgs, here and in the node processes
+from can_msgs.msg import Frame  # noqa: E402
+from radar_msgs.msg import RadarScan  # noqa: E402
 
 ERROR = b'\x02'
 CYCLE = cycle_frames([Target(0, 15.0, 0.0, 0.0, -10.0, -5.0)])  # one target 15 m away, 10° to the right
@@ -89,3 +97,36 @@ def test_stops_cleanly_idle_and_while_frames_flow(adapter, sig):
         assert probe.spin_until(lambda: len(scans) >= 3), busy.output
         busy.stop(sig)
         busy.check_clean_exit()
+
+
+def test_frames_topic_in_radarscan_out():
+    frames = [Frame(id=can_id, dlc=len(data), data=list(data)) for can_id, data in CYCLE]
+    with Probe() as probe, NodeProcess('dragonfly_radar_driver', 'driver', params={'interface': 'topic'}) as node:
+        pub = probe.publisher('from_can_bus', Frame, ros.SENSOR_QOS)
+        targets = probe.subscribe('radar/targets', RadarScan, ros.SENSOR_QOS)
+        scans = probe.subscribe('radar/scan', LaserScan, ros.SENSOR_QOS)
+
+        def cycle() -> bool:
+            for f in frames:
+                pub.publish(f)
+            probe.spin_for(0.05)
+            return bool(targets and scans)
+
+        assert probe.spin_until(cycle), node.output
+        (ret,) = targets[-1].returns
+        assert ret.range == pytest.approx(15.0) and ret.azimuth == pytest.approx(math.radians(-10.0), abs=1e-6)
+        assert scans[-1].ranges[50] == pytest.approx(15.0)
+
+
+def test_without_the_interface_packages_it_runs_degraded(adapter):
+    site = str(interfaces_site_packages())
+    bare = {'PYTHONPATH': os.pathsep.join(p for p in os.environ.get('PYTHONPATH', '').split(os.pathsep) if p != site)}
+    adapter.plug()
+    with Probe() as probe, NodeProcess('dragonfly_radar_driver', 'driver', params=params(adapter), env=bare) as node:
+        scans = probe.subscribe('radar/scan', LaserScan, ros.SENSOR_QOS)
+        assert probe.spin_until(lambda: len(scans) >= 3), node.output
+        assert 'radar_msgs is not installed' in node.output and 'radar/targets is not published' in node.output
+    topic = NodeProcess('dragonfly_radar_driver', 'driver', params={'interface': 'topic'}, env=bare).start()
+    assert topic.wait(timeout=30) == 2, topic.output
+    topic.check_clean_exit(code=2)
+    assert 'can_msgs' in topic.output

@@ -71,15 +71,15 @@ def install_space() -> Path:
 
 
 def node_environment(install: Path, extra: Mapping[str, str] | None = None) -> dict[str, str]:
-    """This process's environment with the install's packages first on the Python and ament paths."""
-    env = dict(os.environ)
+    """This process's environment, updated with ``extra``, with the install's packages first on
+    the Python and ament paths."""
+    env = {**os.environ, **(extra or {})}
     site = f'python{sys.version_info.major}.{sys.version_info.minor}'
     pkgs = sorted(p for p in install.iterdir() if (p / 'share').is_dir())
     paths = [str(p / 'lib' / site / 'site-packages') for p in pkgs]
     env['PYTHONPATH'] = os.pathsep.join([*paths, *filter(None, [env.get('PYTHONPATH')])])
     env['AMENT_PREFIX_PATH'] = os.pathsep.join([*map(str, pkgs), *filter(None, [env.get('AMENT_PREFIX_PATH')])])
     env['PYTHONUNBUFFERED'] = '1'
-    env.update(extra or {})
     return env
 
 

@@ -10,7 +10,6 @@ SIGTERM, idle and while frames flow, end it with exit code 0 and no traceback. W
 import math
 import os
 import signal
-import threading
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
@@ -19,8 +18,9 @@ from sensor_msgs.msg import LaserScan
 from dragonfly_radar_driver.core.protocol import Target, cycle_frames
 from dragonfly_radar_driver.simulate import SlcanAdapter
 from lakecover_common import ros
-from lakecover_common.graph_testing import NodeProcess, Probe
+from lakecover_common.graph_testing import NodeProcess, Probe, check_unplug_and_replug
 from lakecover_common.ros_env import interfaces_site_packages, use_ros_interfaces
+from lakecover_common.testing import Every, status_levels
 
 use_ros_interfaces()  # can_msgs and radar_msgs, here and in the node processes
 from can_msgs.msg import Frame  # noqa: E402
@@ -30,32 +30,23 @@ ERROR = b'\x02'
 CYCLE = cycle_frames([Target(0, 15.0, 0.0, 0.0, -10.0, -5.0)])  # one target 15 m away, 10° to the right
 
 
-class Radar(threading.Thread):
-    """Sends a cycle every 50 ms (20 Hz) through the adapter while it is plugged in."""
-
-    def __init__(self, adapter: SlcanAdapter) -> None:
-        super().__init__(daemon=True)
-        self.adapter, self.done = adapter, threading.Event()
-
-    def run(self) -> None:
-        while not self.done.wait(0.05):
-            if self.adapter.device.plugged and any(c.startswith('O') for c in self.adapter.commands):
-                for can_id, data in CYCLE:
-                    self.adapter.send(can_id, data)
-
-
 def driver_levels(diags: list) -> list[bytes]:
-    return [s.level for a in diags for s in a.status if s.name.startswith('dragonfly_radar_driver')]
+    return status_levels(diags, 'dragonfly_radar_driver')
 
 
 @pytest.fixture
 def adapter(tmp_path):
+    """The SLCAN adapter's pty, unplugged at first; once plugged in and opened by the driver,
+    the radar sends a cycle every 50 ms (20 Hz)."""
     ad = SlcanAdapter(tmp_path / 'slcan', plugged=False)
-    radar = Radar(ad)
-    radar.start()
-    yield ad
-    radar.done.set()
-    radar.join()
+
+    def cycle() -> None:
+        if ad.device.plugged and any(c.startswith('O') for c in ad.commands):
+            for can_id, data in CYCLE:
+                ad.send(can_id, data)
+
+    with Every(0.05, cycle):
+        yield ad
     ad.unplug()
 
 
@@ -73,13 +64,7 @@ def test_started_before_its_adapter_unplugged_and_replugged(adapter):
         assert 'S6' in adapter.commands  # 500 kbit/s
         hit = [i for i, r in enumerate(scans[-1].ranges) if math.isfinite(r)]
         assert hit == [50] and scans[-1].ranges[50] == pytest.approx(15.0)  # -10° is reading 50 of -60…+60
-        adapter.unplug()
-        diags.clear()
-        assert probe.spin_until(lambda: ERROR in driver_levels(diags)), node.output
-        assert node.running
-        adapter.plug()
-        n = len(scans)
-        assert probe.spin_until(lambda: len(scans) >= n + 5), f'scans did not resume:\n{node.output}'
+        check_unplug_and_replug(probe, node, adapter, scans, diags, 'dragonfly_radar_driver')
 
 
 @pytest.mark.parametrize('sig', [signal.SIGINT, signal.SIGTERM], ids=['SIGINT', 'SIGTERM'])

@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from lakecover_common.errors import LakecoverError
+from lakecover_common.testing import status_levels
 
 WORKSPACE_MARKER = Path('src') / 'lakecover_common' / 'package.xml'
 FAILURE_SIGNS = ('Traceback (most recent call last)', 'Fatal Python error', 'Segmentation fault')
@@ -296,3 +297,19 @@ class Probe:
     def __exit__(self, *exc: object) -> None:
         self.close()
 
+
+
+def check_unplug_and_replug(
+    probe: Probe, node: NodeProcess, device: Any, received: list[Any], diagnostics: list[Any], name: str
+) -> None:
+    """A driver's device (with ``plug()``/``unplug()``) vanishes: its diagnostics (status names
+    starting with ``name``) turn ERROR and the node stays up; it comes back at the same path and
+    ``received`` grows again."""
+    device.unplug()
+    diagnostics.clear()
+    error = b'\x02'
+    assert probe.spin_until(lambda: error in status_levels(diagnostics, name)), f'loss not reported:\n{node.output}'
+    assert node.running, node.output
+    device.plug()
+    n = len(received)
+    assert probe.spin_until(lambda: len(received) >= n + 5), f'data did not resume:\n{node.output}'

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import select
+import threading
 import time
 import tty
 from collections.abc import Callable
@@ -81,3 +82,31 @@ class PtyDevice:
             return os.read(master, 4096) if ready else b''
         except OSError:
             return b''
+
+
+class Every:
+    """Calls ``action`` every ``period`` s in a thread, from ``with`` entry to exit: a device
+    that keeps talking (a module's epochs, a radar's cycles) while the test does its part."""
+
+    def __init__(self, period: float, action: Callable[[], object]) -> None:
+        self.period, self.action = period, action
+        self._done = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        while not self._done.wait(self.period):
+            self.action()
+
+    def __enter__(self) -> Every:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._done.set()
+        self._thread.join()
+
+
+def status_levels(arrays: list[Any], name_prefix: str) -> list[bytes]:
+    """The levels of every diagnostic status whose name starts with ``name_prefix``, in the
+    DiagnosticArray messages received so far."""
+    return [s.level for a in arrays for s in a.status if s.name.startswith(name_prefix)]

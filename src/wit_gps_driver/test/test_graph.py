@@ -6,15 +6,14 @@ idle and while data flows, end it with exit code 0 and no traceback.
 """
 
 import signal
-import threading
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import NavSatFix
 
 from lakecover_common import ros
-from lakecover_common.graph_testing import NodeProcess, Probe
-from lakecover_common.testing import PtyDevice
+from lakecover_common.graph_testing import NodeProcess, Probe, check_unplug_and_replug
+from lakecover_common.testing import Every, PtyDevice, status_levels
 from wit_gps_driver.core import protocol as p
 
 ERROR = b'\x02'
@@ -26,30 +25,16 @@ EPOCH = b''.join(
 )
 
 
-class Module(threading.Thread):
-    """Sends an epoch every 0.1 s while the device is plugged in."""
-
-    def __init__(self, device: PtyDevice) -> None:
-        super().__init__(daemon=True)
-        self.device, self.done = device, threading.Event()
-
-    def run(self) -> None:
-        while not self.done.wait(0.1):
-            self.device.send(EPOCH)
-
-
 def driver_levels(diags: list) -> list[bytes]:
-    return [s.level for a in diags for s in a.status if s.name.startswith('wit_gps_driver')]
+    return status_levels(diags, 'wit_gps_driver')
 
 
 @pytest.fixture
 def device(tmp_path):
+    """The module's pty, unplugged at first, sending an epoch every 0.1 s whenever plugged in."""
     dev = PtyDevice(tmp_path / 'wit', plugged=False)
-    module = Module(dev)
-    module.start()
-    yield dev
-    module.done.set()
-    module.join()
+    with Every(0.1, lambda: dev.send(EPOCH)):
+        yield dev
     dev.unplug()
 
 
@@ -63,13 +48,7 @@ def test_started_before_its_device_unplugged_and_replugged(device):
         device.plug()
         assert probe.spin_until(lambda: len(fixes) >= 5), f'no fixes once the device appeared:\n{node.output}'
         assert fixes[-1].status.status == 0 and fixes[-1].longitude == pytest.approx(-81.2, abs=1e-3)
-        device.unplug()
-        diags.clear()
-        assert probe.spin_until(lambda: ERROR in driver_levels(diags)), node.output
-        assert node.running
-        device.plug()
-        n = len(fixes)
-        assert probe.spin_until(lambda: len(fixes) >= n + 5), f'fixes did not resume:\n{node.output}'
+        check_unplug_and_replug(probe, node, device, fixes, diags, 'wit_gps_driver')
         assert node.output.count('open') >= 2  # opened twice, reported both times
 
 

@@ -17,7 +17,7 @@ from lakecover_common import cli
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagMessage, BagWriter, QosName, read_bag
 from lakecover_common.gridmap import water_grid
-from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_poses, stamp_ns
 from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
 from obstacle_monitor.core.monitor import Monitor
@@ -35,6 +35,7 @@ from obstacle_monitor.messages import (
     apply_input,
     bool_msg,
     markers_msg,
+    safe_path_msg,
 )
 
 NODE_NAME = 'obstacle_monitor'
@@ -51,7 +52,7 @@ class MonitorReplay:
     def __init__(self, monitor: Monitor) -> None:
         self.monitor = monitor
         self.backend = RosbagsBackend(typestore())
-        self.frame = 'map'
+        self.plan: Any = None  # the lakecover/path message the safe path is made from
         self.stop_state: bool | None = None
         self.last_diag = 0
         self.scans = 0
@@ -61,14 +62,15 @@ class MonitorReplay:
         """The outputs one input message (any topic of :data:`INPUTS`) causes."""
         backend, monitor = self.backend, self.monitor
         if m.topic == PATH_TOPIC:
-            self.frame = m.msg.header.frame_id or self.frame
-            safe = monitor.on_path(path_poses(m.msg))
-            return [(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), self.frame, safe), m.stamp, 'latched')]
+            self.plan = m.msg
+            monitor.on_path(path_poses(self.plan))
+            safe = safe_path_msg(backend, monitor, self.plan, stamp_ns(self.plan.header.stamp))
+            return [(SAFE_TOPIC, safe, m.stamp, 'latched')]
         if m.topic == NAVIGABLE_TOPIC:
-            safe = monitor.on_water(water_grid(m.msg))
-            if safe is None:
+            if monitor.on_water(water_grid(m.msg)) is None:
                 return []
-            return [(SAFE_TOPIC, path_msg(backend, stamp_ns(m.msg.header.stamp), self.frame, safe), m.stamp, 'latched')]
+            safe = safe_path_msg(backend, monitor, self.plan, stamp_ns(m.msg.header.stamp))
+            return [(SAFE_TOPIC, safe, m.stamp, 'latched')]
         up = apply_input(monitor, m.topic, m.msg)
         if up is None:
             return []
@@ -77,9 +79,10 @@ class MonitorReplay:
         stamp = stamp_ns(m.msg.header.stamp)
         if up.path_safe is not None:
             self.changes += 1
-            out.append((SAFE_TOPIC, path_msg(backend, stamp, self.frame, up.path_safe), m.stamp, 'latched'))
+            frame = self.plan.header.frame_id or 'map'
+            out.append((SAFE_TOPIC, safe_path_msg(backend, monitor, self.plan, stamp), m.stamp, 'latched'))
             skipped = [monitor.path[i] for i in up.skipped]
-            markers = markers_msg(backend, stamp, self.frame, up.obstacles, monitor.options['clearance'], skipped)
+            markers = markers_msg(backend, stamp, frame, up.obstacles, monitor.options['clearance'], skipped)
             out.append((MARKERS_TOPIC, markers, m.stamp, 'default'))
         if up.stop != self.stop_state:
             self.stop_state = up.stop

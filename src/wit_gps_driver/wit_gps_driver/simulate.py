@@ -44,13 +44,18 @@ def imu_records(
 def gps_records(
     longitude: float, latitude: float, height: float, course_deg: float, speed: float, satellites: int
 ) -> list[p.Packet]:
-    """One GPS epoch: satellites and DOPs, height (m), course (deg clockwise from north) and
-    speed (m/s), then the position (deg)."""
+    """One GPS epoch: the position (deg), height (m), course (deg clockwise from north) and
+    speed (m/s), satellites and DOPs."""
     return [
-        p.Satellites(satellites, 1.8, 0.9, 1.5),
-        p.GpsMotion(height, course_deg, speed),
         p.LonLat(longitude, latitude),
+        p.GpsMotion(height, course_deg, speed),
+        p.Satellites(satellites, 1.8, 0.9, 1.5),
     ]
+
+
+def epoch_bytes(records: list[p.Packet]) -> bytes:
+    """The packets of one epoch encoded in the module's order (ascending packet type)."""
+    return b''.join(p.encode_record(rec) for rec in sorted(records, key=lambda rec: p.PACKET_TYPES[type(rec)]))
 
 
 def drive_capture(seconds: float = 20.0, rate_hz: float = 10.0, *, glitches: bool = True) -> bytes:
@@ -76,8 +81,7 @@ def drive_capture(seconds: float = 20.0, rate_hz: float = 10.0, *, glitches: boo
             lat = lat0 + north / 111_000.0
             lon = lon0 + east / (111_000.0 * math.cos(math.radians(lat0)))
             pkts += gps_records(lon, lat, 110.0, math.degrees(0.05 * t) % 360.0, 5.0, 2 if no_fix else 9)
-        for rec in pkts:
-            out += p.encode_record(rec)
+        out += epoch_bytes(pkts)
         if glitches and k == steps // 4:
             bad = bytearray(p.encode_record(p.LonLat(0.0, 0.0)))
             bad[5] ^= 0x40  # a bit flip: the checksum no longer holds

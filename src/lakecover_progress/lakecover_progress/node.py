@@ -14,6 +14,7 @@ monitor's ``lakecover/path`` to ``lakecover/path_remaining`` and it follows the 
 
 from __future__ import annotations
 
+import sys
 import threading
 from typing import Any
 
@@ -166,9 +167,9 @@ class ProgressNode(Node):
             self._diag_pub.publish(diagnostics_msg(self._b, p, stamp))
 
 
-def main(args: list[str] | None = None) -> None:
-    ros.spin(ProgressNode, args, threads=2)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(ProgressNode, NODE_NAME, args, threads=2)
 
 
 if __name__ == '__main__':
-    main()
+    sys.exit(main())

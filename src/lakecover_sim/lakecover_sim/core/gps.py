@@ -16,8 +16,7 @@ from dataclasses import dataclass
 
 from lakecover_common.geodesy import EnuFrame
 from lakecover_sim.core.drive import STEP_S, BoatState
-from wit_gps_driver.core.protocol import encode_record
-from wit_gps_driver.simulate import gps_records, imu_records, utc_time
+from wit_gps_driver.simulate import epoch_bytes, gps_records, imu_records, utc_time
 
 GPS_EVERY = 5  # track steps per GPS epoch: 10 Hz
 GRAVITY = 9.80665
@@ -87,4 +86,4 @@ class WitSensor:
                     position, sats = (float(lon), float(lat)), noise.satellites
                     self._last = position
                 recs += gps_records(position[0], position[1], noise.height, course, speed, sats)
-        return stamp, b''.join(encode_record(r) for r in recs)
+        return stamp, epoch_bytes(recs)

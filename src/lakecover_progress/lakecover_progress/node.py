@@ -20,6 +20,7 @@ from typing import Any
 
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
@@ -44,6 +45,8 @@ from lakecover_progress.messages import (
 )
 
 NODE_NAME = 'lakecover_progress'
+# sensor data (best effort), but a deeper queue: every fix counts toward a dwell
+FIX_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 NODE_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('publish_period', 1.0, 'seconds between publications of what changed', low=0.05, high=60.0),
     ParamSpec('replan_on_skip', True, 'replan once the boat has left a station the monitor dropped'),
@@ -71,7 +74,7 @@ class ProgressNode(Node):
         self._seen_version = self._published_seen = -1
         self._skips_seen = 0
         cls = self._b.msg_class
-        self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, ros.SENSOR_QOS)
+        self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, FIX_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(SAFE_TOPIC), self._on_safe, ros.LATCHED_QOS)
         self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(DATUM_TOPIC), self._on_datum, ros.LATCHED_QOS)

@@ -1,0 +1,89 @@
+"""The installed progress node as its own process on a real ROS 2 graph, fed the committed drive.
+
+Its latched outputs reach a subscriber that comes late and agree with the offline progress
+over the same fixes; the Trigger service replans the unseen rest from the boat's position,
+and the remainder with what was seen covers every surveyed cell; SIGINT ends it cleanly.
+"""
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from nav_msgs.msg import OccupancyGrid
+from nav_msgs.msg import Path as PathMsg
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from lakecover_common import ros
+from lakecover_common.bag import read_bag
+from lakecover_common.graph_testing import NodeProcess, Probe
+from lakecover_common.messages import path_poses
+from lakecover_common.params import load_ros_params
+from lakecover_common.play import BagPlayer
+from lakecover_planner.core.coverage import seen_counts
+from lakecover_progress.bagfeed import apply
+from lakecover_progress.core.progress import Progress
+
+ROOT = Path(__file__).resolve().parents[3]
+DECODED = ROOT / 'bags' / 'drive_sample_expected'  # the drive's replay: fixes, path, datum
+DATA = ROOT / 'src' / 'lakecover_sim' / 'lakecover_sim' / 'data'
+PARAMS = {**load_ros_params(DATA / 'drive.yaml', 'lakecover_progress'), 'boundary': str(DATA / 'drive_area.geojson')}
+TOPICS = ('/lakecover/path', '/lakecover/datum', '/gps/fix')
+SECONDS = 60.0  # of the drive played, at RATE × its speed
+RATE = 4.0
+
+
+@pytest.fixture(scope='module')
+def offline():
+    """The core's progress over the same messages (the node gets no safe path here either)."""
+    p = Progress(PARAMS)
+    t0 = None
+    for m in read_bag(DECODED, TOPICS):
+        t0 = m.stamp if t0 is None and m.topic == '/gps/fix' else t0
+        if t0 is None or m.stamp - t0 <= SECONDS * 1e9:
+            apply(p, m)
+    return p
+
+
+def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
+    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
+        player = BagPlayer(probe.node, DECODED, TOPICS, duration=SECONDS, rate=RATE)
+        probe.spin_for(1.0)
+        player.play(probe.spin_for)
+        probe.spin_for(1.5)  # a few publish periods after the last fix
+        seen = probe.subscribe('lakecover/seen', OccupancyGrid, ros.LATCHED_QOS)
+        progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
+        remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
+        assert probe.spin_until(lambda: seen and progress and remaining), node.output
+        got = json.loads(progress[-1].data)
+        want = offline.summary()
+        assert got['visited'] == want.visited >= 2
+        assert got['seen_cells'] == want.seen_cells > 0
+        assert got['fraction_seen'] == pytest.approx(want.fraction_seen, abs=1e-6)
+        grid = np.asarray(seen[-1].data, dtype=np.int8)
+        assert int((grid > 0).sum()) > 0 and int((grid == -1).sum()) > 0  # seen cells; no lakebed elsewhere
+        assert path_poses(remaining[-1]) == pytest.approx(offline.remaining())
+
+
+def test_trigger_replans_the_unseen_rest(offline):
+    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
+        remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
+        progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
+        BagPlayer(probe.node, DECODED, TOPICS, duration=SECONDS, rate=RATE).play(probe.spin_for)
+        probe.spin_for(1.5)
+        assert json.loads(progress[-1].data)['seen_cells'] == offline.summary().seen_cells  # every fix arrived
+        before = len(remaining)
+        answer = probe.call(Trigger, '/lakecover_progress/replan', Trigger.Request(), timeout=60.0)
+        assert answer.success, answer.message
+        assert probe.spin_until(lambda: len(remaining) > before), node.output
+        poses = path_poses(remaining[-1])
+        frames = offline.frames
+        boat = frames.grid_to_map(*offline.position)[0]
+        assert math.dist((poses[0].x, poses[0].y), boat) < 0.01  # from where the boat is
+        stations = frames.map_to_grid([p.x for p in poses[1:]], [p.y for p in poses[1:]])
+        covered = offline.seen() | (seen_counts(offline.survey, stations) > 0)
+        assert covered[offline.survey.surveyed].all()

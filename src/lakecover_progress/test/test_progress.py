@@ -11,6 +11,7 @@ from lakecover_planner.core.bathymetry import load_bathymetry, write_depth_geoti
 from lakecover_planner.core.coverage import seen_counts
 from lakecover_progress.core.frames import GridFrames
 from lakecover_progress.core.progress import Progress
+from lakecover_sim.core.scenario import SAMPLE_DRIVE
 
 NS = 1_000_000_000
 ORIGIN = (481_500.0, 3_767_600.0)  # UTM 17N, lower-left corner
@@ -145,3 +146,18 @@ def test_remainder_plus_seen_covers_everything(flat_lake):
     assert (p.seen() | planned)[p.survey.surveyed].all()
     p.on_path([Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route])
     assert len(p.remaining()) == len(plan.map_route)
+
+
+def test_a_few_scattered_unseen_cells_are_replanned():
+    """The planner's adaptive method starts from one cell when its lattice misses a sliver of lakebed."""
+    p = Progress(SAMPLE_DRIVE.plan_options)
+    p.on_datum(34.0505632, -81.1978478)
+    p.on_path([Pose2D(0.0, 0.0, 0.0)])
+    p.position = (481_720.0, 3_767_810.0)
+    rows, cols = np.nonzero(p.survey.surveyed)
+    p.counts[p.survey.surveyed] = 1
+    for i in (0, 500, 1000):  # three lone cells left unseen
+        p.counts[rows[i], cols[i]] = 0
+    plan = p.replan()
+    assert plan.coverage.surveyed_cells == 3 and plan.coverage.coverage == 1.0
+    assert (p.seen() | (seen_counts(p.survey, plan.stations) > 0))[p.survey.surveyed].all()

@@ -64,15 +64,17 @@ def simulate(
     plan: Plan | None = None,
     *,
     max_time: float = 36_000.0,
+    scene: Scene | None = None,
     on_output: Callable[[Any], None] | None = None,
 ) -> Drive:
-    """Plan (unless given) and drive one scenario in closed loop with the drivers and monitor.
+    """Plan (unless given) and drive one scenario in closed loop with the drivers and monitor,
+    in the scenario's scene (unless one is given: the same buoy on a later drive, say).
     ``on_output`` sees every output of the pipeline (lakecover_sim.replay.Out) as it happens."""
     plan = plan or plan_drive(scenario)
     if plan.datum is None:
         raise LakecoverError('the drive simulator needs a georeferenced bathymetry (a datum)')
     route = mission(plan)
-    scene = make_scene(scenario, plan, route)
+    scene = scene or make_scene(scenario, plan, route)
     backend = RosbagsBackend(typestore())
     t0 = scenario.t0_ns
     planner = [

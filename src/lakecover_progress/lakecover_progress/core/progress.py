@@ -37,8 +37,8 @@ from lakecover_common.messages import Pose2D
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import boundary_mask
 from lakecover_planner.core.coverage import seen_by
+from lakecover_planner.core.planner import METHODS, Plan, load_input, make_plan, resolve_options
 from lakecover_planner.core.planner import PARAMS as PLAN_PARAMS
-from lakecover_planner.core.planner import Plan, load_input, make_plan, resolve_options
 from lakecover_planner.core.survey import Survey, make_survey
 from lakecover_progress.core.frames import GridFrames
 
@@ -53,6 +53,9 @@ PARAMS: tuple[ParamSpec, ...] = (
         'dwell_tolerance', 2.0, 'a station counts while the boat is within this of it (m)', low=0.0, open_low=True
     ),
     ParamSpec('mode', 'stations', 'stations: seen while dwelling; lines: seen along the whole track', choices=MODES),
+    ParamSpec(
+        'replan_method', '', "station method for replanning the rest ('': the planner's method)", choices=('', *METHODS)
+    ),
 )
 
 
@@ -273,7 +276,12 @@ class Progress:
         """Plan the still-unseen cells from the boat's position (see :func:`replan_rest`)."""
         if self.position is None or self.frames is None:
             raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-        return replan_rest(self.survey, self.plan_options, self.frames, self.position, self.seen(), say)
+        return replan_rest(self.survey, self.replan_options(), self.frames, self.position, self.seen(), say)
+
+    def replan_options(self) -> dict[str, Any]:
+        """The planner's options for replanning: its own, but for ``replan_method`` if set."""
+        method = self.options['replan_method']
+        return dict(self.plan_options, method=method) if method else dict(self.plan_options)
 
 
 def replan_rest(

@@ -73,6 +73,8 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
     best: NDArray[np.float64] | None = None
     for density in effort.starts:
         lattice = warped_hex(survey, math.sqrt(unit / (density * bound)))
+        if len(lattice) == 0:  # a sliver of lakebed (a replanned remainder, say): start from one of its cells
+            lattice = survey.bathy.centres(*np.nonzero(survey.surveyed))[:1]
         stations = settle(survey, relax(survey, lattice), effort.settle_iterations)
         say(f'adaptive: from {density:.2f} N*: {len(stations)} stations relaxed and settled; closing the holes')
         stations = prune(survey, close_holes(survey, stations, effort.hole_window))

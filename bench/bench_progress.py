@@ -1,0 +1,145 @@
+"""Coverage progress and replanning: per-fix cost, replanning the rest, and a drive seen to the end.
+
+1. The sample lake (θ = 30°, 3 m min depth, the planner's adaptive plan): the boat dwells 10 s
+   at each of the first third of the stations in tour order, with 10 Hz fixes (0.3 m noise),
+   and drives between them; the time of each progress update (target < 2 ms per fix).
+2. Replanning the unseen two thirds from the boat's position with the same options (target < 5 s).
+3. The simulated drive (lakecover_sim: the buoy on the route, a crossing boat, the shore, a
+   current, GPS dropout and outage) in closed loop with both drivers and the monitor; its
+   progress; the rest replanned and driven (the buoy still moored) until every surveyed cell
+   of the area is seen or three replans have been tried. Prints boat time against the plan's
+   estimate.
+
+    .venv/bin/python bench/bench_progress.py
+"""
+
+import dataclasses
+import math
+import random
+import statistics
+import time
+
+from lakecover_common.bag import BagMessage
+from lakecover_common.messages import Pose2D
+from lakecover_planner.core.coverage import seen_counts
+from lakecover_planner.core.planner import make_plan
+from lakecover_planner.core.samples import SAMPLES
+from lakecover_progress.bagfeed import apply
+from lakecover_progress.core.progress import Progress
+from lakecover_progress.messages import DATUM_TOPIC, FIX_TOPIC, PATH_TOPIC, SAFE_TOPIC
+from lakecover_sim.core.radar import Scene
+from lakecover_sim.core.scenario import SAMPLE_DRIVE
+from lakecover_sim.run import simulate
+
+S = 1_000_000_000
+INPUTS = (FIX_TOPIC, PATH_TOPIC, DATUM_TOPIC, SAFE_TOPIC)
+
+
+def lake_progress() -> None:
+    options = {'sample': 'lake', **SAMPLES['lake'].defaults, 'dwell': 10.0, 'speed': 1.5}
+    t = time.perf_counter()
+    plan = make_plan(options)
+    print(
+        f'sample lake: {len(plan.stations)} stations planned in {time.perf_counter() - t:.1f} s, '
+        f'estimate {plan.survey_time_s / 3600:.2f} h'
+    )
+    p = Progress(options)
+    d = plan.datum
+    p.on_datum(d.latitude, d.longitude, d.altitude)
+    p.on_path([Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route])
+    print(f'{int(p.survey.surveyed.sum())} surveyed cells of {p.survey.surveyed.size}')
+    rng = random.Random(1)
+    bathy = p.survey.bathy
+    third = len(plan.route.xy) // 3
+    stamp, costs = 0, []
+    prev = plan.route.xy[0]
+    for x, y in plan.route.xy[1:third]:
+        n = max(1, math.ceil(math.hypot(x - prev[0], y - prev[1]) / 0.15))  # 1.5 m/s at 10 Hz
+        pts = [(prev[0] + (x - prev[0]) * k / n, prev[1] + (y - prev[1]) * k / n) for k in range(1, n)]
+        pts += [(x, y)] * 105  # 10.5 s at the station
+        for px, py in pts:
+            lon, lat = bathy.to_lonlat(px + rng.gauss(0, 0.3), py + rng.gauss(0, 0.3))
+            t = time.perf_counter()
+            p.on_fix(stamp, float(lat), float(lon), True)
+            costs.append(time.perf_counter() - t)
+            stamp += S // 10
+        prev = (x, y)
+    s = p.summary()
+    costs.sort()
+    print(
+        f'progress per fix: mean {1000 * statistics.fmean(costs):.3f} ms, '
+        f'p99 {1000 * costs[len(costs) * 99 // 100]:.3f} ms, max {1000 * costs[-1]:.2f} ms '
+        f'over {len(costs)} fixes (target < 2 ms per fix)'
+    )
+    print(
+        f'after a third of the route: {100 * s.fraction_seen:.1f} % seen, {s.visited} visited, '
+        f'{s.remaining_time_s / 3600:.2f} h left'
+    )
+    t = time.perf_counter()
+    rest = p.replan()
+    took = time.perf_counter() - t
+    verdict = 'met' if took < 5.0 else 'NOT met'
+    rep = rest.report()
+    print(
+        f'replanning the unseen {rep["surveyed_cells"]} cells: {took:.1f} s (target < 5 s: {verdict}), '
+        f'{rep["stations"]} stations, coverage of the rest {100 * rep["coverage"]:.2f} %'
+    )
+    planned = seen_counts(p.survey, rest.stations) > 0
+    fast = Progress({**options, 'replan_method': 'uniform'})
+    fast.on_datum(d.latitude, d.longitude, d.altitude)
+    fast.counts, fast.position = p.counts, p.position
+    t = time.perf_counter()
+    quick = fast.replan()
+    print(
+        f'the same with replan_method uniform: {time.perf_counter() - t:.1f} s, {len(quick.stations)} stations, '
+        f"{quick.survey_time_s / 3600:.2f} h against adaptive's {rest.survey_time_s / 3600:.2f} h"
+    )
+    print(f'seen + the rest covers {100 * float((p.seen() | planned)[p.survey.surveyed].mean()):.2f} % of the lakebed')
+
+
+def drive_to_the_end() -> None:
+    opts = SAMPLE_DRIVE.plan_options
+    progress = Progress({**opts, 'dwell_tolerance': 2.0})
+
+    def on_output(out):
+        if out.topic in INPUTS:
+            apply(progress, BagMessage(out.topic, out.msg.__msgtype__, out.stamp, out.msg))
+
+    t = time.perf_counter()
+    first = simulate(SAMPLE_DRIVE, on_output=on_output)
+    boat, estimate = first.track.duration, first.plan.survey_time_s
+    s = progress.summary()
+    print(
+        f'\nsimulated drive ({len(first.plan.stations)} stations, buoy on leg {SAMPLE_DRIVE.buoy_leg}): '
+        f"{boat:.0f} s of boat time against the plan's {estimate:.0f} s; {100 * s.fraction_seen:.2f} % seen, "
+        f'{s.skipped} skipped ({time.perf_counter() - t:.0f} s to simulate)'
+    )
+    scene = Scene(first.scene.buoys, (), first.scene.water, first.scene.range_max, first.scene.mount)
+    t0 = SAMPLE_DRIVE.t0_ns + round(boat * S) + S
+    total_boat, total_estimate = boat, estimate
+    for k in range(1, 4):
+        if progress.summary().fraction_seen >= 1.0:
+            break
+        rest = progress.replan()
+        scenario = dataclasses.replace(SAMPLE_DRIVE, t0_ns=t0, crossing=None, seed=SAMPLE_DRIVE.seed + k)
+        drive = simulate(scenario, plan=rest, scene=scene, on_output=on_output)
+        s = progress.summary()
+        total_boat += drive.track.duration
+        total_estimate += rest.survey_time_s
+        t0 += round(drive.track.duration * S) + S
+        print(
+            f'replan {k}: {len(rest.stations)} stations for {rest.coverage.surveyed_cells} unseen cells, '
+            f'{drive.track.duration:.0f} s (estimate {rest.survey_time_s:.0f} s); '
+            f'now {100 * s.fraction_seen:.2f} % seen'
+        )
+    s = progress.summary()
+    verdict = 'met' if s.fraction_seen >= 1.0 else 'NOT met'
+    print(
+        f"end: {100 * s.fraction_seen:.2f} % of the area's lakebed seen (target 100 %: {verdict}); boat time "
+        f"{total_boat:.0f} s against the plans' estimates {total_estimate:.0f} s"
+    )
+
+
+if __name__ == '__main__':
+    lake_progress()
+    drive_to_the_end()

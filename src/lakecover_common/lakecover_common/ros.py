@@ -123,6 +123,9 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:  # rclpy's RCLError: a signal shut the context down mid-iteration
+        if rclpy.ok():
+            raise
     except LakecoverError as exc:
         rclpy.logging.get_logger(name).fatal(str(exc))
         code = 2

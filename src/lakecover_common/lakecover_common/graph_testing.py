@@ -65,7 +65,10 @@ def install_space() -> Path:
         sys.executable, '-m', 'colcon', '--log-base', str(base / 'log'), 'build',
         '--base-paths', str(ws / 'src'), '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
     ]  # fmt: skip
-    done = subprocess.run(cmd, cwd=base, capture_output=True, text=True, check=False)
+    # built by the interpreter's own packages: a PYTHONPATH overlay (e.g. other numpy versions to
+    # test with) is for the nodes, not for colcon and setuptools
+    env = {k: v for k, v in os.environ.items() if k != 'PYTHONPATH'}
+    done = subprocess.run(cmd, cwd=base, env=env, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         raise LakecoverError(f'colcon build failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}')
     return base / 'install'

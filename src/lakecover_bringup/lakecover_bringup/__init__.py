@@ -1,0 +1,1 @@
+"""Whole-boat launch, drive recorder, preflight and deployment for the Jetyak."""

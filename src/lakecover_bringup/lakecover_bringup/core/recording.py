@@ -84,7 +84,7 @@ def free_bytes(path: Path) -> int:
 
 def bag_name(prefix: str, start_ns: int, index: int) -> str:
     """``PREFIX_YYYYmmddTHHMMSSZ_NNN`` for the drive that began at ``start_ns`` (UTC) and split ``index``."""
-    start = datetime.fromtimestamp(start_ns / NS_PER_S, tz=timezone.utc)
+    start = datetime.fromtimestamp(start_ns // NS_PER_S, tz=timezone.utc)
     return f'{prefix}_{start:%Y%m%dT%H%M%SZ}_{index:03d}'
 
 

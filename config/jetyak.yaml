@@ -1,6 +1,8 @@
 # Deployment parameters for the Jetyak: one file for every lakecover node.
-# e.g. ros2 launch lakecover_planner plan.launch.py params_file:=config/jetyak.yaml (each launch
-# file takes params_file; every node reads its own section)
+# ros2 launch lakecover_bringup jetyak.launch.py starts the whole boat from it (installed as
+# share/lakecover_bringup/config/jetyak.yaml); each package's launch file also takes
+# params_file:=config/jetyak.yaml; every node reads its own section.
+# Device names are the stable ones the udev rules of lakecover_bringup/deploy create.
 lakecover_planner:
   ros__parameters:
     bathymetry: /home/jetyak/maps/lake_murray.tif   # depths (m, positive down), any CRS
@@ -14,7 +16,7 @@ lakecover_planner:
 
 wit_gps_driver:
   ros__parameters:
-    port: /dev/serial/by-id/usb-wit-gps      # adjust to the unit's by-id path
+    port: /dev/jetyak/gps      # udev symlink to the WIT USB-serial adapter (deploy/udev/99-jetyak.rules)
     baud: 115200
     publish_raw: true
     geoid_separation: -31.0    # m, EGM96 near Lake Murray, SC
@@ -22,9 +24,9 @@ wit_gps_driver:
 
 dragonfly_radar_driver:
   ros__parameters:
-    interface: socketcan
+    interface: socketcan       # can0 is brought up at boot by systemd-networkd or slcand (install_jetyak.sh --can)
     channel: can0
-    bitrate: 500000
+    bitrate: 500000            # keep equal to BitRate= in deploy/network/80-jetyak-can0.network
     publish_frames: true
     frame_id: radar_link
 
@@ -35,3 +37,20 @@ obstacle_monitor:
     radar_x: 0.5               # radar mount relative to the GPS antenna (m, m, rad)
     radar_y: 0.0
     radar_yaw: 0.0
+
+lakecover_recorder:
+  ros__parameters:
+    folder: ~/bags             # every drive: ~/bags/drive_YYYYmmddTHHMMSSZ_NNN/ (rosbag2 MCAP)
+    max_bag_mb: 512.0          # a bag is closed and the next begun at this size
+    min_free_mb: 2000.0        # below this much free disk the recording stops (diagnostics ERROR)
+
+lakecover_preflight:           # limits of lakecover-preflight (not a running node)
+  ros__parameters:
+    duration: 5.0              # s listened to the live graph
+    min_satellites: 6
+    max_hdop: 2.5
+    min_radar_rate: 15.0       # Hz (the radar cycles at 20 Hz)
+    max_datum_distance: 2000.0 # m from the boat to the path's datum
+    max_water_distance: 10.0   # m from the boat (at the ramp) to navigable water
+    heading_tolerance_deg: 30.0
+    disk_margin: 1.5           # factor on the recording volume the planned survey needs

@@ -29,7 +29,21 @@ from wit_gps_driver.core.pipeline import PARAMS as GPS_PARAMS
 
 NODE_NAME = 'lakecover_preflight'
 EXIT_NO_GO = 1
-INSTALLED_CONFIG = Path(sys.prefix) / 'share' / 'lakecover_bringup' / 'config' / 'jetyak.yaml'
+
+
+def installed_config() -> Path | None:
+    """The jetyak.yaml installed with this package (colcon's share via the ament index, else pip's)."""
+    try:
+        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+    except ImportError:
+        share = Path(sys.prefix) / 'share' / 'lakecover_bringup'
+    else:
+        try:
+            share = Path(get_package_share_directory('lakecover_bringup'))
+        except PackageNotFoundError:
+            share = Path(sys.prefix) / 'share' / 'lakecover_bringup'
+    path = share / 'config' / 'jetyak.yaml'
+    return path if path.is_file() else None
 
 
 def settings(params_file: Path | None) -> tuple[dict[str, Any], float]:
@@ -65,7 +79,7 @@ def _main(argv: Sequence[str] | None) -> int:
         '--params-file',
         type=Path,
         metavar='FILE',
-        default=INSTALLED_CONFIG if INSTALLED_CONFIG.is_file() else None,
+        default=installed_config(),
         help='ROS 2 parameters file with a lakecover_preflight section (default: the installed jetyak.yaml)',
     )
     ap.add_argument('--duration', type=float, metavar='S', help='seconds to listen to the live graph')

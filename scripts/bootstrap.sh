@@ -10,4 +10,4 @@ fi
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip
 rm -rf src/*/build  # setuptools reuses stale build/lib trees
 .venv/bin/python -m pip install --quiet --disable-pip-version-check \
-  -r requirements-dev.txt ./src/lakecover_common ./src/lakecover_planner ./src/wit_gps_driver ./src/dragonfly_radar_driver ./src/obstacle_monitor
+  -r requirements-dev.txt ./src/lakecover_common ./src/lakecover_planner ./src/wit_gps_driver ./src/dragonfly_radar_driver ./src/obstacle_monitor ./src/lakecover_bringup

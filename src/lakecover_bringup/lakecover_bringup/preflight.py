@@ -33,15 +33,13 @@ EXIT_NO_GO = 1
 
 def installed_config() -> Path | None:
     """The jetyak.yaml installed with this package (colcon's share via the ament index, else pip's)."""
+    share = Path(sys.prefix) / 'share' / 'lakecover_bringup'
     try:
-        from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
-    except ImportError:
-        share = Path(sys.prefix) / 'share' / 'lakecover_bringup'
-    else:
-        try:
-            share = Path(get_package_share_directory('lakecover_bringup'))
-        except PackageNotFoundError:
-            share = Path(sys.prefix) / 'share' / 'lakecover_bringup'
+        from ament_index_python.packages import get_package_share_directory
+
+        share = Path(get_package_share_directory('lakecover_bringup'))
+    except (ImportError, LookupError, OSError):  # not a ROS environment, or not installed by colcon
+        pass
     path = share / 'config' / 'jetyak.yaml'
     return path if path.is_file() else None
 

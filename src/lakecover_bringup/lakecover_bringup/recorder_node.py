@@ -9,8 +9,6 @@ start-up.
 
 from __future__ import annotations
 
-import sys
-
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
@@ -84,13 +82,9 @@ class RecorderNode(Node):
         super().destroy_node()
 
 
-def main(args: list[str] | None = None) -> None:
-    try:
-        ros.spin(RecorderNode, args)
-    except LakecoverError as exc:
-        print(f'{NODE_NAME}: error: {exc}', file=sys.stderr)
-        sys.exit(2)
+def main(args: list[str] | None = None) -> int:
+    return ros.spin(RecorderNode, NODE_NAME, args)
 
 
 if __name__ == '__main__':
-    main()
+    raise SystemExit(main())

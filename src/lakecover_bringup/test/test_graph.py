@@ -1,0 +1,202 @@
+"""The recorder and the live preflight on a real ROS 2 graph, each node its own process.
+
+The recorder writes what is published into size-rotated bags that read_bag reads, each with the
+latched path; a disk below its floor stops it with an ERROR while it stays up. The whole boat
+(planner on a small pond, the GPS driver on a pty playing the module, the radar driver behind an
+SLCAN adapter on a pty, the monitor and the recorder) is judged by ``preflight`` listening live.
+"""
+
+import array
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Path
+from pyproj import Transformer
+from std_msgs.msg import Header, UInt8MultiArray
+
+from dragonfly_radar_driver.core.protocol import cycle_frames
+from dragonfly_radar_driver.simulate import SlcanAdapter
+from lakecover_bringup.core.recording import DIAGNOSTIC_NAME, RECORDED
+from lakecover_common import ros
+from lakecover_common.backend import interface_class
+from lakecover_common.bag import read_bag
+from lakecover_common.errors import LakecoverError
+from lakecover_common.graph_testing import NodeProcess, Probe, install_space, node_environment
+from lakecover_common.testing import PtyDevice
+from lakecover_planner.core.bathymetry import write_depth_geotiff
+from wit_gps_driver.core import protocol as p
+
+ERROR = 2
+
+
+def recorder_status(diags: list) -> tuple[int, str, dict[str, str]] | None:
+    """(level, message, values) of the recorder's latest diagnostic status, if any came."""
+    found = [s for a in diags for s in a.status if s.name == DIAGNOSTIC_NAME]
+    if not found:
+        return None
+    s = found[-1]
+    return s.level[0], s.message, {kv.key: kv.value for kv in s.values}
+
+
+def unavailable_topics() -> list[str]:
+    """The recorded topics whose message package this environment lacks (radar_msgs, can_msgs)."""
+    out = []
+    for t in RECORDED:
+        try:
+            interface_class(t.msgtype)
+        except LakecoverError:
+            out.append(t.name)
+    return out
+
+
+def test_recorder_writes_rotating_bags_that_read_back(tmp_path):
+    folder = tmp_path / 'bags'
+    params = {'folder': str(folder), 'max_bag_mb': 0.02, 'min_free_mb': 0.0}
+    with Probe() as probe, NodeProcess('lakecover_bringup', 'recorder', params=params) as node:
+        diags = probe.subscribe('/diagnostics', DiagnosticArray, ros.DEFAULT_QOS)
+        raw = probe.publisher('gps/raw', UInt8MultiArray, ros.SENSOR_QOS)
+        path = probe.publisher('lakecover/path', Path, ros.LATCHED_QOS)
+        assert probe.spin_until(lambda: raw.get_subscription_count() > 0 and path.get_subscription_count() > 0)
+        path.publish(Path(header=Header(frame_id='map')))
+        probe.spin_for(0.5)
+        for k in range(100):  # 100 × ~530 bytes into 20 kB bags: 3 bags
+            raw.publish(UInt8MultiArray(data=array.array('B', [k] * 500)))
+            probe.spin_for(0.02)
+
+        def recorded() -> bool:
+            st = recorder_status(diags)
+            return st is not None and int(st[2]['messages']) >= 101
+
+        assert probe.spin_until(recorded), node.output
+        level, message, values = recorder_status(diags)
+        missing = unavailable_topics()
+        assert values.get('not_recorded', '') == ', '.join(missing)
+        assert level == (1 if missing else 0), message
+    bags = sorted(folder.iterdir())
+    assert len(bags) == 3 and all((b / 'metadata.yaml').is_file() for b in bags)
+    raws = [bytes(m.msg.data) for b in bags for m in read_bag(b, ['/gps/raw'])]
+    assert raws == [bytes([k] * 500) for k in range(100)]  # every message, in order, across the bags
+    for bag in bags:  # each bag carries the latched path, so it replays alone
+        assert [m.msg.header.frame_id for m in read_bag(bag, ['/lakecover/path'])] == ['map']
+
+
+def test_recorder_stops_at_the_disk_floor_and_stays_up(tmp_path):
+    folder = tmp_path / 'bags'
+    params = {'folder': str(folder), 'min_free_mb': 1.0e9}  # a petabyte: no disk here has that free
+    with Probe() as probe, NodeProcess('lakecover_bringup', 'recorder', params=params) as node:
+        diags = probe.subscribe('/diagnostics', DiagnosticArray, ros.DEFAULT_QOS)
+        raw = probe.publisher('gps/raw', UInt8MultiArray, ros.SENSOR_QOS)
+        assert probe.spin_until(lambda: raw.get_subscription_count() > 0)
+        for _ in range(5):
+            raw.publish(UInt8MultiArray(data=array.array('B', [1, 2, 3])))
+            probe.spin_for(0.1)
+
+        def stopped() -> bool:
+            st = recorder_status(diags)
+            return st is not None and st[0] == ERROR
+
+        assert probe.spin_until(stopped), node.output
+        _level, message, values = recorder_status(diags)
+        assert message.startswith('recording stopped: ') and message.endswith('below the 1000000000 MB floor')
+        assert values['messages'] == '0' and int(values['dropped']) >= 1
+        assert node.running
+        assert 'recording stopped' in node.output  # logged as an error once
+    assert list(folder.iterdir()) == []
+
+
+# --- the whole boat, judged live -------------------------------------------------------------
+
+UTM17N = 'EPSG:32617'
+TOP_LEFT = (481_500.0, 3_767_800.0)  # m, UTM 17N (Lake Murray, SC)
+BOAT_UTM = (481_530.0, 3_767_780.0)  # in the pond, 20 m south of its north shore
+
+
+@pytest.fixture(scope='module')
+def pond(tmp_path_factory):
+    """A 60 m × 40 m pond on a 1 m grid, 5 m deep, with a shore along its north edge."""
+    depth = np.full((40, 60), 5.0)
+    depth[0, :] = 0.0
+    path = tmp_path_factory.mktemp('pond') / 'pond.tif'
+    write_depth_geotiff(path, depth, UTM17N, TOP_LEFT, 1.0)
+    return str(path)
+
+
+class Boat(threading.Thread):
+    """The module (a fix with 9 satellites at HDOP 0.9, the IMU angles) every 0.1 s on the GPS
+    pty, and an empty radar cycle every 50 ms through the SLCAN adapter once it is opened."""
+
+    def __init__(self, gps: PtyDevice, can: SlcanAdapter) -> None:
+        super().__init__(daemon=True)
+        lon, lat = Transformer.from_crs(UTM17N, 'EPSG:4326', always_xy=True).transform(*BOAT_UTM)
+        records = (
+            p.Angles(0.0, 0.0, 0.0, 0),
+            p.LonLat(lon, lat),
+            p.GpsMotion(110.0, 0.0, 0.0),
+            p.Satellites(9, 1.5, 0.9, 1.2),
+        )
+        self.epoch = b''.join(p.encode_record(r) for r in records)
+        self.cycle = cycle_frames([])
+        self.gps, self.can, self.done = gps, can, threading.Event()
+
+    def run(self) -> None:
+        k = 0
+        while not self.done.wait(0.05):
+            k += 1
+            if k % 2 == 0:
+                self.gps.send(self.epoch)
+            if any(c.startswith('O') for c in self.can.commands):
+                for can_id, data in self.cycle:
+                    self.can.send(can_id, data)
+
+
+def test_live_preflight_on_the_whole_boat(pond, tmp_path):
+    gps, can = PtyDevice(tmp_path / 'gps'), SlcanAdapter(tmp_path / 'slcan')
+    boat = Boat(gps, can)
+    boat.start()
+    nodes = [
+        ('lakecover_planner', 'plan', {'bathymetry': pond, 'half_angle_deg': 30.0, 'min_depth': 1.0}),
+        ('wit_gps_driver', 'driver', {'port': gps.link}),
+        ('dragonfly_radar_driver', 'driver', {'interface': 'slcan', 'channel': can.link, 'bitrate': 500_000}),
+        ('obstacle_monitor', 'monitor', {}),
+        ('lakecover_bringup', 'recorder', {'folder': str(tmp_path / 'bags'), 'min_free_mb': 0.0}),
+    ]
+    procs = [NodeProcess(pkg, exe, params=params) for pkg, exe, params in nodes]
+    try:
+        for proc in procs:
+            proc.start()
+        assert procs[0].wait_for_output('published', timeout=90), procs[0].output
+        install = install_space()
+        preflight = install / 'lakecover_bringup' / 'lib' / 'lakecover_bringup' / 'preflight'
+        out = subprocess.run(
+            [str(preflight), '--duration', '6'],
+            env=node_environment(install),
+            capture_output=True,
+            text=True,
+            timeout=120,
+        )
+    finally:
+        for proc in procs:
+            proc.stop()
+        boat.done.set()
+        boat.join()
+        gps.unplug()
+        can.unplug()
+    for proc in procs:
+        proc.check_clean_exit()
+    lines = dict(line.split(None, 2)[1::-1] for line in out.stdout.splitlines()[:-1])  # check name → status
+    report = out.stdout + out.stderr
+    assert lines.keys() == {'nodes', 'gps', 'radar', 'path', 'reachable', 'heading', 'disk'}, report
+    for name in ('gps', 'radar', 'path', 'reachable', 'disk'):
+        assert lines[name] == 'PASS', report
+    assert lines['heading'] == 'SKIP', report  # the boat is not moving
+    assert 'fix, 9 satellites, HDOP 0.9' in out.stdout
+    missing = unavailable_topics()
+    if missing:  # the recorder cannot record every raw input here: that alone is NO-GO, and named
+        assert lines['nodes'] == 'FAIL' and f'cannot record {", ".join(missing)}' in out.stdout, report
+        assert out.stdout.splitlines()[-1] == 'NO-GO' and out.returncode == 1
+    else:
+        assert lines['nodes'] == 'PASS', report
+        assert out.stdout.splitlines()[-1] == 'GO' and out.returncode == 0

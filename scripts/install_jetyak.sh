@@ -43,7 +43,7 @@ while [ $# -gt 0 ]; do
     --gps-serial) GPS_SERIAL=${2:?--gps-serial needs a serial number}; shift ;;
     --slcan-usb) SLCAN_USB=${2:?--slcan-usb needs VID:PID}; shift ;;
     --slcan-serial) SLCAN_SERIAL=${2:?--slcan-serial needs a serial number}; shift ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,12p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option $1 (see --help)" ;;
   esac
   shift

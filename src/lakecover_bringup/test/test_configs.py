@@ -6,25 +6,12 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dragonfly_radar_driver.core.pipeline import PARAMS as RADAR
-from lakecover_bringup.core import preflight
 from lakecover_bringup.core.boat import NODES
-from lakecover_bringup.core.recording import PARAMS as RECORDER
+from lakecover_bringup.core.tables import PREFLIGHT_SECTION, TABLES
 from lakecover_common.params import load_ros_params, validate
-from lakecover_planner.core.planner import PARAMS as PLANNER
-from obstacle_monitor.core.monitor import PARAMS as MONITOR
-from wit_gps_driver.core.pipeline import PARAMS as GPS
 
 ROOT = Path(__file__).resolve().parents[3]
 JETYAK = ROOT / 'config/jetyak.yaml'
-TABLES = {
-    'lakecover_planner': PLANNER,
-    'wit_gps_driver': GPS,
-    'dragonfly_radar_driver': RADAR,
-    'obstacle_monitor': MONITOR,
-    'lakecover_recorder': RECORDER,
-    'lakecover_preflight': preflight.PARAMS,
-}
 FILES = [
     (ROOT / 'src/lakecover_planner/config/plan.yaml', 'lakecover_planner'),
     (ROOT / 'src/wit_gps_driver/config/driver.yaml', 'wit_gps_driver'),
@@ -43,7 +30,7 @@ def test_parameters_file_is_valid(path, node):
 
 def test_jetyak_yaml_has_a_section_for_every_boat_node_and_no_other():
     sections = set(yaml.safe_load(JETYAK.read_text()))
-    assert sections == {n.name for n in NODES} | {'lakecover_preflight'}
+    assert sections == {n.name for n in NODES} | {PREFLIGHT_SECTION}
     assert set(TABLES) == sections
 
 

@@ -11,7 +11,6 @@ import subprocess
 import threading
 
 import numpy as np
-import pytest
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Path
 from pyproj import Transformer
@@ -111,15 +110,16 @@ def test_recorder_stops_at_the_disk_floor_and_stays_up(tmp_path):
 
 UTM17N = 'EPSG:32617'
 TOP_LEFT = (481_500.0, 3_767_800.0)  # m, UTM 17N (Lake Murray, SC)
-BOAT_UTM = (481_530.0, 3_767_780.0)  # in the pond, 20 m south of its north shore
+BOAT_UTM = (481_503.5, 3_767_780.0)  # at the ramp: 1 m off the west shore, a mooring post 10 m east
+POST = (20, 13)  # row, col of the one dry cell in the water
 
 
-@pytest.fixture(scope='module')
-def pond(tmp_path_factory):
-    """A 60 m × 40 m pond on a 1 m grid, 5 m deep, with a shore along its north edge."""
-    depth = np.full((40, 60), 5.0)
-    depth[0, :] = 0.0
-    path = tmp_path_factory.mktemp('pond') / 'pond.tif'
+def pond(folder) -> str:
+    """A 50 m × 40 m pond on a 1 m grid, 4 m deep, land along its west edge and a post in the water."""
+    depth = np.full((40, 50), 4.0)
+    depth[:, :3] = 0.0
+    depth[POST] = 0.0
+    path = folder / 'pond.tif'
     write_depth_geotiff(path, depth, UTM17N, TOP_LEFT, 1.0)
     return str(path)
 
@@ -152,12 +152,12 @@ class Boat(threading.Thread):
                     self.can.send(can_id, data)
 
 
-def test_live_preflight_on_the_whole_boat(pond, tmp_path):
+def test_live_preflight_on_the_whole_boat(tmp_path):
     gps, can = PtyDevice(tmp_path / 'gps'), SlcanAdapter(tmp_path / 'slcan')
     boat = Boat(gps, can)
     boat.start()
     nodes = [
-        ('lakecover_planner', 'plan', {'bathymetry': pond, 'half_angle_deg': 30.0, 'min_depth': 1.0}),
+        ('lakecover_planner', 'plan', {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}),
         ('wit_gps_driver', 'driver', {'port': gps.link}),
         ('dragonfly_radar_driver', 'driver', {'interface': 'slcan', 'channel': can.link, 'bitrate': 500_000}),
         ('obstacle_monitor', 'monitor', {}),

@@ -7,29 +7,18 @@ from pathlib import Path
 import pytest
 import yaml
 
-from dragonfly_radar_driver.core.pipeline import PARAMS as RADAR
 from dragonfly_radar_driver.messages import SCAN_TOPIC
 from lakecover_bringup.core.boat import DEVICE_ARGUMENTS, NODES, overrides
-from lakecover_bringup.core.recording import PARAMS as RECORDER
+from lakecover_bringup.core.tables import PREFLIGHT_SECTION, TABLES
 from lakecover_common.params import validate
-from lakecover_planner.core.planner import PARAMS as PLANNER
-from obstacle_monitor.core.monitor import PARAMS as MONITOR
 from obstacle_monitor.messages import MARKERS_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, SAFE_TOPIC
-from wit_gps_driver.core.pipeline import PARAMS as GPS
 
 PKG = Path(__file__).resolve().parents[1]
-TABLES = {
-    'lakecover_planner': PLANNER,
-    'wit_gps_driver': GPS,
-    'dragonfly_radar_driver': RADAR,
-    'obstacle_monitor': MONITOR,
-    'lakecover_recorder': RECORDER,
-}
 EXAMPLES = {'gps_port': '/dev/jetyak/gps', 'can_interface': 'slcan', 'can_channel': 'can1', 'bag_folder': '/data/b'}
 
 
 def test_every_boat_node_has_a_parameter_table():
-    assert {n.name for n in NODES} == set(TABLES)
+    assert {n.name for n in NODES} == set(TABLES) - {PREFLIGHT_SECTION}
 
 
 @pytest.mark.parametrize('arg', DEVICE_ARGUMENTS, ids=[a.name for a in DEVICE_ARGUMENTS])

@@ -178,7 +178,7 @@ def test_live_preflight_on_the_whole_boat(tmp_path):
             timeout=120,
         )
     finally:
-        for proc in procs:
+        for proc in reversed(procs):  # the recorder first: its bag ends with every node still up
             proc.stop()
         boat.done.set()
         boat.join()
@@ -186,7 +186,7 @@ def test_live_preflight_on_the_whole_boat(tmp_path):
         can.unplug()
     for proc in procs:
         proc.check_clean_exit()
-    lines = dict(line.split(None, 2)[1::-1] for line in out.stdout.splitlines()[:-1])  # check name → status
+    lines = statuses(out.stdout)
     report = out.stdout + out.stderr
     assert lines.keys() == {'nodes', 'gps', 'radar', 'path', 'reachable', 'heading', 'disk'}, report
     for name in ('gps', 'radar', 'path', 'reachable', 'disk'):
@@ -200,3 +200,15 @@ def test_live_preflight_on_the_whole_boat(tmp_path):
     else:
         assert lines['nodes'] == 'PASS', report
         assert out.stdout.splitlines()[-1] == 'GO' and out.returncode == 0
+    # the drive was recorded: the preflight on the recorded bag comes to the same verdict
+    (bag,) = sorted((tmp_path / 'bags').iterdir())
+    again = subprocess.run(
+        [str(preflight), '--bag', str(bag)], env=node_environment(install), capture_output=True, text=True, timeout=120
+    )
+    assert statuses(again.stdout) == lines, again.stdout + again.stderr
+    assert again.returncode == out.returncode
+
+
+def statuses(report: str) -> dict[str, str]:
+    """Check name → PASS/FAIL/SKIP of a preflight report."""
+    return {line.split()[1]: line.split()[0] for line in report.splitlines()[:-1]}

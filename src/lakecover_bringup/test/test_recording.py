@@ -1,11 +1,14 @@
 """Drive recording: bag naming, rotation by size, the latched topics in every bag, the disk floor."""
 
+import errno
+import os
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 from lakecover_bringup.core import preflight as pf
+from lakecover_bringup.core import recording
 from lakecover_bringup.core.recording import (
     FREE_MB,
     MB,
@@ -177,3 +180,24 @@ def test_recorded_drive_splits_each_pass_preflight_alone(tmp_path):
     for bag in rec.bags:
         checks = pf.run_checks(observe_bag(bag, 5.0), pf.options({}))
         assert pf.verdict(checks) == 'GO', (bag.name, pf.report(checks))
+
+
+def test_a_write_error_stops_recording_with_an_error_and_keeps_the_earlier_messages(tmp_path, monkeypatch):
+    rec = DriveRecorder(tmp_path, max_bag_bytes=MB, min_free_bytes=0)
+    for k in range(3):
+        rec.write('/gps/raw', UINT8, raw(10), T0 + k)
+    real_write = recording._Bag.write
+
+    def disk_full(self, *args):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(recording._Bag, 'write', disk_full)
+    assert not rec.write('/gps/raw', UINT8, raw(10), T0 + 3)
+    monkeypatch.setattr(recording._Bag, 'write', real_write)
+    st = rec.status()
+    assert st.level == DIAG_ERROR
+    assert (
+        st.message
+        == f'recording stopped: writing {tmp_path / "drive_20250615T150640Z_000"} failed: No space left on device'
+    )
+    assert [m.stamp for m in read_bag(rec.bags[0])] == [T0, T0 + 1, T0 + 2]

@@ -30,7 +30,7 @@ from lakecover_bringup.core.recording import FREE_MB, MIN_FREE_MB, RATE_MB_PER_S
 from lakecover_bringup.core.recording import NODE_NAME as RECORDER_NODE
 from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
-from lakecover_common.messages import DIAG_OK, Pose2D
+from lakecover_common.messages import DIAG_ERROR, DIAG_OK, Pose2D
 from lakecover_common.params import ParamSpec, validate
 
 NS_PER_S = 1_000_000_000
@@ -310,8 +310,8 @@ def check_disk(obs: Observations, o: Mapping[str, Any]) -> Check:
     rec = of_node(obs.diagnostics.values(), RECORDER_NODE)
     if not rec:
         return Check('disk', FAIL, 'no recorder diagnostics: free space unknown')
-    if any(d.level > 1 for d in rec):
-        return Check('disk', FAIL, '; '.join(d.message for d in rec if d.level > 1))
+    if any(d.level >= DIAG_ERROR for d in rec):
+        return Check('disk', FAIL, '; '.join(d.message for d in rec if d.level >= DIAG_ERROR))
     free, floor = _float(_value(obs, RECORDER_NODE, FREE_MB)), _float(_value(obs, RECORDER_NODE, MIN_FREE_MB))
     rate = _float(_value(obs, RECORDER_NODE, RATE_MB_PER_S))
     survey_s = _float(_value(obs, PLANNER_NODE, SURVEY_TIME_KEY))

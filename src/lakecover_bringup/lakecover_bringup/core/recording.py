@@ -10,6 +10,7 @@ are written again at the start of every bag, so each bag can be replayed alone.
 
 from __future__ import annotations
 
+import contextlib
 import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -249,10 +250,9 @@ class DriveRecorder:
 
     def _stop(self, why: str) -> None:
         self.stopped = why
-        try:
+        # a bag that cannot be finished (its summary does not fit) keeps what reached the disk
+        with contextlib.suppress(OSError):
             self._close_bag()
-        except OSError:
-            self._bag = None  # the bag could not be finished; what reached the disk stays there
 
     def _open(self, stamp: int, skip: str) -> _Bag:
         if self._start_ns is None:

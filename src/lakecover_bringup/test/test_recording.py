@@ -36,7 +36,7 @@ def raw(n: int) -> bytes:
     """CDR bytes of a gps/raw message carrying n bytes."""
     msg = STORE.types[UINT8](
         layout=STORE.types['std_msgs/msg/MultiArrayLayout'](dim=[], data_offset=0),
-        data=np.arange(n, dtype=np.uint8),
+        data=(np.arange(n) % 256).astype(np.uint8),
     )
     return bytes(STORE.serialize_cdr(msg, UINT8))
 

@@ -18,15 +18,16 @@ from std_msgs.msg import Header, UInt8MultiArray
 
 from dragonfly_radar_driver.core.protocol import cycle_frames
 from dragonfly_radar_driver.simulate import SlcanAdapter
-from lakecover_bringup.core.recording import DIAGNOSTIC_NAME, RECORDED
+from lakecover_bringup.core.recording import DIAGNOSTIC_NAME
 from lakecover_common import ros
-from lakecover_common.backend import interface_class
 from lakecover_common.bag import read_bag
-from lakecover_common.errors import LakecoverError
 from lakecover_common.graph_testing import NodeProcess, Probe, install_space, node_environment
+from lakecover_common.ros_env import use_ros_interfaces
 from lakecover_common.testing import PtyDevice
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from wit_gps_driver.core import protocol as p
+
+use_ros_interfaces()  # radar_msgs and can_msgs (built by scripts/build_ros_interfaces.sh), for every node started
 
 ERROR = 2
 
@@ -38,17 +39,6 @@ def recorder_status(diags: list) -> tuple[int, str, dict[str, str]] | None:
         return None
     s = found[-1]
     return s.level[0], s.message, {kv.key: kv.value for kv in s.values}
-
-
-def unavailable_topics() -> list[str]:
-    """The recorded topics whose message package this environment lacks (radar_msgs, can_msgs)."""
-    out = []
-    for t in RECORDED:
-        try:
-            interface_class(t.msgtype)
-        except LakecoverError:
-            out.append(t.name)
-    return out
 
 
 def test_recorder_writes_rotating_bags_that_read_back(tmp_path):
@@ -71,9 +61,8 @@ def test_recorder_writes_rotating_bags_that_read_back(tmp_path):
 
         assert probe.spin_until(recorded), node.output
         level, message, values = recorder_status(diags)
-        missing = unavailable_topics()
-        assert values.get('not_recorded', '') == ', '.join(missing)
-        assert level == (1 if missing else 0), message
+        assert values.get('not_recorded', '') == ''  # every recorded type is installed
+        assert level == 0, message
     bags = sorted(folder.iterdir())
     assert len(bags) == 3 and all((b / 'metadata.yaml').is_file() for b in bags)
     raws = [bytes(m.msg.data) for b in bags for m in read_bag(b, ['/gps/raw'])]
@@ -193,13 +182,8 @@ def test_live_preflight_on_the_whole_boat(tmp_path):
         assert lines[name] == 'PASS', report
     assert lines['heading'] == 'SKIP', report  # the boat is not moving
     assert 'fix, 9 satellites, HDOP 0.9' in out.stdout
-    missing = unavailable_topics()
-    if missing:  # the recorder cannot record every raw input here: that alone is NO-GO, and named
-        assert lines['nodes'] == 'FAIL' and f'cannot record {", ".join(missing)}' in out.stdout, report
-        assert out.stdout.splitlines()[-1] == 'NO-GO' and out.returncode == 1
-    else:
-        assert lines['nodes'] == 'PASS', report
-        assert out.stdout.splitlines()[-1] == 'GO' and out.returncode == 0
+    assert lines['nodes'] == 'PASS', report
+    assert out.stdout.splitlines()[-1] == 'GO' and out.returncode == 0
     # the drive was recorded: the preflight on the recorded bag comes to the same verdict
     (bag,) = sorted((tmp_path / 'bags').iterdir())
     again = subprocess.run(

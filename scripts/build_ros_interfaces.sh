@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Build the ROS 2 interface packages PyPI lacks (can_msgs, radar_msgs) with the rosidl wheels, from
-# lakecover_common.types.EXTRA_MSG_DEFINITIONS, into .venv/ros-interfaces: C and Python typesupport
+# Build the ROS 2 interface packages PyPI lacks (can_msgs, radar_msgs, tf2_msgs) with the rosidl wheels,
+# from lakecover_common.types.built_interface_definitions(), into .venv/ros-interfaces: C and Python typesupport
 # that rclpy (rmw_fastrtps_cpp) uses like any other message package.
 # Usage: bash scripts/build_ros_interfaces.sh   (after scripts/bootstrap.sh and the ROS 2 wheels;
 #        idempotent: returns at once while the definitions, these scripts and the wheels are unchanged)

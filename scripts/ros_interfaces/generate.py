@@ -1,4 +1,4 @@
-"""Write ROS 2 interface packages from lakecover_common.types.EXTRA_MSG_DEFINITIONS (used by build_ros_interfaces.sh).
+"""Write ROS 2 interface packages from lakecover_common.types.built_interface_definitions() (for build_ros_interfaces.sh).
 
 The .msg definitions live once, in that dict (the rosbags typestore reads the same text); this script
 turns them into buildable rosidl packages (msg/*.msg, package.xml, CMakeLists.txt from the templates
@@ -19,7 +19,7 @@ from graphlib import TopologicalSorter
 from importlib import metadata
 from pathlib import Path
 
-from lakecover_common.types import EXTRA_MSG_DEFINITIONS
+from lakecover_common.types import built_interface_definitions
 
 HERE = Path(__file__).resolve().parent
 # The wheels whose generators and headers the built packages are made with.
@@ -38,7 +38,7 @@ GENERATOR_WHEELS = (
 def packages() -> dict[str, dict[str, str]]:
     """``{package: {message name: definition}}`` from ``'pkg/msg/Name'`` keys."""
     found: dict[str, dict[str, str]] = defaultdict(dict)
-    for key, text in EXTRA_MSG_DEFINITIONS.items():
+    for key, text in built_interface_definitions().items():
         package, kind, name = key.split('/')
         if kind != 'msg':
             raise SystemExit(f'generate.py: {key}: only messages (pkg/msg/Name) are supported')
@@ -60,7 +60,7 @@ def dependencies(package: str, messages: dict[str, str]) -> list[str]:
 
 def stamp() -> str:
     """Hash of the definitions, this folder's files, the build script, the interpreter and the generator wheels."""
-    digest = hashlib.sha256(json.dumps(EXTRA_MSG_DEFINITIONS, sort_keys=True).encode())
+    digest = hashlib.sha256(json.dumps(built_interface_definitions(), sort_keys=True).encode())
     for path in sorted([*HERE.iterdir(), HERE.parent / 'build_ros_interfaces.sh']):
         if path.is_file():
             digest.update(path.name.encode() + path.read_bytes())

@@ -31,7 +31,6 @@ from dragonfly_radar_driver.messages import (
 )
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
-from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN, diagnostic_array_msg
 
 NODE_NAME = 'dragonfly_radar_driver'
@@ -57,10 +56,11 @@ class RadarNode(Node):
         self._last_cycles = 0
         cls = self._backend.msg_class
         self._scan_pub = self.create_publisher(cls('sensor_msgs/msg/LaserScan'), SCAN_TOPIC.lstrip('/'), ros.SENSOR_QOS)
-        self._targets_pub = self._optional_publisher('radar_msgs/msg/RadarScan', TARGETS_TOPIC, ros.SENSOR_QOS)
+        b = self._backend
+        self._targets_pub = ros.optional_publisher(self, b, 'radar_msgs/msg/RadarScan', TARGETS_TOPIC, ros.SENSOR_QOS)
         self._frames_pub = None
         if values['publish_frames']:
-            self._frames_pub = self._optional_publisher('can_msgs/msg/Frame', FRAMES_TOPIC, FRAME_QOS)
+            self._frames_pub = ros.optional_publisher(self, b, 'can_msgs/msg/Frame', FRAMES_TOPIC, FRAME_QOS)
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
@@ -84,16 +84,6 @@ class RadarNode(Node):
             self._reader.start()
         self.create_timer(self._config.cycle_timeout / 3, self._check_cycle)
         self.create_timer(1.0, self._publish_diagnostics)
-
-    def _optional_publisher(self, msgtype: str, topic: str, qos: Any) -> Any:
-        """A publisher, or None with a warning when the interface package is missing: the scan
-        (sensor_msgs) is the driver's job, these outputs are extras it can run without."""
-        try:
-            cls = self._backend.msg_class(msgtype)
-        except LakecoverError as exc:
-            self.get_logger().warning(f'{exc}: {topic} is not published')
-            return None
-        return self.create_publisher(cls, topic.lstrip('/'), qos)
 
     def _on_frame_msg(self, msg: Any) -> None:
         fields = frame_fields(msg)

@@ -39,6 +39,7 @@ LATCHED_QOS = QoSProfile(
 )
 SENSOR_QOS = qos_profile_sensor_data
 DEFAULT_QOS = 10
+TF_QOS = 100  # as tf2_ros's broadcaster
 
 
 def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
@@ -94,6 +95,17 @@ def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
 def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """The node's current values of the table's parameters."""
     return {s.name: node.get_parameter(s.name).value for s in specs}
+
+
+def optional_publisher(node: Node, backend: Any, msgtype: str, topic: str, qos: Any) -> Any:
+    """A publisher, or None with a warning when the interface package is not installed: for the
+    outputs a node can run without (its main job needs only the standard messages)."""
+    try:
+        cls = backend.msg_class(msgtype)
+    except LakecoverError as exc:
+        node.get_logger().warning(f'{exc}: {topic} is not published')
+        return None
+    return node.create_publisher(cls, topic.lstrip('/'), qos)
 
 
 @contextmanager

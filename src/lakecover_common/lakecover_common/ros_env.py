@@ -1,6 +1,6 @@
-"""Find the interface packages PyPI lacks (can_msgs, radar_msgs) in a venv with the ROS 2 wheels.
+"""Find the interface packages PyPI lacks (can_msgs, radar_msgs, tf2_msgs) in a venv with the ROS 2 wheels.
 
-``scripts/build_ros_interfaces.sh`` builds them from :data:`lakecover_common.types.EXTRA_MSG_DEFINITIONS`
+``scripts/build_ros_interfaces.sh`` builds them from :func:`lakecover_common.types.built_interface_definitions`
 into ``<venv>/ros-interfaces``. Their libraries find each other by RPATH, so a process needs only
 their site-packages on its Python path (no LD_LIBRARY_PATH), even when added after it started.
 Where ROS 2 itself provides the packages, nothing is added.
@@ -15,10 +15,10 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from lakecover_common.errors import LakecoverError
-from lakecover_common.types import EXTRA_MSG_DEFINITIONS
+from lakecover_common.types import built_interface_definitions
 
 BUILD_SCRIPT = 'scripts/build_ros_interfaces.sh'
-PACKAGES: tuple[str, ...] = tuple(sorted({name.split('/', 1)[0] for name in EXTRA_MSG_DEFINITIONS}))
+PACKAGES: tuple[str, ...] = tuple(sorted({name.split('/', 1)[0] for name in built_interface_definitions()}))
 
 
 def interfaces_prefix() -> Path:

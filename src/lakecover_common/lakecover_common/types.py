@@ -27,3 +27,18 @@ def typestore() -> Typestore:
     for name, text in EXTRA_MSG_DEFINITIONS.items():
         store.register(get_types_from_msg(text, name))
     return store
+
+
+# Interfaces the ROS 2 wheels on PyPI lack and scripts/build_ros_interfaces.sh builds for the tests:
+# the two above, and these, whose definitions rosbags' Jazzy store already has.
+BUILT_FROM_TYPESTORE: tuple[str, ...] = ('tf2_msgs/msg/TFMessage',)
+
+
+def built_interface_definitions() -> dict[str, str]:
+    """``{'pkg/msg/Name': definition}`` of every interface the build script makes."""
+    store = typestore()
+    found = dict(EXTRA_MSG_DEFINITIONS)
+    for name in BUILT_FROM_TYPESTORE:
+        text, _digest = store.generate_msgdef(name, ros_version=2)
+        found[name] = text.split('\n' + '=' * 80)[0] + '\n'  # its own fields, not its dependencies'
+    return found

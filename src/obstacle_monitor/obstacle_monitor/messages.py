@@ -19,6 +19,8 @@ IMU_TOPIC = '/imu/data'
 VEL_TOPIC = '/gps/vel'
 SAFE_TOPIC = '/lakecover/path_safe'
 STOP_TOPIC = '/obstacle_monitor/stop'
+TF_TOPIC = '/tf'
+TF_STATIC_TOPIC = '/tf_static'
 MARKERS_TOPIC = '/obstacle_monitor/markers'
 CYLINDER, SPHERE, ADD, DELETEALL = 3, 2, 0, 3
 
@@ -50,12 +52,47 @@ def velocity(msg: Any) -> tuple[int, float, float]:
     return stamp_ns(msg.header.stamp), float(msg.twist.linear.x), float(msg.twist.linear.y)
 
 
+def map_frame(plan: Any) -> str:
+    """The frame the monitor's outputs are in: the plan's (``map`` before any plan arrives)."""
+    return (plan.header.frame_id if plan is not None else '') or 'map'
+
+
 def safe_path_msg(backend: MessageBackend, monitor: Monitor, plan: Any, stamp: int) -> Any:
     """lakecover/path_safe: the plan's own message, bit for bit, while nothing is rerouted; else
     the rerouted poses in the plan's frame, stamped ``stamp`` (ns)."""
     if monitor.result.untouched:
         return plan
-    return path_msg(backend, stamp, plan.header.frame_id or 'map', monitor.safe)
+    return path_msg(backend, stamp, map_frame(plan), monitor.safe)
+
+
+def _transform(backend: MessageBackend, stamp: int, parent: str, child: str, pose: Pose2D) -> Any:
+    """geometry_msgs/TransformStamped placing ``child`` at a planar ``pose`` in ``parent``."""
+    return backend.new(
+        'geometry_msgs/msg/TransformStamped',
+        header=header(backend, stamp, parent),
+        child_frame_id=child,
+        transform=backend.new(
+            'geometry_msgs/msg/Transform',
+            translation=backend.new('geometry_msgs/msg/Vector3', x=float(pose.x), y=float(pose.y), z=0.0),
+            rotation=yaw_quaternion(backend, pose.yaw),
+        ),
+    )
+
+
+def boat_tf_msg(backend: MessageBackend, monitor: Monitor, stamp: int, frame: str, pose: Pose2D) -> Any:
+    """/tf: the boat (base_frame) in the map frame ``frame`` at ``stamp`` (ns), so RViz can draw
+    the scan and the boat over the plan."""
+    child = monitor.options['base_frame']
+    return backend.new('tf2_msgs/msg/TFMessage', transforms=[_transform(backend, stamp, frame, child, pose)])
+
+
+def mount_tf_msg(backend: MessageBackend, monitor: Monitor, stamp: int) -> Any:
+    """/tf_static: the radar (radar_frame) on the boat, from the radar_x/y/yaw mount parameters."""
+    o = monitor.options
+    mount = Pose2D(o['radar_x'], o['radar_y'], o['radar_yaw'])
+    return backend.new(
+        'tf2_msgs/msg/TFMessage', transforms=[_transform(backend, stamp, o['base_frame'], o['radar_frame'], mount)]
+    )
 
 
 def bool_msg(backend: MessageBackend, value: bool) -> Any:

@@ -2,7 +2,8 @@
 
 Subscribes lakecover/path and lakecover/datum (transient-local), radar/scan, gps/fix, imu/data
 and gps/vel (sensor-data QoS); publishes lakecover/path_safe (transient-local) whenever it
-changes, obstacle_monitor/stop (std_msgs/Bool), obstacle_monitor/markers and /diagnostics.
+changes, obstacle_monitor/stop (std_msgs/Bool), obstacle_monitor/markers, /diagnostics, the
+boat in the map frame on /tf (each scan with a pose) and the radar mount on /tf_static.
 """
 
 from __future__ import annotations
@@ -57,6 +58,11 @@ class MonitorNode(Node):
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
+        tf = 'tf2_msgs/msg/TFMessage'
+        self._tf_pub = ros.optional_publisher(self, self._b, tf, om.TF_TOPIC, ros.TF_QOS)
+        static = ros.optional_publisher(self, self._b, tf, om.TF_STATIC_TOPIC, ros.LATCHED_QOS)
+        if static is not None:
+            static.publish(om.mount_tf_msg(self._b, self._monitor, self.get_clock().now().nanoseconds))
         self.create_timer(1.0, self._publish_diagnostics)
 
     def _on_path(self, msg: Any) -> None:
@@ -86,12 +92,15 @@ class MonitorNode(Node):
             return
         stamp = stamp_ns(msg.header.stamp)
         self._update = up
+        if up.pose is not None and self._tf_pub is not None:
+            self._tf_pub.publish(om.boat_tf_msg(self._b, self._monitor, stamp, om.map_frame(self._plan), up.pose))
         if up.path_safe is not None:
             self._publish_safe(stamp)
             skipped = [self._monitor.path[i] for i in up.skipped]
-            frame = self._plan.header.frame_id or 'map'
             self._markers_pub.publish(
-                om.markers_msg(self._b, stamp, frame, up.obstacles, self._monitor.options['clearance'], skipped)
+                om.markers_msg(
+                    self._b, stamp, om.map_frame(self._plan), up.obstacles, self._monitor.options['clearance'], skipped
+                )
             )
         self._stop_pub.publish(om.bool_msg(self._b, up.stop))
 

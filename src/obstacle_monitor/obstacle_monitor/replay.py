@@ -30,10 +30,15 @@ from obstacle_monitor.messages import (
     SAFE_TOPIC,
     SCAN_TOPIC,
     STOP_TOPIC,
+    TF_STATIC_TOPIC,
+    TF_TOPIC,
     VEL_TOPIC,
     apply_input,
+    boat_tf_msg,
     bool_msg,
+    map_frame,
     markers_msg,
+    mount_tf_msg,
     safe_path_msg,
 )
 
@@ -50,9 +55,13 @@ def _main(argv: Sequence[str] | None) -> int:
     monitor = Monitor.from_params(load_ros_params(args.params, NODE_NAME) if args.params else {})
     backend = RosbagsBackend(typestore())
     plan = None
+    static_written = False
     stop_state, last_diag, scans, changes = None, 0, 0, 0
     with BagWriter(args.out) as out:
         for m in read_bag(args.bag, INPUTS):
+            if not static_written:
+                out.write(TF_STATIC_TOPIC, mount_tf_msg(backend, monitor, m.stamp), m.stamp, 'latched')
+                static_written = True
             if m.topic == PATH_TOPIC:
                 plan = m.msg
                 monitor.on_path(path_poses(plan))
@@ -68,9 +77,11 @@ def _main(argv: Sequence[str] | None) -> int:
             if up is not None:
                 scans += 1
                 stamp = stamp_ns(m.msg.header.stamp)
+                frame = map_frame(plan)
+                if up.pose is not None:
+                    out.write(TF_TOPIC, boat_tf_msg(backend, monitor, stamp, frame, up.pose), m.stamp)
                 if up.path_safe is not None:
                     changes += 1
-                    frame = plan.header.frame_id or 'map'
                     out.write(SAFE_TOPIC, safe_path_msg(backend, monitor, plan, stamp), m.stamp, 'latched')
                     skipped = [monitor.path[i] for i in up.skipped]
                     out.write(

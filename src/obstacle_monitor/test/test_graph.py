@@ -1,8 +1,9 @@
 """The installed monitor as its own process on a real ROS 2 graph, fed from scenario bags.
 
-In open water lakecover/path_safe is lakecover/path, every field equal; a path that arrives after the
-sensors is rerouted around what they already saw; a fix with NaN fields is ignored; SIGINT and
-SIGTERM, idle and while data flows, end it with exit code 0 and no traceback.
+In open water lakecover/path_safe is lakecover/path, every field equal; a path that arrives
+after the sensors is rerouted around what they already saw, and the boat and its radar are on
+/tf; a fix with NaN fields is ignored; SIGINT and SIGTERM, idle and while data flows, end it with
+exit code 0 and no traceback.
 """
 
 import math
@@ -19,9 +20,13 @@ from lakecover_common import ros
 from lakecover_common.bag import read_bag
 from lakecover_common.graph_testing import NodeProcess, Probe
 from lakecover_common.messages import path_poses
+from lakecover_common.ros_env import use_ros_interfaces
 from lakecover_common.types import typestore
 from obstacle_monitor.core.reroute import path_clearance
 from obstacle_monitor.simulate import BUOY, STATIONS, write_scenario
+
+use_ros_interfaces()  # tf2_msgs, which PyPI lacks (scripts/build_ros_interfaces.sh)
+from tf2_msgs.msg import TFMessage  # noqa: E402
 
 SENSOR_TOPICS = {'/radar/scan': LaserScan, '/gps/fix': NavSatFix, '/imu/data': Imu}
 DEEP = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE)  # nothing dropped on the test's side
@@ -75,6 +80,8 @@ def test_a_path_after_the_sensors_is_rerouted_at_once(bags):
         player = Player(probe, bags['buoy'])
         player.play({'/lakecover/datum'})
         diags = probe.subscribe('/diagnostics', DiagnosticArray, ros.DEFAULT_QOS)
+        static = probe.subscribe('/tf_static', TFMessage, ros.LATCHED_QOS)
+        tf = probe.subscribe('/tf', TFMessage, ros.TF_QOS)
         assert probe.spin_until(lambda: diags), node.output  # the node is up before the sensors play
         player.play(set(SENSOR_TOPICS), until_s=36.0)  # the buoy is within 80 m ahead from 30 s on
         probe.spin_for(0.5)
@@ -84,6 +91,11 @@ def test_a_path_after_the_sensors_is_rerouted_at_once(bags):
         first = path_poses(safe[0])
         values = {v.key: v.value for v in diags[-1].status[0].values}
         assert first != STATIONS and path_clearance(first, *BUOY) >= 5.0, values
+        # RViz can place the scan: the radar on the boat, the boat in map (on the line, heading east)
+        assert [(t.header.frame_id, t.child_frame_id) for t in static[-1].transforms] == [('base_link', 'radar_link')]
+        boat = tf[-1].transforms[0]
+        assert (boat.header.frame_id, boat.child_frame_id) == ('map', 'base_link')
+        assert -40.0 < boat.transform.translation.x < 40.0 and abs(boat.transform.translation.y) < 1e-6
 
 
 def test_a_fix_with_nan_fields_is_ignored():

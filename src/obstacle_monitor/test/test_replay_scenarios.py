@@ -79,3 +79,19 @@ def test_detour_keeps_off_the_shore(replayed):
     assert all(water.leg_is_clear((a.x, a.y), (b.x, b.y)) for a, b in itertools.pairwise(final))
     diag = replayed['shore']['/diagnostics'][-1].msg.status[0]
     assert {v.key: v.value for v in diag.values}['detours_over_land'] == '0'
+
+
+def test_the_boat_and_the_radar_mount_on_tf(replayed):
+    from obstacle_monitor.simulate import T0, boat_x
+
+    (static,) = [m.msg for m in replayed['buoy']['/tf_static']]
+    (mount,) = static.transforms
+    assert (mount.header.frame_id, mount.child_frame_id) == ('base_link', 'radar_link')
+    assert (mount.transform.translation.x, mount.transform.rotation.w) == (0.0, 1.0)  # radar at the antenna
+    boat = [t for m in replayed['buoy']['/tf'] for t in m.msg.transforms]
+    assert len(boat) > 700  # every scan with a pose (20 Hz for 40 s, less the first before a fix)
+    for t in boat:
+        assert (t.header.frame_id, t.child_frame_id) == ('map', 'base_link')
+        s = (t.header.stamp.sec * 10**9 + t.header.stamp.nanosec - T0) / 1e9 - 0.05
+        assert t.transform.translation.x == pytest.approx(boat_x(s), abs=0.5)  # fixes at 5 Hz, 2 m/s
+        assert t.transform.translation.y == pytest.approx(0.0, abs=1e-6)

@@ -39,6 +39,8 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec(
         'max_range', 80.0, 'radar returns farther than this are ignored (m)', low=0.0, high=327.67, open_low=True
     ),
+    ParamSpec('base_frame', 'base_link', 'the boat frame published on /tf (origin at the GPS antenna)'),
+    ParamSpec('radar_frame', 'radar_link', "the radar's frame (the driver's frame_id), placed by radar_x/y/yaw"),
 )
 
 
@@ -63,6 +65,7 @@ class Update:
     pose_stale: bool
     obstacles: list[Obstacle]
     skipped: list[int]
+    pose: Pose2D | None = None  # the boat's pose in map at the scan, if known
 
 
 @dataclass
@@ -131,7 +134,7 @@ class Monitor:
             if not result.same_as(self.result):
                 self.result, self.safe = result, result.poses
                 changed = self.safe
-        return Update(changed, self.stop_needed(pose, obstacles), False, obstacles, self.result.skipped)
+        return Update(changed, self.stop_needed(pose, obstacles), False, obstacles, self.result.skipped, pose)
 
     def _reroute(self, obstacles: Sequence[Obstacle]) -> Reroute:
         return reroute(self.path, obstacles, self.options['clearance'], self._xy, self.water)

@@ -26,7 +26,15 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN
 from lakecover_common.params import ParamSpec
 from lakecover_common.types import typestore
-from obstacle_monitor.messages import DATUM_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, SAFE_TOPIC, STOP_TOPIC
+from obstacle_monitor.messages import (
+    DATUM_TOPIC,
+    NAVIGABLE_TOPIC,
+    PATH_TOPIC,
+    SAFE_TOPIC,
+    STOP_TOPIC,
+    TF_STATIC_TOPIC,
+    TF_TOPIC,
+)
 from wit_gps_driver.messages import FIX_TOPIC, IMU_TOPIC, RAW_TOPIC, TIME_TOPIC, VEL_TOPIC
 
 MB = 1_000_000
@@ -63,6 +71,8 @@ RECORDED: tuple[RecordedTopic, ...] = (
     RecordedTopic(DATUM_TOPIC, 'sensor_msgs/msg/NavSatFix', 'latched', 1),
     RecordedTopic(NAVIGABLE_TOPIC, 'nav_msgs/msg/OccupancyGrid', 'latched', 1),
     RecordedTopic(STOP_TOPIC, 'std_msgs/msg/Bool', 'default'),
+    RecordedTopic(TF_TOPIC, 'tf2_msgs/msg/TFMessage', 'default', 100),
+    RecordedTopic(TF_STATIC_TOPIC, 'tf2_msgs/msg/TFMessage', 'latched', 1),
     RecordedTopic(DIAGNOSTICS_TOPIC, 'diagnostic_msgs/msg/DiagnosticArray', 'default', 50),
 )
 _QOS_OF = {t.name: t.qos for t in RECORDED}

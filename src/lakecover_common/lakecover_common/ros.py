@@ -39,6 +39,7 @@ LATCHED_QOS = QoSProfile(
 )
 SENSOR_QOS = qos_profile_sensor_data
 DEFAULT_QOS = 10
+TF_QOS = 100  # as tf2_ros's broadcaster
 
 
 def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
@@ -96,6 +97,17 @@ def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: node.get_parameter(s.name).value for s in specs}
 
 
+def optional_publisher(node: Node, backend: Any, msgtype: str, topic: str, qos: Any) -> Any:
+    """A publisher, or None with a warning when the interface package is not installed: for the
+    outputs a node can run without (its main job needs only the standard messages)."""
+    try:
+        cls = backend.msg_class(msgtype)
+    except LakecoverError as exc:
+        node.get_logger().warning(f'{exc}: {topic} is not published')
+        return None
+    return node.create_publisher(cls, topic.lstrip('/'), qos)
+
+
 @contextmanager
 def unless_shut_down(node: Node) -> Iterator[None]:
     """Wrap publishing from a device thread: once rclpy's SIGINT/SIGTERM handler has shut the
@@ -130,6 +142,9 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RuntimeError:  # rclpy's RCLError: a signal shut the context down mid-iteration
+        if rclpy.ok():
+            raise
     except LakecoverError as exc:
         rclpy.logging.get_logger(name).fatal(str(exc))
         code = 2

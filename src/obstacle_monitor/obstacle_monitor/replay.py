@@ -31,10 +31,15 @@ from obstacle_monitor.messages import (
     SAFE_TOPIC,
     SCAN_TOPIC,
     STOP_TOPIC,
+    TF_STATIC_TOPIC,
+    TF_TOPIC,
     VEL_TOPIC,
     apply_input,
+    boat_tf_msg,
     bool_msg,
+    map_frame,
     markers_msg,
+    mount_tf_msg,
     safe_path_msg,
 )
 
@@ -53,6 +58,7 @@ class MonitorReplay:
         self.monitor = monitor
         self.backend = RosbagsBackend(typestore())
         self.plan: Any = None  # the lakecover/path message the safe path is made from
+        self.static_written = False
         self.stop_state: bool | None = None
         self.last_diag = 0
         self.scans = 0
@@ -61,25 +67,30 @@ class MonitorReplay:
     def feed(self, m: BagMessage) -> list[Output]:
         """The outputs one input message (any topic of :data:`INPUTS`) causes."""
         backend, monitor = self.backend, self.monitor
+        out: list[Output] = []
+        if not self.static_written:
+            out.append((TF_STATIC_TOPIC, mount_tf_msg(backend, monitor, m.stamp), m.stamp, 'latched'))
+            self.static_written = True
         if m.topic == PATH_TOPIC:
             self.plan = m.msg
             monitor.on_path(path_poses(self.plan))
             safe = safe_path_msg(backend, monitor, self.plan, stamp_ns(self.plan.header.stamp))
-            return [(SAFE_TOPIC, safe, m.stamp, 'latched')]
+            return [*out, (SAFE_TOPIC, safe, m.stamp, 'latched')]
         if m.topic == NAVIGABLE_TOPIC:
             if monitor.on_water(water_grid(m.msg)) is None:
-                return []
+                return out
             safe = safe_path_msg(backend, monitor, self.plan, stamp_ns(m.msg.header.stamp))
-            return [(SAFE_TOPIC, safe, m.stamp, 'latched')]
+            return [*out, (SAFE_TOPIC, safe, m.stamp, 'latched')]
         up = apply_input(monitor, m.topic, m.msg)
         if up is None:
-            return []
-        out: list[Output] = []
+            return out
         self.scans += 1
         stamp = stamp_ns(m.msg.header.stamp)
+        frame = map_frame(self.plan)
+        if up.pose is not None:
+            out.append((TF_TOPIC, boat_tf_msg(backend, monitor, stamp, frame, up.pose), m.stamp, 'default'))
         if up.path_safe is not None:
             self.changes += 1
-            frame = self.plan.header.frame_id or 'map'
             out.append((SAFE_TOPIC, safe_path_msg(backend, monitor, self.plan, stamp), m.stamp, 'latched'))
             skipped = [monitor.path[i] for i in up.skipped]
             markers = markers_msg(backend, stamp, frame, up.obstacles, monitor.options['clearance'], skipped)

@@ -10,8 +10,8 @@ from lakecover_bringup.core.preflight import Diagnostic, Fix, Observations
 from lakecover_bringup.core.recording import DIAGNOSTICS_TOPIC
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import water_grid
-from lakecover_common.messages import COVARIANCE_TYPE_UNKNOWN, path_poses, stamp_ns
-from obstacle_monitor.messages import DATUM_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, fix_data, imu_yaw, velocity
+from lakecover_common.messages import COVARIANCE_TYPE_UNKNOWN, fix_fields, path_poses, stamp_ns
+from obstacle_monitor.messages import DATUM_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, imu_yaw, velocity
 from wit_gps_driver.messages import FIX_TOPIC, IMU_TOPIC, VEL_TOPIC
 
 # topic → message type the preflight listens to
@@ -49,7 +49,7 @@ def observe(obs: Observations, topic: str, msg: Any, stamp: int, uere: float) ->
             values = {str(kv.key): str(kv.value) for kv in s.values}
             obs.on_diagnostic(Diagnostic(str(s.name), _level(s.level), str(s.message), values, stamp))
     elif topic == FIX_TOPIC:
-        fix_stamp, lat, lon, _valid = fix_data(msg)
+        fix_stamp, lat, lon, _valid = fix_fields(msg)
         obs.on_fix(Fix(fix_stamp, lat, lon, int(msg.status.status), hdop(msg, uere)))
     elif topic == VEL_TOPIC:
         obs.velocities.append(velocity(msg))

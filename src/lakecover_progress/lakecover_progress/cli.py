@@ -93,8 +93,11 @@ def _main(argv: Sequence[str] | None) -> int:
     est = 'no plan estimate' if estimate is None else f'plan estimate {estimate:.0f} s'
     print(f'boat time {s.boat_time_s:.0f} s ({est}), {s.distance_m:.0f} m driven, {s.remaining_time_s:.0f} s left')
     for h in progress.history:
+        where = f'({h["pose"].x:.1f}, {h["pose"].y:.1f})'
         if h['state'] == 'skipped':
-            print(f'skipped ({h["pose"].x:.1f}, {h["pose"].y:.1f}): {h["reason"]}')
+            print(f'skipped {where}: {h["reason"]}')
+        elif h['state'] == 'passed':
+            print(f'passed {where} without the dwell ({h.get("dwelt_s", 0.0):.1f} s of valid fixes within tolerance)')
     for path in written:
         print(path)
     return 0

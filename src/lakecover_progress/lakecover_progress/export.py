@@ -72,6 +72,11 @@ def report(progress: Progress, plan_estimate_s: float | None) -> dict[str, Any]:
     out: dict[str, Any] = dict(progress.summary().as_dict())
     out['plan_estimate_s'] = plan_estimate_s
     out['skipped_waypoints'] = skipped
+    out['passed_waypoints'] = [
+        {'x': h['pose'].x, 'y': h['pose'].y, 'dwelt_s': h.get('dwelt_s', 0.0)}
+        for h in progress.history
+        if h['state'] == 'passed'
+    ]
     out['options'] = {
         k: progress.options[k]
         for k in ('mode', 'half_angle_deg', 'draft', 'min_depth', 'dwell', 'dwell_tolerance', 'speed')

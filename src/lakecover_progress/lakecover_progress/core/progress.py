@@ -106,7 +106,8 @@ class Progress:
         self.state = np.zeros(0, dtype=np.int8)
         self.reasons: dict[int, str] = {}
         self.cursor = 0
-        self.dropped: set[int] = set()  # waypoints the monitor's safe path leaves out
+        self.dropped: set[int] = set()  # waypoints the monitor's safe path leaves out now
+        self.ever_dropped: set[int] = set()  # ... or left out at some time on this path
         self.totals = {'visited': 0, 'passed': 0, 'skipped': 0, 'dropped': 0}  # dropped: skipped for the monitor
         self.history: list[dict[str, Any]] = []  # visited / skipped waypoints of earlier paths too
         self.position: tuple[float, float] | None = None  # grid units
@@ -131,7 +132,7 @@ class Progress:
         self.state = np.zeros(n, dtype=np.int8)
         self.reasons = {}
         self.cursor = 0
-        self.dropped = set()
+        self.dropped, self.ever_dropped = set(), set()
         self._dwell = None
         if self.frames is None or n == 0:
             self.grid_xy, self._tree = np.zeros((0, 2)), None
@@ -143,6 +144,7 @@ class Progress:
         """The monitor's safe path: waypoints missing from it are being skipped for an obstacle."""
         kept = {(round(p.x, 3), round(p.y, 3)) for p in poses}
         self.dropped = {i for i, p in enumerate(self.poses) if (round(p.x, 3), round(p.y, 3)) not in kept}
+        self.ever_dropped |= self.dropped
 
     def on_fix(self, stamp: int, latitude: float, longitude: float, valid: bool) -> None:
         """One GPS fix (ns, deg); fixes without a valid position only break a dwell."""
@@ -190,7 +192,7 @@ class Progress:
         if d is not None and near != d.index:
             if near is None and stamp - d.last <= MAX_FIX_GAP_NS:
                 return  # a fix just outside the tolerance (GPS noise) does not end the dwell
-            self._finish(d.index, PASSED)  # left before the dwell was done
+            self._finish(d.index, PASSED, (d.last - d.start) / 1e9)  # left before the dwell was done
             d = self._dwell = None
         if near is None:
             return
@@ -206,20 +208,24 @@ class Progress:
             self._dwell = None
             self._finish(d.index, VISITED)
 
-    def _finish(self, index: int, state: int) -> None:
+    def _finish(self, index: int, state: int, dwelt: float | None = None) -> None:
         """Waypoint ``index`` is done (visited or passed); pending ones before it are skipped.
-        One the monitor had dropped and the boat only passed counts as skipped for it."""
-        if state == PASSED and index in self.dropped:
+        One the monitor dropped (at any time) and the boat only passed counts as skipped for it;
+        ``dwelt`` is how long a passed one had valid fixes within the tolerance (s)."""
+        if state == PASSED and index in self.ever_dropped:
             self._skip(index, 'dropped by the obstacle monitor')
             self.cursor = max(self.cursor, index + 1)
             return
         self.state[index] = state
         self.totals['visited' if state == VISITED else 'passed'] += 1
-        self.history.append({'pose': self.poses[index], 'state': 'visited' if state == VISITED else 'passed'})
+        entry = {'pose': self.poses[index], 'state': 'visited' if state == VISITED else 'passed'}
+        if dwelt is not None:
+            entry['dwelt_s'] = round(dwelt, 2)
+        self.history.append(entry)
         for i in range(self.cursor, index):
             if self.state[i] == PENDING:
                 self._skip(
-                    i, 'dropped by the obstacle monitor' if i in self.dropped else 'not reached within tolerance'
+                    i, 'dropped by the obstacle monitor' if i in self.ever_dropped else 'not reached within tolerance'
                 )
         self.cursor = max(self.cursor, index + 1)
 
@@ -227,7 +233,7 @@ class Progress:
         self.state[index] = SKIPPED
         self.reasons[index] = why
         self.totals['skipped'] += 1
-        self.totals['dropped'] += index in self.dropped
+        self.totals['dropped'] += index in self.ever_dropped
         self.history.append({'pose': self.poses[index], 'state': 'skipped', 'reason': why})
 
     # outputs ------------------------------------------------------------------------------------

@@ -35,6 +35,16 @@ SECONDS = 60.0  # of the drive played, at RATE × its speed
 RATE = 4.0
 
 
+def play_drive(probe, node):
+    """The plan and datum first (latched), once the node has them the fixes, RATE × their speed."""
+    progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
+    BagPlayer(probe.node, DECODED, TOPICS[:2]).play(probe.spin_for)
+    assert probe.spin_until(lambda: progress), node.output  # it publishes once it has both
+    BagPlayer(probe.node, DECODED, TOPICS[2:], duration=SECONDS, rate=RATE).play(probe.spin_for)
+    probe.spin_for(1.5)  # a few publish periods after the last fix
+    return progress
+
+
 @pytest.fixture(scope='module')
 def offline():
     """The core's progress over the same messages (the node gets no safe path here either)."""
@@ -50,10 +60,7 @@ def offline():
 def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
     params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
-        player = BagPlayer(probe.node, DECODED, TOPICS, duration=SECONDS, rate=RATE)
-        probe.spin_for(1.0)
-        player.play(probe.spin_for)
-        probe.spin_for(1.5)  # a few publish periods after the last fix
+        play_drive(probe, node)
         seen = probe.subscribe('lakecover/seen', OccupancyGrid, ros.LATCHED_QOS)
         progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
@@ -72,9 +79,7 @@ def test_trigger_replans_the_unseen_rest(offline):
     params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
-        progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
-        BagPlayer(probe.node, DECODED, TOPICS, duration=SECONDS, rate=RATE).play(probe.spin_for)
-        probe.spin_for(1.5)
+        progress = play_drive(probe, node)
         assert json.loads(progress[-1].data)['seen_cells'] == offline.summary().seen_cells  # every fix arrived
         before = len(remaining)
         answer = probe.call(Trigger, '/lakecover_progress/replan', Trigger.Request(), timeout=60.0)

@@ -20,6 +20,7 @@ from numpy.typing import NDArray
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.types import typestore
+from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
 
@@ -58,6 +59,21 @@ def station_radii(plan: Plan) -> NDArray[np.float64]:
     return np.maximum(depth, 0.0) * math.tan(math.radians(plan.survey.half_angle_deg))
 
 
+def mask_rectangles(bathy: Bathymetry, mask: NDArray[np.bool_]) -> list[NDArray[np.float64]]:
+    """Closed rings (5×2, grid units) of the row runs of ``mask``: one rectangle per run of
+    consecutive cells in a row, together exactly the cells of the mask."""
+    padded = np.zeros((mask.shape[0], mask.shape[1] + 2), dtype=np.int8)
+    padded[:, 1:-1] = mask
+    rows, edges = np.nonzero(np.diff(padded, axis=1))
+    hx, hy = bathy.dx / 2, bathy.dy / 2
+    rings = []
+    for row, c0, c1 in zip(rows[::2], edges[::2], edges[1::2] - 1, strict=True):
+        (x0, y), (x1, _) = bathy.centres([row, row], [c0, c1])
+        xa, xb, ya, yb = x0 - hx, x1 + hx, y - hy, y + hy
+        rings.append(np.array([[xa, ya], [xb, ya], [xb, yb], [xa, yb], [xa, ya]]))
+    return rings
+
+
 def geojson_document(plan: Plan) -> dict[str, Any]:
     """Stations, footprints and the tour as a GeoJSON FeatureCollection (lon/lat when georeferenced)."""
     bathy = plan.survey.bathy
@@ -89,6 +105,22 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
                 'properties': {'kind': 'footprint', 'order': i},
             }
         )
+    survey = plan.survey
+    areas = (
+        ('surveyed', survey.surveyed, 'water to survey (>= min_depth) that the boat can reach'),
+        ('navigable', survey.navigable, 'water at least nav_depth deep'),
+        ('unreachable', survey.unreachable_surveyed, 'water to survey that the boat cannot reach (left out)'),
+    )
+    for kind, mask, text in areas:
+        if mask is not None and mask.any():
+            rings = [[coords(ring)] for ring in mask_rectangles(bathy, mask)]
+            features.append(
+                {
+                    'type': 'Feature',
+                    'geometry': {'type': 'MultiPolygon', 'coordinates': rings},
+                    'properties': {'kind': kind, 'area': float(mask.sum() * bathy.cell_area), 'description': text},
+                }
+            )
     route = plan.route.xy
     if len(route) >= 2:
         features.append(

@@ -1,4 +1,4 @@
-"""plan.png: depth map, footprints, the tour, and any unseen cells in red."""
+"""plan.png: depth map, footprints, the tour, the nav-depth line, unseen cells and unreachable water in red."""
 
 from __future__ import annotations
 
@@ -17,6 +17,7 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     from matplotlib.collections import PatchCollection
+    from matplotlib.colors import ListedColormap
     from matplotlib.patches import Circle
 
     b = plan.survey.bathy
@@ -38,6 +39,18 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
         rows, cols = np.nonzero(unseen)
         xy = b.centres(rows, cols)
         ax.plot(xy[:, 0], xy[:, 1], 's', color='red', markersize=2, label='unseen')
+    unreachable = plan.survey.unreachable_surveyed
+    if unreachable is not None and unreachable.any():
+        red = np.ma.masked_where(~unreachable, np.ones(unreachable.shape))
+        ax.imshow(red, extent=extent, origin='upper', cmap=ListedColormap(['red']), alpha=0.6, interpolation='nearest')
+        ax.plot([], [], 's', color='red', alpha=0.6, label='unreachable water to survey')
+    shallow = plan.survey.bathy.water & ~plan.survey.navigable
+    if shallow.any():
+        ax.contour(
+            plan.survey.navigable.astype(float), levels=[0.5], extent=extent, origin='upper', colors='purple',
+            linewidths=0.6, linestyles='dashed',
+        )
+        ax.plot([], [], '--', color='purple', linewidth=0.6, label=f'nav depth {plan.survey.nav_depth:g} {b.units}')
     rep = plan.coverage
     ax.set_title(
         f'{b.name}: {plan.options["method"]}, θ = {plan.survey.half_angle_deg:g}°, {rep.stations} stations '
@@ -48,7 +61,7 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect('equal')
-    if plan.start is not None or unseen.any():
+    if ax.get_legend_handles_labels()[0]:
         ax.legend(loc='upper right', fontsize=8)
     fig.tight_layout()
     fig.savefig(path)

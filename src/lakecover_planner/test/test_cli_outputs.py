@@ -135,13 +135,61 @@ def test_params_file_is_the_nodes(tmp_path, pond, capsys):
     assert rep['method'] == 'uniform' and rep['half_angle_deg'] == 40.0
 
 
-def test_basins_split_by_shallows_are_a_one_line_error(tmp_path, capsys):
+@pytest.fixture
+def sill(tmp_path):
+    """Two basins 6 m deep (29 × 25 and 29 × 13 cells of 1 m²) split by a 1 m sill two cells wide."""
     depth = np.full((30, 40), 6.0)
-    depth[0, :] = 0.0  # a shore
-    depth[:, 19:21] = 1.0  # a 1 m sill across the lake: shallower than --min-depth 2
+    depth[0, :] = 0.0  # a shore along the north edge (row 0, y = 29.5)
+    depth[:, 25:27] = 1.0
     np.save(tmp_path / 'sill.npy', depth)
+    return tmp_path / 'sill.npy'
+
+
+def test_a_sill_shallower_than_min_depth_but_navigable_is_crossed(tmp_path, sill, capsys):
     out = tmp_path / 'o'
-    args = [tmp_path / 'sill.npy', '--half-angle-deg', 30, '--min-depth', 2, '--out', out, '--quiet']
+    code, _, _ = run([sill, '--half-angle-deg', 30, '--min-depth', 2, '--out', out, '--quiet', '--no-plot'], capsys)
+    rep = json.loads((out / 'plan.json').read_text())['report']
+    assert code == 0 and rep['nav_depth'] == 0.5  # the draft (0) plus the 0.5 m margin
+    assert rep['surveyed_area'] == 29 * 38 and rep['coverage'] == 1.0 and rep['unreachable_surveyed_area'] == 0
+    assert rep['warnings'] == []
+
+
+def test_an_unreachable_basin_is_left_out_with_a_warning(tmp_path, sill, capsys):
+    out = tmp_path / 'o'
+    args = [sill, '--half-angle-deg', 30, '--min-depth', 2, '--nav-depth', 2, '--out', out, '--no-plot']
     code, _, stderr = run(args, capsys)
-    assert code == 2 and stderr.count('\n') == 1 and 'no route over navigable water' in stderr
+    doc = json.loads((out / 'plan.json').read_text())
+    rep = doc['report']
+    assert code == 0 and 'warning: 377 m² of water to survey is not reachable' in stderr
+    assert rep['surveyed_area'] == 29 * 25 and rep['unreachable_surveyed_area'] == 29 * 13 and rep['coverage'] == 1.0
+    assert len(rep['warnings']) == 1
+    assert max(x for x, _ in doc['route']) < 25.0  # every station and leg in the west basin
+    kinds = {f['properties']['kind']: f for f in json.loads((out / 'plan.geojson').read_text())['features']}
+    unreachable = kinds['unreachable']
+    assert unreachable['properties']['area'] == 29 * 13
+    xs = [x for poly in unreachable['geometry']['coordinates'] for x, _ in poly[0]]
+    assert min(xs) == 27.0 and max(xs) == 40.0  # the east basin's cells, edge to edge
+    assert kinds['navigable']['properties']['area'] == 29 * 38 and kinds['surveyed']['properties']['area'] == 29 * 25
+
+
+def test_the_start_decides_the_basin(tmp_path, sill, capsys):
+    out = tmp_path / 'o'
+    args = [sill, '--half-angle-deg', 30, '--min-depth', 2, '--nav-depth', 2, '--start', 33.5, 15.5, '--out', out]
+    code, _, _ = run([*args, '--quiet', '--no-plot'], capsys)
+    rep = json.loads((out / 'plan.json').read_text())['report']
+    assert code == 0 and rep['surveyed_area'] == 29 * 13 and rep['unreachable_surveyed_area'] == 29 * 25
+
+
+@pytest.mark.parametrize(
+    ('extra', 'message'),
+    [
+        (['--start', 10.5, 29.5], 'on land or off the grid'),  # row 0 is the shore
+        (['--start', 80.0, 10.0], 'on land or off the grid'),
+        (['--nav-depth', 7], 'nothing to survey is reachable'),
+    ],
+)
+def test_no_reachable_water_is_a_one_line_error(tmp_path, sill, capsys, extra, message):
+    out = tmp_path / 'o'
+    code, _, stderr = run([sill, '--half-angle-deg', 30, '--min-depth', 2, *extra, '--out', out, '--quiet'], capsys)
+    assert code == 2 and stderr.count('\n') == 1 and message in stderr
     assert not out.exists()

@@ -1,7 +1,7 @@
 """Legs of the route kept on navigable water.
 
 A straight leg between two route points that would pass over land, water shallower than the
-minimum depth, or off the grid, is replaced by the shortest path through navigable cells
+navigation depth, or off the grid, is replaced by the shortest path through reachable cells
 (8-connected, no corner cutting; Dijkstra on a window around the leg, widened until a path
 is found) pulled taut by line-of-sight shortcuts. The route's points are kept; only pass
 points are inserted between them.
@@ -41,7 +41,7 @@ def water_route(survey: Survey, points: NDArray[np.float64], is_station: NDArray
     """``points`` (in visiting order) with pass points inserted wherever a straight leg would
     leave navigable water. The first point may be a dock off navigable water."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    navigable = survey.navigable.copy()
+    navigable = survey.station_water.copy()
     if len(points) and not is_station[0] and survey.over_water(points[:1], np.ones_like(navigable))[0]:
         r, c = survey.bathy.cell_of(points[:1, 0], points[:1, 1])
         navigable[r[0], c[0]] = True  # the dock's own cell
@@ -88,8 +88,7 @@ def water_leg(
     if path is None:
         raise LakecoverError(
             f'no route over navigable water from ({a[0]:.6g}, {a[1]:.6g}) to ({b[0]:.6g}, {b[1]:.6g}): '
-            'the stations lie in basins that shallows or land separate (lower --min-depth, or use '
-            '--boundary to survey one basin)'
+            'land or water shallower than --nav-depth separates them'
         )
     rows, cols = path[:, 0] + r0, path[:, 1] + c0
     cells = bathy.centres(rows, cols)

@@ -36,7 +36,13 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
-    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
+    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is not surveyed', low=0.0),
+    ParamSpec(
+        'nav_depth',
+        NAN,
+        'stations and route keep to water at least this deep (m); NaN = draft + 0.5 m margin',
+        low=0.0,
+    ),
     ParamSpec(
         'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
     ),
@@ -98,6 +104,11 @@ class Plan:
             'draft': o['draft'],
             'min_depth': o['min_depth'],
             'excluded_shallow_area': self.survey.excluded_area,
+            'nav_depth': self.survey.nav_depth,
+            'navigable_area': float(self.survey.navigable.sum() * self.survey.bathy.cell_area),
+            'reachable_area': float(self.survey.station_water.sum() * self.survey.bathy.cell_area),
+            'unreachable_surveyed_area': self.survey.unreachable_area,
+            'warnings': warnings(self.survey, self.start),
             'cell_size': abs(self.survey.bathy.dx),
             'smallest_footprint_radius': self.survey.r_min,
             **self.coverage.as_dict(),
@@ -109,6 +120,19 @@ class Plan:
             'planning_time_s': self.planning_time_s,
             'units': self.survey.bathy.units,
         }
+
+
+def warnings(survey: Survey, start: tuple[float, float] | None) -> list[str]:
+    """What a surveyor must know about the plan before trusting it."""
+    out = []
+    if survey.unreachable_area > 0:
+        u = survey.bathy.units
+        out.append(
+            f'{survey.unreachable_area:.6g} {u}² of water to survey is not reachable from '
+            + ('the start' if start is not None else 'the basin holding the most water to survey')
+            + f' at nav depth {survey.nav_depth:g} and is left out of the plan'
+        )
+    return out
 
 
 def resolve_options(values: Mapping[str, Any]) -> dict[str, Any]:
@@ -155,10 +179,19 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     opts = resolve_options(values)
     bathy = load_input(opts)
     mask = boundary_mask(bathy, opts['boundary']) if opts['boundary'] else None
+    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     survey = make_survey(
-        bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
+        bathy,
+        half_angle_deg=opts['half_angle_deg'],
+        draft=opts['draft'],
+        min_depth=opts['min_depth'],
+        boundary=mask,
+        nav_depth=opts['nav_depth'],
+        start=start,
     )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
+    for text in warnings(survey, start):
+        say(f'warning: {text}')
     cell = max(abs(bathy.dx), abs(bathy.dy))
     if cell > survey.r_min:
         say(
@@ -168,7 +201,6 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
-    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     say(f'ordering {len(stations)} stations')
     tour = order_stations(
         stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None

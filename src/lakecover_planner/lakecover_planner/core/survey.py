@@ -1,8 +1,19 @@
-"""The sensor model over a bathymetry grid: which cells are surveyed, navigable, and how far
-each lakebed cell can be seen from.
+"""The sensor model over a bathymetry grid: which cells are surveyed, navigable, reachable,
+and how far each lakebed cell can be seen from.
 
 A lakebed point p is seen from a station s iff their horizontal distance is at most
 ``(depth(p) − draft)·tanθ`` (thesis eq. 2.1, with the transducer ``draft`` below the surface).
+
+Two depths decide two things. ``min_depth`` decides what must be seen (shallower water is
+left out for the sensor's sake). ``nav_depth`` decides where the boat may go: stations and
+every route leg keep to water at least that deep. By default it is the draft plus
+:data:`NAV_DEPTH_MARGIN` (squat, waves, and the error of the grid's depths).
+
+The boat can only survey the navigable basin it can reach: the 4-connected navigable cells
+joined to the start (a dock in shallow water joins the basins next to its cell) or, with no
+start, the basin holding the most surveyed area. Surveyed cells it cannot reach, or cannot
+see from a reachable station (a cell shallower than ``nav_depth`` farther than its footprint
+radius from reachable water), are left out of the plan and reported as unreachable.
 """
 
 from __future__ import annotations
@@ -13,6 +24,7 @@ from functools import cached_property
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from lakecover_common.errors import LakecoverError
@@ -28,9 +40,23 @@ class Survey:
     draft: float
     min_depth: float
     radius: NDArray[np.float64]  # footprint radius where surveyed, NaN elsewhere
-    surveyed: NDArray[np.bool_]  # cells that must be seen
-    navigable: NDArray[np.bool_]  # cells a station may sit over
+    surveyed: NDArray[np.bool_]  # cells that must be seen (reachable ones only)
+    navigable: NDArray[np.bool_]  # water at least nav_depth deep, the whole grid
     excluded_area: float  # water area left out as shallower than min_depth or the draft
+    nav_depth: float = 0.0
+    reachable: NDArray[np.bool_] | None = None  # navigable cells the boat can reach: stations and legs keep to them
+    unreachable_surveyed: NDArray[np.bool_] | None = None  # cells deep enough to survey that the boat cannot reach
+
+    @property
+    def station_water(self) -> NDArray[np.bool_]:
+        """Where a station or a route leg may be: the reachable navigable cells."""
+        return self.navigable if self.reachable is None else self.reachable
+
+    @property
+    def unreachable_area(self) -> float:
+        """Area (grid units²) of the water deep enough to survey that the boat cannot reach."""
+        cells = 0 if self.unreachable_surveyed is None else int(self.unreachable_surveyed.sum())
+        return float(cells * self.bathy.cell_area)
 
     @cached_property
     def r_max(self) -> float:
@@ -58,19 +84,27 @@ class Survey:
 
     @cached_property
     def _navigable_tree(self) -> tuple[NDArray[np.float64], cKDTree]:
-        nav = np.flatnonzero(self.navigable)
-        nr, nc = np.unravel_index(nav, self.navigable.shape)
+        nav = np.flatnonzero(self.station_water)
+        nr, nc = np.unravel_index(nav, self.station_water.shape)
         b = self.bathy
         centres = b.centres(nr, nc)
         return centres, cKDTree(centres)
 
     def over_water(self, pts: NDArray[np.float64], navigable: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
-        """Which points lie inside the grid over a navigable cell (of ``navigable`` if given)."""
+        """Which points lie inside the grid over a reachable navigable cell (of ``navigable`` if given)."""
         pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
         xmin, ymin, xmax, ymax = self.bathy.bounds()
         inside = (pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)
         rows, cols = self.bathy.cell_of(pts[:, 0], pts[:, 1])
-        return inside & (self.navigable if navigable is None else navigable)[rows, cols]
+        return inside & (self.station_water if navigable is None else navigable)[rows, cols]
+
+
+NAV_DEPTH_MARGIN = 0.5  # m of water under the transducer that the default nav_depth keeps (metric grids)
+
+
+def default_nav_depth(bathy: Bathymetry, draft: float) -> float:
+    """The draft plus :data:`NAV_DEPTH_MARGIN` on metric grids; the draft on unitless ones."""
+    return draft + (NAV_DEPTH_MARGIN if bathy.units == 'm' else 0.0)
 
 
 def make_survey(
@@ -80,39 +114,105 @@ def make_survey(
     draft: float = 0.0,
     min_depth: float = 0.0,
     boundary: NDArray[np.bool_] | None = None,
+    nav_depth: float | None = None,
+    start: tuple[float, float] | None = None,
 ) -> Survey:
-    """Validate the sensor options and build the survey masks and footprint radii."""
+    """Validate the sensor options and build the survey masks and footprint radii.
+
+    ``boundary``: cells that must be seen (a survey polygon, or the cells still unseen after an
+    earlier survey). ``nav_depth``: shallowest water the boat may go over (None: the default).
+    ``start``: the dock (grid units), which decides the reachable basin.
+    """
     if not (0.0 < half_angle_deg < 89.0):
         raise LakecoverError(f'half angle must be inside (0, 89) degrees, got {half_angle_deg}')
     if draft < 0 or not math.isfinite(draft):
         raise LakecoverError(f'draft must be a finite depth >= 0 m, got {draft}')
     if min_depth < 0 or not math.isfinite(min_depth):
         raise LakecoverError(f'min depth must be >= 0 m, got {min_depth}')
+    nav_depth = default_nav_depth(bathy, draft) if nav_depth is None or math.isnan(nav_depth) else nav_depth
+    if nav_depth < draft or not math.isfinite(nav_depth):
+        raise LakecoverError(f'nav depth must be a finite depth >= the draft {draft} m, got {nav_depth}')
     depth = bathy.depth
     water = bathy.water
     deepest = float(np.nanmax(depth))
     if draft >= deepest:
         raise LakecoverError(f'draft {draft} m is as deep as or deeper than the deepest water ({deepest:.3g} m)')
-    navigable = water & (depth >= min_depth) & (depth > draft)
-    surveyed = navigable.copy()
+    deep = np.where(water, depth, -np.inf)
+    navigable = water & (deep >= nav_depth) & (deep > draft)
+    wanted = water & (deep >= min_depth) & (deep > draft)
     if boundary is not None:
-        surveyed &= boundary
-    if not surveyed.any():
+        wanted &= boundary
+    if not wanted.any():
         raise LakecoverError(
             f'no water to survey: no cell is deeper than min depth {min_depth} m and draft {draft} m'
             + (' inside the boundary' if boundary is not None else '')
         )
-    excluded = water & ~navigable
+    excluded = water & ~(water & (deep >= min_depth) & (deep > draft))
     if boundary is not None:
         excluded &= boundary
-    radius = np.where(surveyed, (depth - draft) * math.tan(math.radians(half_angle_deg)), np.nan)
+    tan = math.tan(math.radians(half_angle_deg))
+    reachable = _reachable(bathy, navigable, wanted, start, nav_depth)
+    seeable = wanted & reachable
+    shallow = wanted & ~navigable
+    if shallow.any() and reachable.any():
+        # distance (grid units) from each cell to the nearest reachable cell centre
+        gap = ndimage.distance_transform_edt(~reachable, sampling=(abs(bathy.dy), abs(bathy.dx)))
+        seeable |= shallow & (gap <= (deep - draft) * tan)
+    if not seeable.any():
+        raise LakecoverError(
+            f'nothing to survey is reachable: no water {min_depth} m deep or more lies in the basin '
+            + ('of the start' if start is not None else 'the boat can reach')
+            + f' at nav depth {nav_depth} m'
+        )
+    radius = np.where(seeable, (depth - draft) * tan, np.nan)
     return Survey(
         bathy,
         float(half_angle_deg),
         float(draft),
         float(min_depth),
         radius,
-        surveyed,
+        seeable,
         navigable,
         float(excluded.sum() * bathy.cell_area),
+        float(nav_depth),
+        reachable,
+        wanted & ~seeable,
     )
+
+
+def _reachable(
+    bathy: Bathymetry,
+    navigable: NDArray[np.bool_],
+    wanted: NDArray[np.bool_],
+    start: tuple[float, float] | None,
+    nav_depth: float,
+) -> NDArray[np.bool_]:
+    """The navigable cells of the basin the boat can reach (4-connected: legs never cut a
+    corner of land): the start's, or the one holding the most cells to survey."""
+    labels, n = ndimage.label(navigable)
+    if start is not None:
+        x, y = float(start[0]), float(start[1])
+        xmin, ymin, xmax, ymax = bathy.bounds()
+        r, c = (int(v[0]) for v in bathy.cell_of(np.array([x]), np.array([y])))
+        if not (xmin <= x <= xmax and ymin <= y <= ymax) or not bathy.water[r, c]:
+            raise LakecoverError(f'the start ({x:.6g}, {y:.6g}) is on land or off the grid')
+        if navigable[r, c]:
+            ids = {int(labels[r, c])}
+        else:  # a dock in shallow water: the basins beside its cell
+            rows, cols = navigable.shape
+            beside = [(r + dr, c + dc) for dr, dc in ((1, 0), (-1, 0), (0, 1), (0, -1))]
+            ids = {int(labels[i, j]) for i, j in beside if 0 <= i < rows and 0 <= j < cols and labels[i, j]}
+        if not ids:
+            raise LakecoverError(
+                f'the start ({x:.6g}, {y:.6g}) is in water shallower than nav depth {nav_depth} m '
+                'with no navigable water next to it'
+            )
+        return np.isin(labels, list(ids))
+    if n == 0:
+        return np.zeros_like(navigable)
+    counts = np.bincount(labels[wanted & navigable], minlength=n + 1)
+    counts[0] = 0
+    if counts.max() == 0:  # nothing to survey is navigable: the basin nearest most of it
+        counts = np.bincount(labels.ravel(), minlength=n + 1)
+        counts[0] = 0
+    return labels == int(np.argmax(counts))

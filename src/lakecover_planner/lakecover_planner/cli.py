@@ -82,7 +82,7 @@ def _main(argv: Sequence[str] | None) -> int:
     rep = plan.report()
     u = rep['units']
     print(
-        f'{rep["stations"]} stations ({rep["stations_per_n_star"]:.3f} N*), coverage {100 * rep["coverage"]:.2f} %, '
+        f'{rep["stations"]} stations ({_against_bound(rep)}), coverage {100 * rep["coverage"]:.2f} %, '
         f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'
     )
     print(
@@ -92,6 +92,13 @@ def _main(argv: Sequence[str] | None) -> int:
     for path in written:
         print(path)
     return 0
+
+
+def _against_bound(rep: dict[str, Any]) -> str:
+    """The station count against the report's lower bound, named."""
+    if rep['bound_kind'] == 'cell_centres':
+        return f'{rep["stations_per_bound"]:.3f} x the cell-centre bound; cells coarser than footprints'
+    return f'{rep["stations_per_n_star"]:.3f} N*'
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -6,8 +6,15 @@ from pathlib import Path
 
 import numpy as np
 
+from lakecover_planner.core.coverage import CoverageReport
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.export import station_radii
+
+
+def _against_bound(rep: CoverageReport) -> str:
+    if rep.bound_kind == 'cell_centres':
+        return f'{rep.stations_per_bound:.2f} x cell-centre bound'
+    return f'{rep.stations_per_n_star:.2f} N*'
 
 
 def plot_plan(plan: Plan, path: str | Path) -> None:
@@ -54,7 +61,7 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     rep = plan.coverage
     ax.set_title(
         f'{b.name}: {plan.options["method"]}, θ = {plan.survey.half_angle_deg:g}°, {rep.stations} stations '
-        f'({rep.stations_per_n_star:.2f} N*)\ncoverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %, '
+        f'({_against_bound(rep)})\ncoverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %, '
         f'tour {plan.tour_length:.0f} {b.units}',
         fontsize=10,
     )

@@ -139,8 +139,8 @@ def test_params_file_is_the_nodes(tmp_path, pond, capsys):
 def sill(tmp_path):
     """Two basins 6 m deep (29 × 25 and 29 × 13 cells of 1 m²) split by a 1 m sill two cells wide."""
     depth = np.full((30, 40), 6.0)
-    depth[0, :] = 0.0  # a shore along the north edge (row 0, y = 29.5)
     depth[:, 25:27] = 1.0
+    depth[0, :] = 0.0  # a shore along the north edge (row 0, y = 29.5)
     np.save(tmp_path / 'sill.npy', depth)
     return tmp_path / 'sill.npy'
 

@@ -3,6 +3,11 @@
 A surveyed cell counts as seen from a station when its centre is within the cell's footprint
 radius of the station. N* is the thinnest-covering bound (hexagonal discs, density 2π/√27):
 N* = (2π/√27)·Σ cell_area / (π r²) over surveyed cells.
+
+N* bounds discs that cover the bed everywhere. When cells are coarser than the smallest
+footprint radius, a station can see a cell's centre with a disc far smaller than the cell, so
+a plan judged at centres can need fewer than N* stations. The report then measures the plan
+against :func:`centre_bound`, a lower bound for seeing every cell centre.
 """
 
 from __future__ import annotations
@@ -18,6 +23,10 @@ from scipy import ndimage
 from lakecover_planner.core.survey import Survey
 
 THINNEST_COVERING_DENSITY = 2.0 * math.pi / math.sqrt(27.0)
+COVERAGE_CRITERION = (
+    'a surveyed cell is seen when its centre lies within the footprint radius of a station; '
+    'points between cell centres are not checked'
+)
 NEARBY_BATCH = 128  # nearby stations whose footprints are computed together
 
 
@@ -34,6 +43,10 @@ class CoverageReport:
     stations: int
     n_star: float
     stations_per_n_star: float
+    bound: float = 0.0  # the lower bound the plan is measured against: N*, or the cell-centre bound
+    bound_kind: str = 'n_star'  # 'n_star', or 'cell_centres' when cells are coarser than the smallest footprint
+    stations_per_bound: float = 0.0
+    criterion: str = COVERAGE_CRITERION
 
     def as_dict(self) -> dict[str, float | int]:
         return asdict(self)
@@ -172,6 +185,30 @@ def n_star(survey: Survey) -> float:
     return float(THINNEST_COVERING_DENSITY * np.sum(survey.bathy.cell_area / (math.pi * r * r)))
 
 
+def centre_bound(survey: Survey) -> float:
+    """A lower bound on the stations needed to see every surveyed cell centre: Σ_q 1/m_q.
+
+    A station that sees cell q lies within r_q of it, so every other cell it sees lies within
+    r_q + r_max of q and within ρ_q (the largest radius over that window) of the station. Cell
+    centres inside a disc of radius ρ number at most π(ρ + h)²/cell_area (h: half a cell
+    diagonal; each centre's cell lies inside the disc widened by h), which is m_q. Each station
+    then contributes at most 1 to the sum over the cells it sees.
+    """
+    b = survey.bathy
+    r = np.nan_to_num(survey.radius, nan=0.0)
+    reach = 2.0 * survey.r_max
+    size = (2 * math.ceil(reach / abs(b.dy)) + 1, 2 * math.ceil(reach / abs(b.dx)) + 1)
+    rho = ndimage.maximum_filter(r, size=size, mode='constant')[survey.surveyed]
+    half_diagonal = 0.5 * math.hypot(b.dx, b.dy)
+    m = np.maximum(math.pi * (rho + half_diagonal) ** 2 / b.cell_area, 1.0)
+    return float(np.sum(1.0 / m))
+
+
+def coarse_cells(survey: Survey) -> bool:
+    """Whether cells are coarser than the smallest footprint radius."""
+    return max(abs(survey.bathy.dx), abs(survey.bathy.dy)) > survey.r_min
+
+
 def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int32] | None = None) -> CoverageReport:
     """The coverage report of ``stations`` (counts may be passed in when already computed)."""
     if counts is None:
@@ -179,6 +216,8 @@ def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int
     c = counts[survey.surveyed]
     total = int(c.size)
     bound = n_star(survey)
+    kind = 'cell_centres' if coarse_cells(survey) else 'n_star'
+    lower = centre_bound(survey) if kind == 'cell_centres' else bound
     k = int(np.asarray(stations).reshape(-1, 2).shape[0])
     return CoverageReport(
         surveyed_cells=total,
@@ -190,4 +229,7 @@ def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int
         stations=k,
         n_star=bound,
         stations_per_n_star=float(k / bound),
+        bound=lower,
+        bound_kind=kind,
+        stations_per_bound=float(k / lower),
     )

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from lakecover_common.errors import LakecoverError
@@ -99,18 +99,9 @@ def _grid_path(
     free: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], dx: float, dy: float
 ) -> NDArray[np.intp] | None:
     """Cells (row, col) of the shortest 8-connected path over ``free`` cells, or None."""
-    index = np.full(free.shape, -1, dtype=np.int64)
-    index[free] = np.arange(int(free.sum()))
+    index, graph = grid_graph(free, dx, dy)
     if index[start] < 0 or index[goal] < 0:
         return None
-    src, dst, wgt = [], [], []
-    for drow, dcol in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        rows, cols = np.nonzero(_pair_mask(free, drow, dcol))
-        src.append(index[rows, cols])
-        dst.append(index[rows + drow, cols + dcol])
-        wgt.append(np.full(len(rows), math.hypot(drow * dy, dcol * dx)))
-    n = int(free.sum())
-    graph = coo_matrix((np.concatenate(wgt), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)).tocsr()
     dist, pred = dijkstra(graph, directed=False, indices=int(index[start]), return_predecessors=True)
     target = int(index[goal])
     if not np.isfinite(dist[target]):
@@ -120,6 +111,22 @@ def _grid_path(
     while chain[-1] != index[start]:
         chain.append(int(pred[chain[-1]]))
     return where[np.asarray(chain[::-1])]
+
+
+def grid_graph(free: NDArray[np.bool_], dx: float, dy: float) -> tuple[NDArray[np.int64], csr_matrix]:
+    """Node index of every free cell (−1 elsewhere) and the 8-connected graph over them
+    (edge weights: the step lengths in grid units; no corner of a blocked cell is cut)."""
+    index = np.full(free.shape, -1, dtype=np.int64)
+    n = int(free.sum())
+    index[free] = np.arange(n)
+    src, dst, wgt = [], [], []
+    for drow, dcol in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        rows, cols = np.nonzero(_pair_mask(free, drow, dcol))
+        src.append(index[rows, cols])
+        dst.append(index[rows + drow, cols + dcol])
+        wgt.append(np.full(len(rows), math.hypot(drow * dy, dcol * dx)))
+    graph = coo_matrix((np.concatenate(wgt), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)).tocsr()
+    return index, graph
 
 
 def _pair_mask(free: NDArray[np.bool_], drow: int, dcol: int) -> NDArray[np.bool_]:

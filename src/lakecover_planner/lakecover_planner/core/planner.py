@@ -16,13 +16,14 @@ from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
-from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.coverage import CoverageReport, coarse_cells, report, seen_counts
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
 from lakecover_planner.core.stations import adaptive, sigma, uniform
 from lakecover_planner.core.survey import Survey, make_survey
+from lakecover_planner.core.waterdist import MAX_WATER_STATIONS, water_distances
 
 METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
 NAN = float('nan')
@@ -79,6 +80,7 @@ class Plan:
     map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid  # where the boat may go, in the map frame
+    ordering: str = 'straight-line'  # the distances the tour was ordered on: 'straight-line' or 'water'
 
     @property
     def lonlat(self) -> NDArray[np.float64] | None:
@@ -113,6 +115,7 @@ class Plan:
             'smallest_footprint_radius': self.survey.r_min,
             **self.coverage.as_dict(),
             'tour_length': self.tour_length,
+            'ordering': self.ordering,
             'closed': self.closed,
             'speed': o['speed'],
             'dwell': o['dwell'],
@@ -131,6 +134,13 @@ def warnings(survey: Survey, start: tuple[float, float] | None) -> list[str]:
             f'{survey.unreachable_area:.6g} {u}² of water to survey is not reachable from '
             + ('the start' if start is not None else 'the basin holding the most water to survey')
             + f' at nav depth {survey.nav_depth:g} and is left out of the plan'
+        )
+    if coarse_cells(survey):
+        cell = max(abs(survey.bathy.dx), abs(survey.bathy.dy))
+        out.append(
+            f'{cell:g} {survey.bathy.units} cells are coarser than the smallest footprint radius '
+            f'({survey.r_min:.3g}): coverage is judged at cell centres only, and the plan is measured '
+            'against the cell-centre bound, not N*'
         )
     return out
 
@@ -192,24 +202,11 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
     for text in warnings(survey, start):
         say(f'warning: {text}')
-    cell = max(abs(bathy.dx), abs(bathy.dy))
-    if cell > survey.r_min:
-        say(
-            f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
-            f'({survey.r_min:.3g}); coverage is judged at cell centres only'
-        )
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
     say(f'ordering {len(stations)} stations')
-    tour = order_stations(
-        stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None
-    )
-    stations = stations[tour.order]
-    points, is_station = _visits(stations, start, opts['closed'])
-    route = water_route(survey, points, is_station)
-    if passes := len(route.xy) - len(points):
-        say(f'{passes} pass points keep the route off land and shallows')
+    stations, route, ordering = order_on_water(survey, stations, start, opts, say)
     counts = seen_counts(survey, stations)
     datum, map_route, route_lonlat = _georeference(bathy, route.xy)
     return Plan(
@@ -226,7 +223,51 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         map_route,
         route_lonlat,
         navigable_grid(survey, datum),
+        ordering,
     )
+
+
+def order_on_water(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    start: tuple[float, float] | None,
+    opts: Mapping[str, Any],
+    say: Callable[[str], None],
+    water: bool = True,
+) -> tuple[NDArray[np.float64], Route, str]:
+    """Stations in tour order, the route over water, and the distances the order was found on.
+
+    The tour is ordered on straight lines first. Where land lies across some of its legs (and
+    the stations are few enough: :data:`MAX_WATER_STATIONS`), it is ordered again on water
+    distances, and the shorter of the two routes is kept. ``water=False`` keeps the first.
+    """
+    closed = opts['closed']
+
+    def solve(distances: NDArray[np.float32] | None) -> tuple[NDArray[np.float64], Route, int]:
+        tour = order_stations(
+            stations,
+            start=start,
+            closed=closed,
+            solver=opts['route_solver'],
+            budget_s=opts['route_budget'] or None,
+            distances=distances,
+        )
+        ordered = stations[tour.order]
+        points, is_station = _visits(ordered, start, closed)
+        route = water_route(survey, points, is_station)
+        return ordered, route, len(route.xy) - len(points)
+
+    ordered, route, passes = solve(None)
+    ordering = 'straight-line'
+    if passes and water and len(stations) <= MAX_WATER_STATIONS:
+        say(f'land lies across legs of the straight-line tour: ordering on water distances ({len(stations)} stations)')
+        nodes = stations if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], stations])
+        w_ordered, w_route, w_passes = solve(water_distances(survey, nodes))
+        if w_route.length < route.length:
+            ordered, route, passes, ordering = w_ordered, w_route, w_passes, 'water'
+    if passes:
+        say(f'{passes} pass points keep the route off land and shallows')
+    return ordered, route, ordering
 
 
 def _visits(

@@ -1,8 +1,9 @@
 """Ordering stations into a tour from a start (dock) position, open or closed.
 
 fast-tsp (a Lin–Kernighan style local search in C++) does the ordering; python-tsp, which
-the thesis used, is kept as ``solver='python-tsp'`` for comparison. Distances are Euclidean,
-quantised to the uint16 fast-tsp takes (the tour length is recomputed in float64).
+the thesis used, is kept as ``solver='python-tsp'`` for comparison. Distances are Euclidean
+or given (water distances, :mod:`.waterdist`), quantised to the uint16 fast-tsp takes (the
+tour length is recomputed in float64).
 """
 
 from __future__ import annotations
@@ -44,21 +45,27 @@ def default_budget(n: int) -> float:
 
 
 def _matrix(
-    points: NDArray[np.float64], start: tuple[float, float] | None, closed: bool
+    points: NDArray[np.float64],
+    start: tuple[float, float] | None,
+    closed: bool,
+    distances: NDArray[np.floating] | None = None,
 ) -> tuple[NDArray[np.uint16], int]:
     """Quantised distance matrix with the start and, for open routes, a dummy end node.
 
     Built in row blocks straight into uint16 (n² × 2 bytes), scaled so that the bounding-box
-    diagonal maps to half the uint16 range.
+    diagonal (or the longest of the given ``distances``) maps to half the uint16 range.
     """
     pts = points if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], points])
     n = len(pts)
     size = n + (0 if closed else 1)
-    diagonal = float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0)))) or 1.0
-    scale = (_UINT16_MAX - 1) / (2.0 * diagonal)
+    if distances is None:
+        longest = float(np.hypot(*(pts.max(axis=0) - pts.min(axis=0)))) or 1.0
+    else:
+        longest = float(np.max(distances)) or 1.0
+    scale = (_UINT16_MAX - 1) / (2.0 * longest)
     m = np.zeros((size, size), dtype=np.uint16)
     for i0 in range(0, n, 1024):
-        block = cdist(pts[i0 : i0 + 1024], pts)
+        block = cdist(pts[i0 : i0 + 1024], pts) if distances is None else distances[i0 : i0 + 1024].astype(np.float64)
         block *= scale
         np.rint(block, out=block)
         m[i0 : i0 + len(block), :n] = block
@@ -77,8 +84,12 @@ def order_stations(
     closed: bool = False,
     solver: str = 'fast-tsp',
     budget_s: float | None = None,
+    distances: NDArray[np.floating] | None = None,
 ) -> Tour:
-    """Visit order of ``points`` (K×2) from ``start``; open (ends anywhere) unless ``closed``."""
+    """Visit order of ``points`` (K×2) from ``start``; open (ends anywhere) unless ``closed``.
+
+    ``distances``: the travel distance between every two of [start?, points] (a square matrix,
+    e.g. water distances around land) to order on instead of straight lines."""
     pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
     k = len(pts)
     if solver not in SOLVERS:
@@ -86,10 +97,10 @@ def order_stations(
     if k <= 1:
         order = np.arange(k, dtype=np.intp)
         return Tour(order, route_length(pts, start, closed))
-    if k > MAX_MATRIX_STATIONS:
+    if k > MAX_MATRIX_STATIONS and distances is None:
         order = strip_order(pts, start)
         return Tour(order, route_length(pts[order], start, closed))
-    matrix, n = _matrix(pts, start, closed)
+    matrix, n = _matrix(pts, start, closed, distances)
     budget = default_budget(k) if budget_s is None else float(budget_s)
     if solver == 'fast-tsp':
         import fast_tsp

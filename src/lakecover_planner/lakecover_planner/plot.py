@@ -54,8 +54,13 @@ def plot_plan(plan: Plan, path: str | Path) -> None:
     shallow = plan.survey.bathy.water & ~plan.survey.navigable
     if shallow.any():
         ax.contour(
-            plan.survey.navigable.astype(float), levels=[0.5], extent=extent, origin='upper', colors='purple',
-            linewidths=0.6, linestyles='dashed',
+            plan.survey.navigable.astype(float),
+            levels=[0.5],
+            extent=extent,
+            origin='upper',
+            colors='purple',
+            linewidths=0.6,
+            linestyles='dashed',
         )
         ax.plot([], [], '--', color='purple', linewidth=0.6, label=f'nav depth {plan.survey.nav_depth:g} {b.units}')
     rep = plan.coverage

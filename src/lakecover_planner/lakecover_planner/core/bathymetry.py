@@ -1,4 +1,16 @@
-"""Bathymetry grids: loading (GeoTIFF, ESRI ASCII, CSV/XYZ soundings, .npy/.npz) and masks.
+"""Bathymetry grids: loading (GeoTIFF, ESRI ASCII, BAG, IHO S-102, CSV/XYZ soundings,
+.npy/.npz) and masks.
+
+BAG (Open Navigation Surface ``.bag``, an HDF5 file) holds elevations, negative down, on its
+vertical datum: depth = ``water_level`` − elevation. S-102 (``.h5``) holds depths, positive
+down, below its vertical datum: depth = depth + ``water_level`` (the surface's height above
+that datum). Both carry an uncertainty band (σ, m), and ``uncertainty_k`` plans on the shallow
+side of it: depth − k·σ. A ``.bag`` given to the planner is a BAG grid; a ROS bag (a folder,
+or a ROS 1 ``.bag`` file) is refused with a one-line error that says so.
+
+Input is read strictly: an ESRI ASCII body must hold ncols × nrows numeric tokens (or the
+nodata value) before GDAL fills anything in; soundings may not repeat a position or hold a
+non-numeric row after the data starts; NaN values need a NaN nodata; rasters must be north-up.
 
 Depths are metres, positive down. A cell is water where its depth is finite and > 0; land
 and nodata are NaN. Grid coordinates are the file's own (CRS units, metres once metric):
@@ -19,7 +31,9 @@ from pyproj import Transformer
 
 from lakecover_common.errors import LakecoverError
 
-RASTER_SUFFIXES = {'.tif', '.tiff', '.gtiff', '.asc'}
+RASTER_SUFFIXES = {'.tif', '.tiff', '.gtiff', '.asc', '.bag', '.h5'}
+HDF5_SIGNATURE = b'\x89HDF\r\n\x1a\n'
+ASCII_HEADER_KEYS = {'ncols', 'nrows', 'xllcorner', 'yllcorner', 'xllcenter', 'yllcenter', 'cellsize', 'dx', 'dy'}
 POINT_SUFFIXES = {'.csv', '.xyz', '.txt'}
 ARRAY_SUFFIXES = {'.npy', '.npz'}
 
@@ -110,20 +124,35 @@ def load_bathymetry(
     crs: str | None = None,
     cell_size: float | None = None,
     all_water: bool = False,
+    uncertainty_k: float = 0.0,
 ) -> Bathymetry:
     """Read a bathymetry file into depths (m, positive down), land and nodata masked.
 
     ``elevation``: the file holds elevations; depth = ``water_level`` - elevation.
     ``crs``: the CRS of a file that carries none. ``cell_size``: grid step for soundings and
     plain arrays. ``all_water``: accept a grid with no land and no nodata at all (otherwise
-    refused, since it is usually an elevation grid read as depths).
+    refused, since it is usually an elevation grid read as depths). ``uncertainty_k``: plan
+    on depth − k·σ of a BAG or S-102 grid's uncertainty band (cells without σ taken as exact).
     """
     path = Path(path)
+    suffix = path.suffix.lower()
+    if path.is_dir():
+        raise LakecoverError(
+            f'{path} is a folder (a ROS bag?): give a bathymetry file; a .bag file is read as a BAG grid'
+        )
     if not path.is_file():
         raise LakecoverError(f'bathymetry file {path} does not exist')
-    suffix = path.suffix.lower()
+    sigma = None
     if suffix in RASTER_SUFFIXES:
-        values, bathy = _read_raster(path)
+        if suffix in ('.bag', '.h5'):
+            values, bathy, sigma = _read_hydrographic(path)
+            elevation = True
+            if suffix == '.h5':  # S-102 depths below the datum: as elevations, the surface at water_level
+                values = -values
+        else:
+            if suffix == '.asc':
+                _check_ascii_grid(path)
+            values, bathy, _ = _read_raster(path)
     elif suffix in POINT_SUFFIXES:
         values, bathy = _read_soundings(path, cell_size)
     elif suffix in ARRAY_SUFFIXES:
@@ -136,6 +165,10 @@ def load_bathymetry(
             raise LakecoverError(f'{path.name} already has a CRS; drop --crs')
         bathy = replace(bathy, crs=_parse_crs(crs))
     depth = water_level - values if elevation else values
+    if uncertainty_k:
+        if sigma is None:
+            raise LakecoverError(f'{path.name} has no uncertainty band; drop --uncertainty-k')
+        depth = depth - uncertainty_k * np.where(np.isfinite(sigma), sigma, 0.0)
     no_land = bool(np.all(np.isfinite(depth) & (depth > 0)))
     depth = np.where(np.isfinite(depth) & (depth > 0), depth, np.nan)
     if not np.any(np.isfinite(depth)):
@@ -163,15 +196,19 @@ def _parse_crs(text: str) -> str:
         raise LakecoverError(f'unknown CRS {text!r}: {exc}') from exc
 
 
-def _read_raster(path: Path) -> tuple[NDArray[np.float64], Bathymetry]:
+def _read_raster(
+    path: Path, driver: str | None = None
+) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64] | None]:
+    """Band 1 (NaN where nodata), the grid, and (with a BAG/S-102 ``driver``) band 2 as σ."""
     import rasterio
     from rasterio.errors import RasterioIOError
 
     try:
-        with rasterio.open(path) as ds:
+        with rasterio.open(path, driver=driver) if driver else rasterio.open(path) as ds:
             band = ds.read(1, masked=True)
+            sigma = ds.read(2, masked=True).astype(np.float64).filled(np.nan) if driver and ds.count >= 2 else None
             t = ds.transform
-            crs = ds.crs.to_wkt() if ds.crs else None
+            crs = (_horizontal_wkt(ds.crs) if driver else ds.crs.to_wkt()) if ds.crs else None
             nodata = ds.nodata
     except RasterioIOError as exc:
         raise LakecoverError(f'cannot read raster {path.name}: {exc}') from exc
@@ -182,7 +219,74 @@ def _read_raster(path: Path) -> tuple[NDArray[np.float64], Bathymetry]:
     if np.isnan(raw).any() and not (nodata is not None and np.isnan(nodata)):
         raise LakecoverError(f'{path.name}: holds NaN values but declares no NaN nodata')
     grid = Bathymetry(values, t.c + t.a / 2, t.f + t.e / 2, t.a, t.e, crs)
-    return values, grid
+    return values, grid, sigma
+
+
+def _check_ascii_grid(path: Path) -> None:
+    """An ESRI ASCII grid checked before GDAL reads it (GDAL fills a short body or a bad token
+    with 0, which the planner would take for shore): ncols × nrows values, each numeric or the
+    nodata token; NaN only where the nodata value is NaN."""
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as exc:
+        raise LakecoverError(f'cannot read ESRI ASCII grid {path.name}: {exc}') from exc
+    header: dict[str, str] = {}
+    lines = text.splitlines()
+    body_start = len(lines)
+    for i, line in enumerate(lines):
+        fields = line.split()
+        if not fields:
+            continue
+        key = fields[0].lower()
+        if key in ASCII_HEADER_KEYS or key == 'nodata_value':
+            if len(fields) != 2:
+                raise LakecoverError(f'{path.name}:{i + 1}: header line {line.strip()!r} needs one value')
+            header[key] = fields[1]
+            continue
+        body_start = i
+        break
+    try:
+        ncols, nrows = int(header['ncols']), int(header['nrows'])
+    except (KeyError, ValueError):
+        raise LakecoverError(f'{path.name}: ESRI ASCII header needs integer ncols and nrows') from None
+    nodata = header.get('nodata_value')
+    tokens = ' '.join(lines[body_start:]).split()
+    if len(tokens) != ncols * nrows:
+        raise LakecoverError(f'{path.name}: {len(tokens)} values for ncols {ncols} × nrows {nrows} = {ncols * nrows}')
+    nan_nodata = nodata is not None and nodata.lower() in ('nan', '-nan')
+    for k, token in enumerate(tokens):
+        if token == nodata:
+            continue
+        try:
+            value = float(token)
+        except ValueError:
+            value = None
+        if value is None or not (np.isfinite(value) or (nan_nodata and np.isnan(value))):
+            raise LakecoverError(
+                f'{path.name}: row {k // ncols + 1}, column {k % ncols + 1}: {token!r} is not a number '
+                + ('' if nodata is None else f'or the nodata value {nodata}')
+            )
+
+
+def _read_hydrographic(path: Path) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64]]:
+    """A BAG (elevations) or S-102 (depths) grid and its uncertainty band (σ, m; NaN where none)."""
+    head = path.read_bytes()[:8]
+    if head.startswith(b'#ROSBAG'):
+        raise LakecoverError(f'{path.name} is a ROS 1 bag, not a BAG bathymetry grid')
+    if head != HDF5_SIGNATURE:
+        raise LakecoverError(f'{path.name} is not an HDF5 file, so it is neither a BAG nor an S-102 grid')
+    values, bathy, sigma = _read_raster(path, 'BAG' if path.suffix.lower() == '.bag' else 'S102')
+    if sigma is None:
+        raise LakecoverError(f'{path.name} has no uncertainty band')
+    return values, bathy, sigma
+
+
+def _horizontal_wkt(crs: object) -> str:
+    """WKT of the horizontal part of a CRS (BAG and S-102 carry a compound one)."""
+    from pyproj import CRS
+
+    c = CRS.from_user_input(crs.to_wkt())  # type: ignore[attr-defined]
+    return (c.sub_crs_list[0] if c.is_compound else c).to_wkt()
 
 
 def _split_row(line: str) -> list[str]:
@@ -195,23 +299,33 @@ def _read_soundings(path: Path, cell_size: float | None) -> tuple[NDArray[np.flo
     from scipy.spatial import cKDTree
 
     rows: list[list[float]] = []
+    numbers: list[int] = []
     for number, line in enumerate(path.read_text().splitlines(), start=1):
         fields = _split_row(line)
         if not fields or fields[0].startswith('#'):
             continue
         try:
-            rows.append([float(f) for f in fields[:3]])
+            row = [float(f) for f in fields[:3]]
         except ValueError:
             if rows:
                 raise LakecoverError(f'{path.name}:{number}: not a number in {line.strip()!r}') from None
             continue  # a header line
-        if len(rows[-1]) < 3:
+        if len(row) < 3:
             raise LakecoverError(f'{path.name}:{number}: need x, y, depth columns')
-    pts = np.asarray(rows, dtype=np.float64)
+        if not all(np.isfinite(row)):
+            raise LakecoverError(f'{path.name}:{number}: NaN or infinite value in {line.strip()!r}')
+        rows.append(row)
+        numbers.append(number)
+    pts = np.asarray(rows, dtype=np.float64).reshape(-1, 3)
     if len(pts) < 3:
         raise LakecoverError(f'{path.name}: fewer than 3 soundings')
-    if not np.all(np.isfinite(pts)):
-        raise LakecoverError(f'{path.name}: soundings contain NaN or infinite values')
+    _, first, inverse = np.unique(pts[:, :2], axis=0, return_index=True, return_inverse=True)
+    repeated = np.flatnonzero(first[inverse.ravel()] != np.arange(len(pts)))
+    if len(repeated):
+        k = int(repeated[0])
+        x, y = pts[k, :2]
+        earlier = numbers[first[inverse.ravel()[k]]]
+        raise LakecoverError(f'{path.name}:{numbers[k]}: sounding at ({x:.6g}, {y:.6g}) repeats line {earlier}')
     tree = cKDTree(pts[:, :2])
     spacing = float(np.median(tree.query(pts[:, :2], k=2)[0][:, 1]))
     step = float(cell_size) if cell_size else spacing
@@ -362,6 +476,11 @@ def boundary_mask(bathy: Bathymetry, path: str | Path) -> NDArray[np.bool_]:
             hit = MplPath(xy).contains_points(centres)
             part = hit if k == 0 else part & ~hit
         inside |= part
+    if not inside.any():
+        raise LakecoverError(
+            f'boundary {Path(path).name} holds no cell centre of the grid (outside it, or in the wrong coordinates'
+            + (': lon/lat expected)' if to_grid is not None else ': grid units expected)')
+        )
     return inside.reshape(bathy.shape)
 
 

@@ -29,11 +29,14 @@ METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
 NAN = float('nan')
 
 PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec('bathymetry', '', 'bathymetry file: GeoTIFF, ESRI .asc, CSV/XYZ soundings, .npy/.npz'),
+    ParamSpec(
+        'bathymetry', '', 'bathymetry file: GeoTIFF, ESRI .asc, BAG .bag, S-102 .h5, CSV/XYZ soundings, .npy/.npz'
+    ),
     ParamSpec('sample', '', 'bundled sample lakebed instead of a file', choices=('', *SAMPLES)),
     ParamSpec('elevation', False, 'the file holds elevations (m, up), not depths'),
     ParamSpec('water_level', 0.0, 'water surface elevation (m) when reading elevations'),
     ParamSpec('all_water', False, 'accept a grid with no land or nodata cell at all'),
+    ParamSpec('uncertainty_k', 0.0, 'plan on depth - k sigma of a BAG/S-102 uncertainty band (shallow side)', low=0.0),
     ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
@@ -166,6 +169,7 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
         crs=opts['crs'] or None,
         cell_size=opts['cell_size'] or None,
         all_water=opts['all_water'],
+        uncertainty_k=opts['uncertainty_k'],
     )
 
 

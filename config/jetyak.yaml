@@ -6,7 +6,8 @@ lakecover_planner:
     bathymetry: /home/jetyak/maps/lake_murray.tif   # depths (m, positive down), any CRS
     half_angle_deg: 15.0      # transducer cone half-angle
     draft: 0.3                # transducer depth below the surface (m)
-    min_depth: 2.0            # neither survey nor navigate shallower water (m)
+    min_depth: 2.0            # shallower water is not surveyed (m)
+    nav_depth: 0.8            # stations and route keep to water this deep: draft + 0.5 m margin (m)
     method: adaptive
     speed: 1.5                # m/s between stations
     dwell: 10.0               # s at each station

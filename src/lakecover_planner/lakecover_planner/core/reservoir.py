@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 from numpy.typing import NDArray
+from pyproj import CRS
 
-from lakecover_planner.core.bathymetry import Bathymetry, _parse_crs
+from lakecover_planner.core.bathymetry import Bathymetry
 
 RESERVOIR_CRS = 'EPSG:32617'
 RESERVOIR_ORIGIN = (470_000.0, 3_760_000.0)  # lower-left corner of the grid (UTM 17N, m)
@@ -57,4 +58,5 @@ def reservoir(step: float = 15.0) -> Bathymetry:
     """The reservoir as a bathymetry grid (UTM 17N) of ``step`` m cells."""
     depth, xs, ys = reservoir_depth(step)
     ox, oy = RESERVOIR_ORIGIN
-    return Bathymetry(depth, ox + float(xs[0]), oy + float(ys[0]), step, -step, _parse_crs(RESERVOIR_CRS), 'reservoir')
+    crs = CRS.from_user_input(RESERVOIR_CRS).to_wkt()
+    return Bathymetry(depth, ox + float(xs[0]), oy + float(ys[0]), step, -step, crs, 'reservoir')

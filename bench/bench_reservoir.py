@@ -1,0 +1,136 @@
+"""Reservoir benchmark, side by side in one run:
+
+1. the reservoir test lake (core/reservoir.py: islands, a long arm, basins split by a sill, a
+   pond land cuts off; 2.7 km² of water on 15 m cells, to 90 m), θ = 30°, min depth 15 m, from a
+   dock at the end of the arm: every reachable surveyed cell seen, stations against N* and the
+   cell-centre bound (cells are coarser than the 8.7 m smallest footprint), under 60 s;
+2. the tour ordered on straight lines (then repaired with pass points) against the tour ordered
+   on water distances, on the same stations;
+3. the 1 M-cell case of bench_planner.py run with this tree's code and with another tree's
+   (``--baseline DIR``, e.g. main's worktree) in the same session, one after the other.
+
+    .venv/bin/python bench/bench_reservoir.py [--baseline /path/to/main] [--skip-scale]
+
+Each run is a fresh subprocess so its peak memory (ru_maxrss) is its own.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+DOCK = (150.0, 850.0)  # m from the grid's lower-left corner: the far end of the arm
+SCALE_ARGS = ['--one', 'lake', 'adaptive', '3.4', '64.0', '2.0']  # bench_planner.py's 1 M-cell case
+
+
+def reservoir_case() -> dict:
+    """Plan the reservoir in this process: figures, both tour orderings, peak memory."""
+    import numpy as np
+
+    from lakecover_planner.core.coverage import centre_bound, report
+    from lakecover_planner.core.planner import order_on_water, place_stations, resolve_options
+    from lakecover_planner.core.reservoir import RESERVOIR_ORIGIN, reservoir
+    from lakecover_planner.core.survey import make_survey
+
+    t0 = time.perf_counter()
+    bathy = reservoir()
+    start = (RESERVOIR_ORIGIN[0] + DOCK[0], RESERVOIR_ORIGIN[1] + DOCK[1])
+    survey = make_survey(bathy, half_angle_deg=30.0, min_depth=15.0, start=start)
+    stations = place_stations(survey, 'adaptive', 0, lambda _t: None)
+    t_place = time.perf_counter() - t0
+    opts = resolve_options({'sample': 'lake', 'closed': True})
+    tours = {}
+    for water in (False, True):
+        t1 = time.perf_counter()
+        _, route, ordering = order_on_water(survey, stations, start, opts, lambda _t: None, water=water)
+        passes = int(len(route.xy) - route.is_station.sum() - 2)
+        tours['water' if water else 'straight'] = (route.length, time.perf_counter() - t1, ordering, passes)
+    elapsed = t_place + tours['water'][1]
+    rep = report(survey, stations)
+    return {
+        'water_km2': float(bathy.water.sum() * bathy.cell_area / 1e6),
+        'cells': rep.surveyed_cells,
+        'unreachable_m2': survey.unreachable_area,
+        'coverage': rep.coverage,
+        'overlap': rep.overlap,
+        'stations': rep.stations,
+        'n_star': rep.n_star,
+        'centre_bound': centre_bound(survey),
+        'place_s': t_place,
+        'time_s': elapsed,
+        'tours': tours,
+        'deepest': float(np.nanmax(bathy.depth)),
+        'peak_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
+    }
+
+
+def sources(tree: Path) -> str:
+    """PYTHONPATH that puts a tree's package sources first."""
+    return os.pathsep.join(str(p) for p in sorted((tree / 'src').iterdir()) if p.is_dir())
+
+
+def scale_case(tree: Path) -> dict:
+    env = dict(os.environ, PYTHONPATH=sources(tree))
+    cmd = [sys.executable, str(tree / 'bench' / 'bench_planner.py'), *SCALE_ARGS]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env, cwd=tree).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--one', action='store_true', help=argparse.SUPPRESS)
+    ap.add_argument('--baseline', type=Path, help='another tree (e.g. main) to run the 1 M-cell case with')
+    ap.add_argument('--skip-scale', action='store_true', help='skip the 1 M-cell comparison')
+    args = ap.parse_args()
+    if args.one:
+        print(json.dumps(reservoir_case()))
+        return
+    tree = HERE.parent
+    env = dict(os.environ, PYTHONPATH=sources(tree))
+    out = subprocess.run([sys.executable, __file__, '--one'], check=True, capture_output=True, text=True, env=env)
+    r = json.loads(out.stdout.strip().splitlines()[-1])
+    print('== reservoir: θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour')
+    print(
+        f'water {r["water_km2"]:.2f} km², deepest {r["deepest"]:.1f} m; {r["cells"]} reachable cells to survey, '
+        f'{r["unreachable_m2"]:.0f} m² unreachable (the pond)'
+    )
+    print(
+        f'{r["stations"]} stations: {r["stations"] / r["n_star"]:.3f} N* (N* {r["n_star"]:.0f}), '
+        f'{r["stations"] / r["centre_bound"]:.2f} × the cell-centre bound ({r["centre_bound"]:.0f}); '
+        f'coverage {100 * r["coverage"]:.2f} %, overlap {100 * r["overlap"]:.1f} %'
+    )
+    met = r['coverage'] == 1.0 and r['stations'] <= 1.15 * r['n_star'] and r['time_s'] < 60.0
+    print(
+        f'planned in {r["time_s"]:.1f} s (stations {r["place_s"]:.1f} s), peak {r["peak_mb"]:.0f} MB: '
+        f'target (every reachable cell seen, <= 1.15 N*, < 60 s) {"met" if met else "NOT met"}'
+    )
+    print('\n== tour: straight-line ordering + pass points vs water-distance ordering (same stations)')
+    for name, (length, seconds, ordering, passes) in r['tours'].items():
+        print(f'{name:9} {length / 1000:8.2f} km  {passes:4d} pass points  ordered in {seconds:5.1f} s  ({ordering})')
+    s, w = r['tours']['straight'][0], r['tours']['water'][0]
+    print(f'water-distance tour is {100 * (s - w) / s:.1f} % shorter')
+    if args.skip_scale:
+        return
+    print('\n== 1 M-cell case (bench_planner.py scale run), this tree and the baseline, same session')
+    trees = [('this tree', tree)] + ([('baseline', args.baseline.resolve())] if args.baseline else [])
+    rows = [(name, scale_case(t)) for name, t in trees]
+    for name, c in rows:
+        print(
+            f'{name:10} cells {c["cells"]}, stations {c["stations"]} ({c["per_n_star"]:.3f} N*), '
+            f'coverage {100 * c["coverage"]:.2f} %, time {c["time_s"]:.1f} s, peak {c["peak_mb"]:.0f} MB'
+        )
+    if len(rows) == 2:
+        (_, a), (_, b) = rows
+        ratio_t, ratio_m = a['time_s'] / b['time_s'], a['peak_mb'] / b['peak_mb']
+        print(f'time x{ratio_t:.2f}, peak memory x{ratio_m:.2f} against the baseline')
+
+
+if __name__ == '__main__':
+    main()

@@ -59,9 +59,11 @@ def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
 
 
 def plan_diagnostics(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
-    """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen)."""
+    """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen,
+    or the report warns, e.g. of water left out as unreachable)."""
     rep = plan.report()
-    level = DIAG_OK if plan.coverage.unseen_cells == 0 else DIAG_WARN
+    level = DIAG_OK if plan.coverage.unseen_cells == 0 and not rep['warnings'] else DIAG_WARN
     text = f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
+    values['warnings'] = '; '.join(rep['warnings'])
     return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

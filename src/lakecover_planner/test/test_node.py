@@ -47,3 +47,45 @@ def test_node_publishes_latched_path(tmp_path):
         listener.destroy_node()
     finally:
         rclpy.try_shutdown()
+
+
+def test_nav_depth_is_a_node_parameter(tmp_path):
+    from nav_msgs.msg import Path
+    from rclpy.executors import SingleThreadedExecutor
+    from rclpy.parameter import Parameter
+
+    from lakecover_common import ros
+    from lakecover_common.testing import spin_until
+    from lakecover_planner.node import PlannerNode
+
+    depth = np.full((30, 40), 6.0)
+    depth[:, 25:27] = 1.0  # a 1 m sill: the east basin (cols 27-39) is out of reach at nav depth 2
+    depth[0, :] = 0.0
+    grid = tmp_path / 'sill.npy'
+    np.save(grid, depth)
+    rclpy.init()
+    try:
+        node = PlannerNode()
+        assert np.isnan(node.get_parameter('nav_depth').value)  # default: draft + margin
+        assert not node.set_parameters([Parameter('nav_depth', value=-1.0)])[0].successful
+        params = [
+            Parameter('bathymetry', value=str(grid)),
+            Parameter('half_angle_deg', value=30.0),
+            Parameter('min_depth', value=2.0),
+            Parameter('nav_depth', value=2.0),
+        ]
+        assert all(r.successful for r in node.set_parameters(params))
+        got = []
+        listener = rclpy.create_node('listener')
+        listener.create_subscription(Path, 'lakecover/path', got.append, ros.LATCHED_QOS)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.add_node(listener)
+        spin_until(executor, lambda: got and len(got[-1].poses) > 10, timeout=60.0)
+        xs = [p.pose.position.x for p in got[-1].poses]
+        assert xs and max(xs) < 25.0  # every pose in the west basin
+        executor.shutdown()
+        node.destroy_node()
+        listener.destroy_node()
+    finally:
+        rclpy.try_shutdown()

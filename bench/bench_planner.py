@@ -19,8 +19,12 @@ METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
 CASES = {'thesis': {'half_angle_deg': 2.3}, 'lake': {'half_angle_deg': 30.0, 'min_depth': 3.0}}
 
 
-def one(case: str, method: str, zoom: float, half_angle: float | None, cell: float | None = None) -> dict:
-    """Plan one case in this process; report figures and this process's peak memory."""
+def one(
+    case: str, method: str, zoom: float, half_angle: float | None, cell: float | None = None, extra: str = '{}'
+) -> dict:
+    """Plan one case in this process; report figures and this process's peak memory.
+
+    ``extra``: more make_survey options as JSON (e.g. '{"nav_depth": 3.0}')."""
     import numpy as np
     from scipy import ndimage
 
@@ -32,7 +36,7 @@ def one(case: str, method: str, zoom: float, half_angle: float | None, cell: flo
     from lakecover_planner.core.samples import load_sample
     from lakecover_planner.core.survey import make_survey
 
-    opts = dict(CASES[case])
+    opts = dict(CASES[case], **json.loads(extra))
     if half_angle is not None:
         opts['half_angle_deg'] = half_angle
     bathy = load_sample(case)
@@ -90,11 +94,13 @@ def table(rows: list[dict], baseline: str = 'uniform') -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--one', nargs=5, help=argparse.SUPPRESS)
+    ap.add_argument('--extra', default='{}', help=argparse.SUPPRESS)
     ap.add_argument('--skip-scale', action='store_true', help='skip the 4 km² scale run')
     args = ap.parse_args()
     if args.one:
         case, method, zoom, half, cell = args.one
-        print(json.dumps(one(case, method, float(zoom), float(half) if half else None, float(cell) if cell else None)))
+        half_angle, step = float(half) if half else None, float(cell) if cell else None
+        print(json.dumps(one(case, method, float(zoom), half_angle, step, args.extra)))
         return
     print('== methods side by side (targets for adaptive: coverage 100 %, <= 1.15 N*, overlap <= 30 %)')
     rows = [run(case, m) for case in CASES for m in METHODS]

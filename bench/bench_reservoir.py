@@ -5,9 +5,10 @@
    dock at the end of the arm: every reachable surveyed cell seen, stations against N* and the
    cell-centre bound (cells are coarser than the 8.7 m smallest footprint), under 60 s;
 2. the tour ordered on straight lines (then repaired with pass points) against the tour ordered
-   on water distances, on the same stations;
-3. the 1 M-cell case of bench_planner.py run with this tree's code and with another tree's
-   (``--baseline DIR``, e.g. main's worktree) in the same session, one after the other.
+   on water distances, on the same stations, at θ = 30° and at a wide 75° cone (long legs);
+3. the 1 M-cell case of bench_planner.py run with another tree's code (``--baseline DIR``, e.g.
+   a checkout of main) and with this tree's, with the default nav depth and with nav depth = min
+   depth (the baseline's problem), in the same session, one after the other.
 
     .venv/bin/python bench/bench_reservoir.py [--baseline /path/to/main] [--skip-scale]
 
@@ -27,10 +28,11 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 DOCK = (150.0, 850.0)  # m from the grid's lower-left corner: the far end of the arm
+SPARSE_HALF_ANGLE = 75.0  # a wide cone: a few hundred stations, long legs that islands and the arm bend
 SCALE_ARGS = ['--one', 'lake', 'adaptive', '3.4', '64.0', '2.0']  # bench_planner.py's 1 M-cell case
 
 
-def reservoir_case() -> dict:
+def reservoir_case(half_angle: float = 30.0) -> dict:
     """Plan the reservoir in this process: figures, both tour orderings, peak memory."""
     import numpy as np
 
@@ -42,7 +44,7 @@ def reservoir_case() -> dict:
     t0 = time.perf_counter()
     bathy = reservoir()
     start = (RESERVOIR_ORIGIN[0] + DOCK[0], RESERVOIR_ORIGIN[1] + DOCK[1])
-    survey = make_survey(bathy, half_angle_deg=30.0, min_depth=15.0, start=start)
+    survey = make_survey(bathy, half_angle_deg=half_angle, min_depth=15.0, start=start)
     stations = place_stations(survey, 'adaptive', 0, lambda _t: None)
     t_place = time.perf_counter() - t0
     opts = resolve_options({'sample': 'lake', 'closed': True})
@@ -76,26 +78,36 @@ def sources(tree: Path) -> str:
     return os.pathsep.join(str(p) for p in sorted((tree / 'src').iterdir()) if p.is_dir())
 
 
-def scale_case(tree: Path) -> dict:
+def scale_case(tree: Path, extra: str | None = None) -> dict:
     env = dict(os.environ, PYTHONPATH=sources(tree))
-    cmd = [sys.executable, str(tree / 'bench' / 'bench_planner.py'), *SCALE_ARGS]
+    cmd = [
+        sys.executable,
+        str(tree / 'bench' / 'bench_planner.py'),
+        *SCALE_ARGS,
+        *(['--extra', extra] if extra else []),
+    ]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env, cwd=tree).stdout
     return json.loads(out.strip().splitlines()[-1])
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--one', action='store_true', help=argparse.SUPPRESS)
+    ap.add_argument('--one', type=float, help=argparse.SUPPRESS)
     ap.add_argument('--baseline', type=Path, help='another tree (e.g. main) to run the 1 M-cell case with')
     ap.add_argument('--skip-scale', action='store_true', help='skip the 1 M-cell comparison')
     args = ap.parse_args()
     if args.one:
-        print(json.dumps(reservoir_case()))
+        print(json.dumps(reservoir_case(args.one)))
         return
     tree = HERE.parent
     env = dict(os.environ, PYTHONPATH=sources(tree))
-    out = subprocess.run([sys.executable, __file__, '--one'], check=True, capture_output=True, text=True, env=env)
-    r = json.loads(out.stdout.strip().splitlines()[-1])
+
+    def case(half_angle: float) -> dict:
+        cmd = [sys.executable, __file__, '--one', str(half_angle)]
+        out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+    r = case(30.0)
     print('== reservoir: θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour')
     print(
         f'water {r["water_km2"]:.2f} km², deepest {r["deepest"]:.1f} m; {r["cells"]} reachable cells to survey, '
@@ -112,24 +124,33 @@ def main() -> None:
         f'target (every reachable cell seen, <= 1.15 N*, < 60 s) {"met" if met else "NOT met"}'
     )
     print('\n== tour: straight-line ordering + pass points vs water-distance ordering (same stations)')
-    for name, (length, seconds, ordering, passes) in r['tours'].items():
-        print(f'{name:9} {length / 1000:8.2f} km  {passes:4d} pass points  ordered in {seconds:5.1f} s  ({ordering})')
-    s, w = r['tours']['straight'][0], r['tours']['water'][0]
-    print(f'water-distance tour is {100 * (s - w) / s:.1f} % shorter')
+    sparse = case(SPARSE_HALF_ANGLE)
+    for title, c in (('θ = 30°', r), (f'θ = {SPARSE_HALF_ANGLE:g}° (fewer, farther stations)', sparse)):
+        print(f'{title}: {c["stations"]} stations')
+        for name, (length, seconds, ordering, passes) in c['tours'].items():
+            km = length / 1000
+            print(f'  {name:9} {km:8.2f} km  {passes:4d} pass points  ordered in {seconds:5.1f} s  ({ordering})')
+        s, w = c['tours']['straight'][0], c['tours']['water'][0]
+        print(f'  water-distance tour is {100 * (s - w) / s:.1f} % shorter')
     if args.skip_scale:
         return
     print('\n== 1 M-cell case (bench_planner.py scale run), this tree and the baseline, same session')
-    trees = [('this tree', tree)] + ([('baseline', args.baseline.resolve())] if args.baseline else [])
-    rows = [(name, scale_case(t)) for name, t in trees]
+    # with the default nav depth (draft + 0.5 m) the boat may also cross the 0.5-3 m band that
+    # min depth 3 m leaves out; nav depth 3 m is the baseline's problem (navigable = surveyed)
+    runs = [('this tree', tree, None), ('this, nav 3', tree, '{"nav_depth": 3.0}')]
+    if args.baseline:
+        runs.insert(0, ('baseline', args.baseline.resolve(), None))
+    rows = [(name, scale_case(t, extra)) for name, t, extra in runs]
     for name, c in rows:
         print(
             f'{name:10} cells {c["cells"]}, stations {c["stations"]} ({c["per_n_star"]:.3f} N*), '
             f'coverage {100 * c["coverage"]:.2f} %, time {c["time_s"]:.1f} s, peak {c["peak_mb"]:.0f} MB'
         )
-    if len(rows) == 2:
-        (_, a), (_, b) = rows
-        ratio_t, ratio_m = a['time_s'] / b['time_s'], a['peak_mb'] / b['peak_mb']
-        print(f'time x{ratio_t:.2f}, peak memory x{ratio_m:.2f} against the baseline')
+    if args.baseline:
+        base = rows[0][1]
+        for name, c in rows[1:]:
+            ratio_t, ratio_m = c['time_s'] / base['time_s'], c['peak_mb'] / base['peak_mb']
+            print(f'{name}: time x{ratio_t:.2f}, peak memory x{ratio_m:.2f} against the baseline')
 
 
 if __name__ == '__main__':

@@ -8,7 +8,7 @@ import pytest
 
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
-from lakecover_planner.core.coverage import centre_bound, n_star, report
+from lakecover_planner.core.coverage import centre_bound, most_centres, n_star, report
 from lakecover_planner.core.planner import order_on_water, resolve_options
 from lakecover_planner.core.reservoir import RESERVOIR_ISOLATED_POND, RESERVOIR_ORIGIN, reservoir
 from lakecover_planner.core.survey import make_survey
@@ -79,13 +79,22 @@ def test_centre_bound_on_cells_coarser_than_the_footprint():
     depth[0, :] = depth[-1, :] = depth[:, 0] = depth[:, -1] = 0.0
     s = make_survey(grid(depth), half_angle_deg=math.degrees(math.atan(0.15)), nav_depth=0.0)
     assert n_star(s) == pytest.approx(2 * math.pi / math.sqrt(27) * 100 / (math.pi * 0.09))
-    # m = π(0.3 + √2/2)² = 3.187 centres at most per station
-    assert centre_bound(s) == pytest.approx(100 / (math.pi * (0.3 + math.sqrt(0.5)) ** 2))
+    assert centre_bound(s) == 100  # a disc of radius 0.3 holds at most one centre: the bound is exact
     stations = s.bathy.centres(*np.nonzero(s.surveyed))
     rep = report(s, stations)
     assert rep.coverage == 1.0 and rep.stations == 100
     assert rep.stations_per_n_star < 1  # N* would say the plan beats the thinnest covering
-    assert rep.bound_kind == 'cell_centres' and rep.stations_per_bound > 1
+    assert rep.bound_kind == 'cell_centres' and rep.stations_per_bound == 1.0  # the plan is optimal
+
+
+@pytest.mark.parametrize(
+    ('rho', 'most'),
+    [(0.3, 1), (0.5, 2), (0.6, 2), (0.72, 4), (1.0, 5), (1.2, 6), (1.45, 9)],
+)
+def test_most_centres_in_a_disc(rho, most):
+    # unit lattice: radius 0.5 holds 2 points (an edge), √½ holds 4 (a square), 1 holds 5
+    # (a plus), √(1.25) holds 6 (a 2 × 3 block), √2 holds 9 (3 × 3); δ = √2/64 = 0.022 is added.
+    assert most_centres(np.array([rho]), 1.0, 1.0)[0] == most
 
 
 def test_water_distances_go_round_an_island():
@@ -116,3 +125,18 @@ def test_reservoir_has_an_unreachable_pond_and_orders_on_water():
     stations = np.array([a, b, [ox + 1500.0, oy + 1100.0]])
     _, route, _ = order_on_water(s, stations, None, opts, lambda _t: None)
     assert route.length > 500.0
+
+
+def test_centre_bound_follows_the_local_footprint_size():
+    # 10 × 10 shallow cells (r = 0.3) beside 10 × 10 deep ones (r = 3) across 4 cells of land.
+    # A station seeing a shallow cell more than 3.3 + 1 cells from the deep block can see no
+    # deep cell, so it sees that one centre only; with the largest radius anywhere (3) every
+    # one of these cells would count only 1/29 (a disc of radius 3 holds up to 29 centres).
+    tan = 0.15
+    depth = np.zeros((12, 26))
+    depth[1:11, 1:11] = 2.0  # r = 0.3
+    depth[1:11, 15:25] = 20.0  # r = 3
+    s = make_survey(grid(depth), half_angle_deg=math.degrees(math.atan(tan)), nav_depth=0.0)
+    far_shallow = 10 * 5  # columns 1–5: at least 10 cells from the deep block (column 15)
+    assert centre_bound(s) >= far_shallow
+    assert centre_bound(s) <= 200  # a station on every centre sees them all

@@ -28,6 +28,7 @@ COVERAGE_CRITERION = (
     'points between cell centres are not checked'
 )
 NEARBY_BATCH = 128  # nearby stations whose footprints are computed together
+EXACT_CENTRES_REACH = 6.0  # cells: below this footprint reach the cell-centre bound counts lattice points
 
 
 @dataclass(frozen=True)
@@ -185,23 +186,69 @@ def n_star(survey: Survey) -> float:
     return float(THINNEST_COVERING_DENSITY * np.sum(survey.bathy.cell_area / (math.pi * r * r)))
 
 
-def centre_bound(survey: Survey) -> float:
+def centre_bound(survey: Survey, rounds: int = 4) -> float:
     """A lower bound on the stations needed to see every surveyed cell centre: Σ_q 1/m_q.
 
-    A station that sees cell q lies within r_q of it, so every other cell it sees lies within
-    r_q + r_max of q and within ρ_q (the largest radius over that window) of the station. Cell
-    centres inside a disc of radius ρ number at most π(ρ + h)²/cell_area (h: half a cell
-    diagonal; each centre's cell lies inside the disc widened by h), which is m_q. Each station
-    then contributes at most 1 to the sum over the cells it sees.
+    A station that sees cell q lies within r_q of it, so every other cell q' it sees lies
+    within r_q + r_q' of q. If every such q' has r_q' ≤ ρ, they all lie within r_q + ρ of q,
+    so r_q' ≤ ρ' = the largest radius within r_q + ρ of q: starting from ρ = r_max, each round
+    keeps the statement true and ρ_q falls toward the local footprint size. Cell centres
+    inside a disc of radius ρ_q number at most m_q = π(ρ_q + h)²/cell_area (h: half a cell
+    diagonal; each centre's cell lies inside the disc widened by h). A station then adds at
+    most 1 to Σ_q 1/m_q over the cells it sees.
     """
     b = survey.bathy
     r = np.nan_to_num(survey.radius, nan=0.0)
-    reach = 2.0 * survey.r_max
-    size = (2 * math.ceil(reach / abs(b.dy)) + 1, 2 * math.ceil(reach / abs(b.dx)) + 1)
-    rho = ndimage.maximum_filter(r, size=size, mode='constant')[survey.surveyed]
-    half_diagonal = 0.5 * math.hypot(b.dx, b.dy)
-    m = np.maximum(math.pi * (rho + half_diagonal) ** 2 / b.cell_area, 1.0)
-    return float(np.sum(1.0 / m))
+    rq = r[survey.surveyed]
+    step = min(abs(b.dx), abs(b.dy))
+    reaches = [step]
+    while reaches[-1] < 2.0 * survey.r_max:
+        reaches.append(min(reaches[-1] * 1.5, 2.0 * survey.r_max))
+    # the largest radius within each reach of every surveyed cell (square windows hold the discs)
+    local = np.empty((len(reaches), rq.size))
+    for k, reach in enumerate(reaches):
+        size = (2 * math.ceil(reach / abs(b.dy)) + 1, 2 * math.ceil(reach / abs(b.dx)) + 1)
+        local[k] = ndimage.maximum_filter(r, size=size, mode='constant')[survey.surveyed]
+    rho = np.full(rq.size, survey.r_max)
+    cells = np.arange(rq.size)
+    for _ in range(rounds):
+        k = np.minimum(np.searchsorted(reaches, rq + rho), len(reaches) - 1)
+        rho = np.minimum(rho, local[k, cells])
+    return float(np.sum(1.0 / most_centres(rho, abs(b.dx), abs(b.dy))))
+
+
+def most_centres(rho: NDArray[np.float64], dx: float, dy: float) -> NDArray[np.float64]:
+    """An upper bound on the cell centres (a dx × dy lattice) inside a disc of radius ``rho``.
+
+    Up to :data:`EXACT_CENTRES_REACH` cells: the most centres within ρ + δ of any of 32 × 32
+    disc positions spread over a cell (δ: half the diagonal between positions, so every true
+    position's disc lies inside a tried one's), read from a table of ρ at 2 % steps, rounding ρ
+    up. Beyond: π(ρ + h)²/(dx·dy) (each centre's cell lies inside the disc widened by h, half
+    a cell diagonal).
+    """
+    rho = np.asarray(rho, dtype=np.float64)
+    half_diagonal = 0.5 * math.hypot(dx, dy)
+    out = np.maximum(math.pi * (rho + half_diagonal) ** 2 / (dx * dy), 1.0)
+    near = rho <= EXACT_CENTRES_REACH * max(dx, dy)
+    if near.any():
+        lo = max(float(rho[near].min()), 1e-3 * min(dx, dy))
+        table = lo * 1.02 ** np.arange(math.ceil(math.log(EXACT_CENTRES_REACH * max(dx, dy) / lo) / math.log(1.02)) + 2)
+        k = np.minimum(np.searchsorted(table, rho[near]), len(table) - 1)
+        out[near] = np.minimum(out[near], _lattice_counts(table, dx, dy)[k])
+    return out
+
+
+def _lattice_counts(table: NDArray[np.float64], dx: float, dy: float, positions: int = 32) -> NDArray[np.float64]:
+    """For each radius of ``table``: the most lattice points within it, plus δ, of a tried position."""
+    f = (np.arange(positions) + 0.5) / positions
+    ox, oy = np.meshgrid(f * dx, f * dy)
+    ox, oy = ox.ravel(), oy.ravel()
+    delta = 0.5 * math.hypot(dx, dy) / positions
+    reach = float(table[-1]) + delta
+    ni, nj = math.ceil(reach / dx) + 1, math.ceil(reach / dy) + 1
+    gi, gj = np.meshgrid(np.arange(-ni, ni + 1) * dx, np.arange(-nj, nj + 1) * dy)
+    d2 = (gi.ravel()[None, :] - ox[:, None]) ** 2 + (gj.ravel()[None, :] - oy[:, None]) ** 2
+    return np.array([float(np.max(np.count_nonzero(d2 <= (t + delta) ** 2, axis=1))) for t in table])
 
 
 def coarse_cells(survey: Survey) -> bool:

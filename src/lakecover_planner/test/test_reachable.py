@@ -140,3 +140,29 @@ def test_centre_bound_follows_the_local_footprint_size():
     far_shallow = 10 * 5  # columns 1–5: at least 10 cells from the deep block (column 15)
     assert centre_bound(s) >= far_shallow
     assert centre_bound(s) <= 200  # a station on every centre sees them all
+
+
+def test_coverage_margin_sees_the_bed_near_every_centre():
+    # 4 m deep, θ = 45°: footprints of 4 cells; a margin of 0.4 cells plans with 3.6.
+    from scipy.spatial import cKDTree
+
+    from lakecover_planner.core.stations.uniform import plan_uniform
+
+    depth = np.full((32, 32), 4.0)
+    depth[0, :] = 0.0
+    plain = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0)
+    strict = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, margin_cells=0.4)
+    assert strict.r_min == pytest.approx(3.6) and n_star(strict) == pytest.approx(n_star(plain))
+    stations = plan_uniform(strict)
+    rep = report(strict, stations)
+    assert rep.coverage == 1.0 and 'within 0.4 cells of every centre' in rep.criterion
+    # every point within 0.4 cells of a surveyed centre lies within 4 cells of a station
+    rows, cols = np.nonzero(strict.surveyed)
+    centres = strict.bathy.centres(rows, cols)
+    angles = np.linspace(0, 2 * np.pi, 16, endpoint=False)
+    ring = np.column_stack([np.cos(angles), np.sin(angles)]) * 0.4
+    near = (centres[:, None, :] + ring[None, :, :]).reshape(-1, 2)
+    d, _ = cKDTree(stations).query(near)
+    assert d.max() <= 4.0 + 1e-9
+    with pytest.raises(LakecoverError, match='coverage margin'):
+        make_survey(grid(depth), half_angle_deg=45, margin_cells=0.8)

@@ -182,7 +182,7 @@ class Cover:
 
 def n_star(survey: Survey) -> float:
     """Thinnest-covering lower bound on the number of stations (hexagonal discs)."""
-    r = survey.radius[survey.surveyed]
+    r = survey.radius[survey.surveyed] + survey.margin  # the true footprints, not the planning ones
     return float(THINNEST_COVERING_DENSITY * np.sum(survey.bathy.cell_area / (math.pi * r * r)))
 
 
@@ -279,4 +279,17 @@ def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int
         bound=lower,
         bound_kind=kind,
         stations_per_bound=float(k / lower),
+        criterion=criterion(survey),
+    )
+
+
+def criterion(survey: Survey) -> str:
+    """The coverage criterion the plan was made to, in words."""
+    if survey.margin <= 0:
+        return COVERAGE_CRITERION
+    eps = survey.margin / max(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    return (
+        f'a surveyed cell is seen when its centre lies within the footprint radius less {eps:g} cells of a '
+        f'station, so the bed within {eps:g} cells of every centre is seen and no holiday is wider than '
+        f'{math.sqrt(2.0) - 2.0 * eps:.3g} cells'
     )

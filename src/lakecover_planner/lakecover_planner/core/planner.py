@@ -51,6 +51,13 @@ PARAMS: tuple[ParamSpec, ...] = (
         'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
     ),
     ParamSpec('draft', 0.0, 'transducer depth below the surface (m)', low=0.0),
+    ParamSpec(
+        'coverage_margin',
+        0.0,
+        'plan with footprints this fraction of a cell smaller, so the bed that near every cell centre is seen',
+        low=0.0,
+        high=0.7071,
+    ),
     ParamSpec('method', 'adaptive', 'station placement method', choices=METHODS),
     ParamSpec(
         'points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0
@@ -202,6 +209,7 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         boundary=mask,
         nav_depth=opts['nav_depth'],
         start=start,
+        margin_cells=opts['coverage_margin'],
     )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
     for text in warnings(survey, start):

@@ -46,6 +46,7 @@ class Survey:
     nav_depth: float = 0.0
     reachable: NDArray[np.bool_] | None = None  # navigable cells the boat can reach: stations and legs keep to them
     unreachable_surveyed: NDArray[np.bool_] | None = None  # cells deep enough to survey that the boat cannot reach
+    margin: float = 0.0  # grid units the planning radius lies inside the true footprint (coverage between centres)
 
     @property
     def station_water(self) -> NDArray[np.bool_]:
@@ -116,13 +117,20 @@ def make_survey(
     boundary: NDArray[np.bool_] | None = None,
     nav_depth: float | None = None,
     start: tuple[float, float] | None = None,
+    margin_cells: float = 0.0,
 ) -> Survey:
     """Validate the sensor options and build the survey masks and footprint radii.
 
     ``boundary``: cells that must be seen (a survey polygon, or the cells still unseen after an
     earlier survey). ``nav_depth``: shallowest water the boat may go over (None: the default).
-    ``start``: the dock (grid units), which decides the reachable basin.
+    ``start``: the dock (grid units), which decides the reachable basin. ``margin_cells``: plan
+    with footprints ε cells smaller (ε ≤ √½), so that wherever a cell centre is seen, every point
+    within ε cells of it is seen too (the radius is 1-Lipschitz in the station's distance), and a
+    holiday can be at most (√2 − 2ε) cells wide. Where a footprint is smaller than the margin,
+    its cell needs a station right over its centre.
     """
+    if not (0.0 <= margin_cells <= math.sqrt(0.5)):
+        raise LakecoverError(f'coverage margin must be within [0, 0.7071] cells, got {margin_cells}')
     if not (0.0 < half_angle_deg < 89.0):
         raise LakecoverError(f'half angle must be inside (0, 89) degrees, got {half_angle_deg}')
     if draft < 0 or not math.isfinite(draft):
@@ -164,7 +172,9 @@ def make_survey(
             + ('of the start' if start is not None else 'the boat can reach')
             + f' at nav depth {nav_depth} m'
         )
-    radius = np.where(seeable, (depth - draft) * tan, np.nan)
+    margin = margin_cells * max(abs(bathy.dx), abs(bathy.dy))
+    tiny = 1e-6 * min(abs(bathy.dx), abs(bathy.dy))
+    radius = np.where(seeable, np.maximum((depth - draft) * tan - margin, tiny), np.nan)
     return Survey(
         bathy,
         float(half_angle_deg),
@@ -177,6 +187,7 @@ def make_survey(
         float(nav_depth),
         reachable,
         wanted & ~seeable,
+        float(margin),
     )
 
 

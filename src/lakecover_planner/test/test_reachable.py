@@ -166,3 +166,17 @@ def test_coverage_margin_sees_the_bed_near_every_centre():
     assert d.max() <= 4.0 + 1e-9
     with pytest.raises(LakecoverError, match='coverage margin'):
         make_survey(grid(depth), half_angle_deg=45, margin_cells=0.8)
+
+
+def test_snapping_goes_to_the_nearest_reachable_centre():
+    # the snapping tree holds only the edge of the reachable water; check against every centre
+    s = make_survey(reservoir(60.0), half_angle_deg=30, min_depth=15)
+    rng = np.random.default_rng(7)
+    xmin, ymin, xmax, ymax = s.bathy.bounds()
+    pts = np.column_stack([rng.uniform(xmin - 100, xmax + 100, 400), rng.uniform(ymin - 100, ymax + 100, 400)])
+    snapped = s.snap_to_navigable(pts)
+    centres = s.bathy.centres(*np.nonzero(s.station_water))
+    best = np.min(np.hypot(pts[:, None, 0] - centres[None, :, 0], pts[:, None, 1] - centres[None, :, 1]), axis=1)
+    off = ~s.over_water(pts)
+    assert off.sum() > 100 and np.allclose(np.hypot(*(snapped - pts).T)[off], best[off])
+    assert np.array_equal(snapped[~off], pts[~off])

@@ -85,8 +85,15 @@ class Survey:
 
     @cached_property
     def _navigable_tree(self) -> tuple[NDArray[np.float64], cKDTree]:
-        nav = np.flatnonzero(self.station_water)
-        nr, nc = np.unravel_index(nav, self.station_water.shape)
+        """The centres of the reachable cells at the edge of the reachable water (a 4-neighbour
+        off it, or on the grid's edge), and their tree. The reachable centre nearest a point
+        off the water is always one of them: from an inner cell, the neighbour toward the point
+        is nearer to it."""
+        water = self.station_water
+        padded = np.pad(water, 1, constant_values=False)
+        inner = padded[:-2, 1:-1] & padded[2:, 1:-1] & padded[1:-1, :-2] & padded[1:-1, 2:]
+        nav = np.flatnonzero(water & ~inner)
+        nr, nc = np.unravel_index(nav, water.shape)
         b = self.bathy
         centres = b.centres(nr, nc)
         return centres, cKDTree(centres)

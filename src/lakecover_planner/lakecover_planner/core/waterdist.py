@@ -13,6 +13,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
+from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.passage import grid_graph
 from lakecover_planner.core.survey import Survey
 
@@ -36,6 +37,8 @@ def water_distances(survey: Survey, points: NDArray[np.float64]) -> NDArray[np.f
     for i0 in range(0, len(unique), SOURCE_BATCH):
         dist = dijkstra(graph, directed=False, indices=unique[i0 : i0 + SOURCE_BATCH])
         grid[i0 : i0 + SOURCE_BATCH] = dist[:, unique]
+    if not np.isfinite(grid).all():
+        raise LakecoverError('no water route joins every route point: land or shallows separate some of them')
     geodesic = grid[np.ix_(inverse, inverse)]
     ddr = np.abs(rows[:, None] - rows[None, :]) * abs(b.dy)
     ddc = np.abs(cols[:, None] - cols[None, :]) * abs(b.dx)

@@ -1,7 +1,7 @@
 """Legs of the route kept on navigable water.
 
 A straight leg between two route points that would pass over land, water shallower than the
-minimum depth, or off the grid, is replaced by the shortest path through navigable cells
+navigation depth, or off the grid, is replaced by the shortest path through reachable cells
 (8-connected, no corner cutting; Dijkstra on a window around the leg, widened until a path
 is found) pulled taut by line-of-sight shortcuts. The route's points are kept; only pass
 points are inserted between them.
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
+from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from lakecover_common.errors import LakecoverError
@@ -41,7 +41,7 @@ def water_route(survey: Survey, points: NDArray[np.float64], is_station: NDArray
     """``points`` (in visiting order) with pass points inserted wherever a straight leg would
     leave navigable water. The first point may be a dock off navigable water."""
     points = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-    navigable = survey.navigable.copy()
+    navigable = survey.station_water.copy()
     if len(points) and not is_station[0] and survey.over_water(points[:1], np.ones_like(navigable))[0]:
         r, c = survey.bathy.cell_of(points[:1, 0], points[:1, 1])
         navigable[r[0], c[0]] = True  # the dock's own cell
@@ -88,8 +88,7 @@ def water_leg(
     if path is None:
         raise LakecoverError(
             f'no route over navigable water from ({a[0]:.6g}, {a[1]:.6g}) to ({b[0]:.6g}, {b[1]:.6g}): '
-            'the stations lie in basins that shallows or land separate (lower --min-depth, or use '
-            '--boundary to survey one basin)'
+            'land or water shallower than --nav-depth separates them'
         )
     rows, cols = path[:, 0] + r0, path[:, 1] + c0
     cells = bathy.centres(rows, cols)
@@ -100,18 +99,9 @@ def _grid_path(
     free: NDArray[np.bool_], start: tuple[int, int], goal: tuple[int, int], dx: float, dy: float
 ) -> NDArray[np.intp] | None:
     """Cells (row, col) of the shortest 8-connected path over ``free`` cells, or None."""
-    index = np.full(free.shape, -1, dtype=np.int64)
-    index[free] = np.arange(int(free.sum()))
+    index, graph = grid_graph(free, dx, dy)
     if index[start] < 0 or index[goal] < 0:
         return None
-    src, dst, wgt = [], [], []
-    for drow, dcol in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        rows, cols = np.nonzero(_pair_mask(free, drow, dcol))
-        src.append(index[rows, cols])
-        dst.append(index[rows + drow, cols + dcol])
-        wgt.append(np.full(len(rows), math.hypot(drow * dy, dcol * dx)))
-    n = int(free.sum())
-    graph = coo_matrix((np.concatenate(wgt), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)).tocsr()
     dist, pred = dijkstra(graph, directed=False, indices=int(index[start]), return_predecessors=True)
     target = int(index[goal])
     if not np.isfinite(dist[target]):
@@ -121,6 +111,22 @@ def _grid_path(
     while chain[-1] != index[start]:
         chain.append(int(pred[chain[-1]]))
     return where[np.asarray(chain[::-1])]
+
+
+def grid_graph(free: NDArray[np.bool_], dx: float, dy: float) -> tuple[NDArray[np.int64], csr_matrix]:
+    """Node index of every free cell (−1 elsewhere) and the 8-connected graph over them
+    (edge weights: the step lengths in grid units; no corner of a blocked cell is cut)."""
+    index = np.full(free.shape, -1, dtype=np.int64)
+    n = int(free.sum())
+    index[free] = np.arange(n)
+    src, dst, wgt = [], [], []
+    for drow, dcol in ((0, 1), (1, 0), (1, 1), (1, -1)):
+        rows, cols = np.nonzero(_pair_mask(free, drow, dcol))
+        src.append(index[rows, cols])
+        dst.append(index[rows + drow, cols + dcol])
+        wgt.append(np.full(len(rows), math.hypot(drow * dy, dcol * dx)))
+    graph = coo_matrix((np.concatenate(wgt), (np.concatenate(src), np.concatenate(dst))), shape=(n, n)).tocsr()
+    return index, graph
 
 
 def _pair_mask(free: NDArray[np.bool_], drow: int, dcol: int) -> NDArray[np.bool_]:

@@ -16,31 +16,48 @@ from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
-from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.coverage import CoverageReport, coarse_cells, report, seen_counts
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
 from lakecover_planner.core.stations import adaptive, sigma, uniform
 from lakecover_planner.core.survey import Survey, make_survey
+from lakecover_planner.core.waterdist import MAX_WATER_STATIONS, water_distances
 
 METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
 NAN = float('nan')
 
 PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec('bathymetry', '', 'bathymetry file: GeoTIFF, ESRI .asc, CSV/XYZ soundings, .npy/.npz'),
+    ParamSpec(
+        'bathymetry', '', 'bathymetry file: GeoTIFF, ESRI .asc, BAG .bag, S-102 .h5, CSV/XYZ soundings, .npy/.npz'
+    ),
     ParamSpec('sample', '', 'bundled sample lakebed instead of a file', choices=('', *SAMPLES)),
     ParamSpec('elevation', False, 'the file holds elevations (m, up), not depths'),
     ParamSpec('water_level', 0.0, 'water surface elevation (m) when reading elevations'),
     ParamSpec('all_water', False, 'accept a grid with no land or nodata cell at all'),
+    ParamSpec('uncertainty_k', 0.0, 'plan on depth - k sigma of a BAG/S-102 uncertainty band (shallow side)', low=0.0),
     ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
-    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
+    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is not surveyed', low=0.0),
+    ParamSpec(
+        'nav_depth',
+        NAN,
+        'stations and route keep to water at least this deep (m); NaN = draft + 0.5 m margin',
+        low=0.0,
+    ),
     ParamSpec(
         'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
     ),
     ParamSpec('draft', 0.0, 'transducer depth below the surface (m)', low=0.0),
+    ParamSpec(
+        'coverage_margin',
+        0.0,
+        'plan with footprints this fraction of a cell smaller, so the bed that near every cell centre is seen',
+        low=0.0,
+        high=0.7071,
+    ),
     ParamSpec('method', 'adaptive', 'station placement method', choices=METHODS),
     ParamSpec(
         'points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0
@@ -73,6 +90,7 @@ class Plan:
     map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid  # where the boat may go, in the map frame
+    ordering: str = 'straight-line'  # the distances the tour was ordered on: 'straight-line' or 'water'
 
     @property
     def lonlat(self) -> NDArray[np.float64] | None:
@@ -98,10 +116,16 @@ class Plan:
             'draft': o['draft'],
             'min_depth': o['min_depth'],
             'excluded_shallow_area': self.survey.excluded_area,
+            'nav_depth': self.survey.nav_depth,
+            'navigable_area': float(self.survey.navigable.sum() * self.survey.bathy.cell_area),
+            'reachable_area': float(self.survey.station_water.sum() * self.survey.bathy.cell_area),
+            'unreachable_surveyed_area': self.survey.unreachable_area,
+            'warnings': warnings(self.survey, self.start),
             'cell_size': abs(self.survey.bathy.dx),
             'smallest_footprint_radius': self.survey.r_min,
             **self.coverage.as_dict(),
             'tour_length': self.tour_length,
+            'ordering': self.ordering,
             'closed': self.closed,
             'speed': o['speed'],
             'dwell': o['dwell'],
@@ -109,6 +133,26 @@ class Plan:
             'planning_time_s': self.planning_time_s,
             'units': self.survey.bathy.units,
         }
+
+
+def warnings(survey: Survey, start: tuple[float, float] | None) -> list[str]:
+    """What a surveyor must know about the plan before trusting it."""
+    out = []
+    if survey.unreachable_area > 0:
+        u = survey.bathy.units
+        out.append(
+            f'{survey.unreachable_area:.6g} {u}² of water to survey is not reachable from '
+            + ('the start' if start is not None else 'the basin holding the most water to survey')
+            + f' at nav depth {survey.nav_depth:g} and is left out of the plan'
+        )
+    if coarse_cells(survey):
+        cell = max(abs(survey.bathy.dx), abs(survey.bathy.dy))
+        out.append(
+            f'{cell:g} {survey.bathy.units} cells are coarser than the smallest footprint radius '
+            f'({survey.r_min:.3g}): coverage is judged at cell centres only, and the plan is measured '
+            'against the cell-centre bound, not N*'
+        )
+    return out
 
 
 def resolve_options(values: Mapping[str, Any]) -> dict[str, Any]:
@@ -132,6 +176,7 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
         crs=opts['crs'] or None,
         cell_size=opts['cell_size'] or None,
         all_water=opts['all_water'],
+        uncertainty_k=opts['uncertainty_k'],
     )
 
 
@@ -155,29 +200,25 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     opts = resolve_options(values)
     bathy = load_input(opts)
     mask = boundary_mask(bathy, opts['boundary']) if opts['boundary'] else None
+    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     survey = make_survey(
-        bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
+        bathy,
+        half_angle_deg=opts['half_angle_deg'],
+        draft=opts['draft'],
+        min_depth=opts['min_depth'],
+        boundary=mask,
+        nav_depth=opts['nav_depth'],
+        start=start,
+        margin_cells=opts['coverage_margin'],
     )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
-    cell = max(abs(bathy.dx), abs(bathy.dy))
-    if cell > survey.r_min:
-        say(
-            f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
-            f'({survey.r_min:.3g}); coverage is judged at cell centres only'
-        )
+    for text in warnings(survey, start):
+        say(f'warning: {text}')
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
-    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     say(f'ordering {len(stations)} stations')
-    tour = order_stations(
-        stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None
-    )
-    stations = stations[tour.order]
-    points, is_station = _visits(stations, start, opts['closed'])
-    route = water_route(survey, points, is_station)
-    if passes := len(route.xy) - len(points):
-        say(f'{passes} pass points keep the route off land and shallows')
+    stations, route, ordering = order_on_water(survey, stations, start, opts, say)
     counts = seen_counts(survey, stations)
     datum, map_route, route_lonlat = _georeference(bathy, route.xy)
     return Plan(
@@ -194,7 +235,51 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         map_route,
         route_lonlat,
         navigable_grid(survey, datum),
+        ordering,
     )
+
+
+def order_on_water(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    start: tuple[float, float] | None,
+    opts: Mapping[str, Any],
+    say: Callable[[str], None],
+    water: bool = True,
+) -> tuple[NDArray[np.float64], Route, str]:
+    """Stations in tour order, the route over water, and the distances the order was found on.
+
+    The tour is ordered on straight lines first. Where land lies across some of its legs (and
+    the stations are few enough: :data:`MAX_WATER_STATIONS`), it is ordered again on water
+    distances, and the shorter of the two routes is kept. ``water=False`` keeps the first.
+    """
+    closed = opts['closed']
+
+    def solve(distances: NDArray[np.float32] | None) -> tuple[NDArray[np.float64], Route, int]:
+        tour = order_stations(
+            stations,
+            start=start,
+            closed=closed,
+            solver=opts['route_solver'],
+            budget_s=opts['route_budget'] or None,
+            distances=distances,
+        )
+        ordered = stations[tour.order]
+        points, is_station = _visits(ordered, start, closed)
+        route = water_route(survey, points, is_station)
+        return ordered, route, len(route.xy) - len(points)
+
+    ordered, route, passes = solve(None)
+    ordering = 'straight-line'
+    if passes and water and len(stations) <= MAX_WATER_STATIONS:
+        say(f'land lies across legs of the straight-line tour: ordering on water distances ({len(stations)} stations)')
+        nodes = stations if start is None else np.vstack([np.asarray(start, dtype=np.float64)[None, :], stations])
+        w_ordered, w_route, w_passes = solve(water_distances(survey, nodes))
+        if w_route.length < route.length:
+            ordered, route, passes, ordering = w_ordered, w_route, w_passes, 'water'
+    if passes:
+        say(f'{passes} pass points keep the route off land and shallows')
+    return ordered, route, ordering
 
 
 def _visits(

@@ -11,7 +11,7 @@ setup(
         ('share/ament_index/resource_index/packages', ['resource/' + package_name]),
         ('share/' + package_name, ['package.xml']),
     ],
-    install_requires=['setuptools', 'numpy', 'pyproj', 'PyYAML', 'rosbags>=0.10', 'mcap'],
+    install_requires=['setuptools', 'numpy', 'pyproj', 'PyYAML', 'rosbags>=0.10', 'mcap', 'tqdm'],
     extras_require={'test': ['pytest']},
     zip_safe=False,
     maintainer='lakecover developers',

@@ -110,24 +110,27 @@ def load_bathymetry(
     crs: str | None = None,
     cell_size: float | None = None,
     all_water: bool = False,
+    nodata: str | float | None = None,
 ) -> Bathymetry:
     """Read a bathymetry file into depths (m, positive down), land and nodata masked.
 
     ``elevation``: the file holds elevations; depth = ``water_level`` - elevation.
     ``crs``: the CRS of a file that carries none. ``cell_size``: grid step for soundings and
     plain arrays. ``all_water``: accept a grid with no land and no nodata at all (otherwise
-    refused, since it is usually an elevation grid read as depths).
+    refused, since it is usually an elevation grid read as depths). ``nodata``: the value
+    that marks land or no data in a file that declares none (``nan`` allows NaN cells).
     """
     path = Path(path)
     if not path.is_file():
         raise LakecoverError(f'bathymetry file {path} does not exist')
     suffix = path.suffix.lower()
+    marker = _parse_nodata(nodata)
     if suffix in RASTER_SUFFIXES:
-        values, bathy = _read_raster(path)
+        values, bathy = _read_raster(path, marker)
     elif suffix in POINT_SUFFIXES:
-        values, bathy = _read_soundings(path, cell_size)
+        values, bathy = _read_soundings(path, cell_size, marker)
     elif suffix in ARRAY_SUFFIXES:
-        values, bathy, elevation = _read_array(path, cell_size, elevation)
+        values, bathy, elevation = _read_array(path, cell_size, elevation, marker)
     else:
         known = ', '.join(sorted(RASTER_SUFFIXES | POINT_SUFFIXES | ARRAY_SUFFIXES))
         raise LakecoverError(f'{path.name}: unknown bathymetry format {suffix!r} (known: {known})')
@@ -153,6 +156,21 @@ def load_bathymetry(
     return bathy
 
 
+def _parse_nodata(value: str | float | None) -> float | None:
+    """The nodata value as a float (NaN allowed), or None."""
+    if value is None:
+        return None
+    try:
+        return float(value)
+    except ValueError:
+        raise LakecoverError(f'nodata must be a number or nan, got {value!r}') from None
+
+
+def _mask_nodata(values: NDArray[np.float64], nodata: float) -> NDArray[np.float64]:
+    """``values`` with the cells equal to ``nodata`` (or NaN, for a NaN nodata) set to NaN."""
+    return np.where(np.isnan(values) if np.isnan(nodata) else values == nodata, np.nan, values)
+
+
 def _parse_crs(text: str) -> str:
     from pyproj import CRS
     from pyproj.exceptions import CRSError
@@ -163,7 +181,7 @@ def _parse_crs(text: str) -> str:
         raise LakecoverError(f'unknown CRS {text!r}: {exc}') from exc
 
 
-def _read_raster(path: Path) -> tuple[NDArray[np.float64], Bathymetry]:
+def _read_raster(path: Path, marker: float | None) -> tuple[NDArray[np.float64], Bathymetry]:
     import rasterio
     from rasterio.errors import RasterioIOError
 
@@ -179,8 +197,12 @@ def _read_raster(path: Path) -> tuple[NDArray[np.float64], Bathymetry]:
         raise LakecoverError(f'{path.name}: rotated rasters are not supported; warp it north-up first')
     values = band.astype(np.float64).filled(np.nan)
     raw = np.asarray(band.data, dtype=np.float64)
+    if marker is not None:
+        if nodata is not None:
+            raise LakecoverError(f'{path.name} already declares nodata {nodata}; drop --nodata')
+        values, nodata = _mask_nodata(values, marker), marker
     if np.isnan(raw).any() and not (nodata is not None and np.isnan(nodata)):
-        raise LakecoverError(f'{path.name}: holds NaN values but declares no NaN nodata')
+        raise LakecoverError(f'{path.name}: holds NaN values but declares no NaN nodata (give --nodata nan)')
     grid = Bathymetry(values, t.c + t.a / 2, t.f + t.e / 2, t.a, t.e, crs)
     return values, grid
 
@@ -189,25 +211,68 @@ def _split_row(line: str) -> list[str]:
     return [f for f in re.split(r'[,;\s]+', line.strip()) if f]
 
 
-def _read_soundings(path: Path, cell_size: float | None) -> tuple[NDArray[np.float64], Bathymetry]:
-    """Grid x, y, z soundings by linear interpolation; cells far from any sounding are nodata."""
+# Column names a soundings header may use (lower case); the depth column is the third otherwise.
+X_NAMES = ('x', 'easting', 'east', 'e')
+Y_NAMES = ('y', 'northing', 'north', 'n')
+DEPTH_NAMES = ('depth', 'z', 'depth_m', 'sounding', 'value')
+HEADER_NAME = re.compile(r'[A-Za-z_][A-Za-z0-9_ ()\[\].-]*')
+
+
+def _header_columns(fields: list[str]) -> tuple[int, int, int] | None:
+    """Column indices of x, y and depth if ``fields`` is a header (every field a name), else None."""
+    if not all(HEADER_NAME.fullmatch(f) for f in fields) or any(_is_number(f) for f in fields):
+        return None
+    names = [re.sub(r'[ ([].*', '', f).lower() for f in fields]
+
+    def find(options: tuple[str, ...], default: int) -> int:
+        return next((names.index(o) for o in options if o in names), default)
+
+    return find(X_NAMES, 0), find(Y_NAMES, 1), find(DEPTH_NAMES, 2)
+
+
+def _is_number(text: str) -> bool:
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def _read_soundings(
+    path: Path, cell_size: float | None, marker: float | None = None
+) -> tuple[NDArray[np.float64], Bathymetry]:
+    """Grid x, y, z soundings by linear interpolation; cells far from any sounding are nodata.
+
+    A first line made only of names is a header (columns x/easting, y/northing, depth/z found
+    by name); any other field that is not a number is an error naming its line. Soundings
+    whose depth is ``marker`` (nodata) are dropped.
+    """
     from scipy.interpolate import griddata
     from scipy.spatial import cKDTree
 
     rows: list[list[float]] = []
+    columns: tuple[int, int, int] | None = None
+    seen_first = False
     for number, line in enumerate(path.read_text().splitlines(), start=1):
         fields = _split_row(line)
         if not fields or fields[0].startswith('#'):
             continue
-        try:
-            rows.append([float(f) for f in fields[:3]])
-        except ValueError:
-            if rows:
-                raise LakecoverError(f'{path.name}:{number}: not a number in {line.strip()!r}') from None
-            continue  # a header line
-        if len(rows[-1]) < 3:
+        if not seen_first:
+            seen_first = True
+            columns = _header_columns(fields)
+            if columns is not None:
+                continue
+        ix, iy, iz = columns or (0, 1, 2)
+        if len(fields) <= max(ix, iy, iz):
             raise LakecoverError(f'{path.name}:{number}: need x, y, depth columns')
-    pts = np.asarray(rows, dtype=np.float64)
+        try:
+            row = [float(fields[ix]), float(fields[iy]), float(fields[iz])]
+        except ValueError:
+            raise LakecoverError(f'{path.name}:{number}: not a number in {line.strip()!r}') from None
+        if marker is not None and (row[2] == marker or (np.isnan(marker) and np.isnan(row[2]))):
+            continue
+        rows.append(row)
+    pts = np.asarray(rows, dtype=np.float64).reshape(-1, 3)
     if len(pts) < 3:
         raise LakecoverError(f'{path.name}: fewer than 3 soundings')
     if not np.all(np.isfinite(pts)):
@@ -228,7 +293,9 @@ def _read_soundings(path: Path, cell_size: float | None) -> tuple[NDArray[np.flo
     return values, Bathymetry(values, float(xs[0]), float(ys[0]), step, -step, None)
 
 
-def _read_array(path: Path, cell_size: float | None, elevation: bool) -> tuple[NDArray[np.float64], Bathymetry, bool]:
+def _read_array(
+    path: Path, cell_size: float | None, elevation: bool, marker: float | None = None
+) -> tuple[NDArray[np.float64], Bathymetry, bool]:
     """A 2-D array, row 0 north. ``.npz`` keys: depth or elevation; optional x0, y0, dx, dy,
     crs, nodata."""
     try:
@@ -255,10 +322,16 @@ def _read_array(path: Path, cell_size: float | None, elevation: bool) -> tuple[N
         raise LakecoverError(f'{path.name}: expected a 2-D numeric array, got shape {values.shape}')
     values = values.astype(np.float64)
     nodata = meta.get('nodata')
+    if nodata is not None and marker is not None:
+        raise LakecoverError(f'{path.name} already declares nodata {nodata}; drop --nodata')
+    nodata = marker if nodata is None else nodata
     if nodata is not None:
-        values = np.where(np.isnan(values) if np.isnan(float(nodata)) else values == float(nodata), np.nan, values)
+        values = _mask_nodata(values, float(nodata))
     elif np.isnan(values).any():
-        raise LakecoverError(f'{path.name}: holds NaN values but declares no nodata')
+        raise LakecoverError(
+            f'{path.name}: holds NaN values but declares no nodata (give --nodata nan, or save an .npz with a '
+            '"nodata" key)'
+        )
     step = float(cell_size) if cell_size else 1.0
     dx = float(meta.get('dx', step))
     dy = float(meta.get('dy', -step))

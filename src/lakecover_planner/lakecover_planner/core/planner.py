@@ -15,6 +15,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
+from lakecover_common.progress import Say, warn
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
 from lakecover_planner.core.navmap import navigable_grid
@@ -36,7 +37,14 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('crs', '', 'CRS of a file that has none (e.g. EPSG:32617)'),
     ParamSpec('cell_size', 0.0, 'grid step (m) for soundings and plain arrays; 0 = automatic', low=0.0),
     ParamSpec('boundary', '', 'GeoJSON polygon(s) restricting the survey area (lon/lat)'),
-    ParamSpec('min_depth', 0.0, 'water shallower than this (m) is neither surveyed nor navigated', low=0.0),
+    ParamSpec('nodata', '', 'value that marks land or no data in a file that declares none (e.g. -9999, nan)'),
+    ParamSpec(
+        'min_depth',
+        NAN,
+        'water shallower than this (m) is neither surveyed nor navigated (default: draft + sensor_min_range)',
+        low=0.0,
+    ),
+    ParamSpec('sensor_min_range', 0.5, 'closest range (m) the sensor measures (its blanking distance)', low=0.0),
     ParamSpec(
         'half_angle_deg', 15.0, 'sensor cone half-angle (deg)', low=0.0, high=89.0, open_low=True, open_high=True
     ),
@@ -73,6 +81,7 @@ class Plan:
     map_route: NDArray[np.float64]  # the route in the map frame (ENU m at the datum; grid units without one)
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid  # where the boat may go, in the map frame
+    warnings: tuple[str, ...] = ()  # everything the user must know, also in plan.json and the diagnostics
 
     @property
     def lonlat(self) -> NDArray[np.float64] | None:
@@ -99,7 +108,9 @@ class Plan:
             'min_depth': o['min_depth'],
             'excluded_shallow_area': self.survey.excluded_area,
             'cell_size': abs(self.survey.bathy.dx),
-            'smallest_footprint_radius': self.survey.r_min,
+            'smallest_footprint_radius': self.survey.true_r_min,
+            'resolved_footprint_radius': self.survey.resolved_radius,
+            'raised_footprint_cells': self.survey.raised_cells,
             **self.coverage.as_dict(),
             'tour_length': self.tour_length,
             'closed': self.closed,
@@ -108,6 +119,7 @@ class Plan:
             'survey_time_s': self.survey_time_s,
             'planning_time_s': self.planning_time_s,
             'units': self.survey.bathy.units,
+            'warnings': list(self.warnings),
         }
 
 
@@ -118,6 +130,8 @@ def resolve_options(values: Mapping[str, Any]) -> dict[str, Any]:
         raise LakecoverError('give exactly one of a bathymetry file or a sample')
     if math.isnan(opts['start_x']) != math.isnan(opts['start_y']):
         raise LakecoverError('start needs both x and y')
+    if math.isnan(opts['min_depth']):
+        opts['min_depth'] = opts['draft'] + opts['sensor_min_range']
     return opts
 
 
@@ -132,6 +146,7 @@ def load_input(opts: Mapping[str, Any]) -> Bathymetry:
         crs=opts['crs'] or None,
         cell_size=opts['cell_size'] or None,
         all_water=opts['all_water'],
+        nodata=opts['nodata'] or None,
     )
 
 
@@ -148,9 +163,16 @@ def place_stations(survey: Survey, method: str, points: int, say: Callable[[str]
     return sigma.plan_sigma2d_sqrt(survey, points=points)
 
 
-def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = None) -> Plan:
-    """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines."""
+def make_plan(values: Mapping[str, Any], say: Say | None = None) -> Plan:
+    """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines and
+    warnings (a :class:`~lakecover_common.progress.Reporter` also shows counted progress)."""
     say = say or (lambda _text: None)
+    warnings: list[str] = []
+
+    def caution(text: str) -> None:
+        warnings.append(text)
+        warn(say, text)
+
     t0 = time.perf_counter()
     opts = resolve_options(values)
     bathy = load_input(opts)
@@ -159,12 +181,10 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
     )
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
-    cell = max(abs(bathy.dx), abs(bathy.dy))
-    if cell > survey.r_min:
-        say(
-            f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
-            f'({survey.r_min:.3g}); coverage is judged at cell centres only'
-        )
+    if bathy.crs is None:
+        caution('no CRS: the plan is in grid units, with no datum, lon/lat, plan.geojson or mission.waypoints')
+    if survey.raised_cells:
+        caution(_raised_text(survey))
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
@@ -179,6 +199,12 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     if passes := len(route.xy) - len(points):
         say(f'{passes} pass points keep the route off land and shallows')
     counts = seen_counts(survey, stations)
+    coverage = report(survey, stations, counts)
+    if coverage.unseen_cells:
+        caution(
+            f'{coverage.unseen_cells} surveyed cells ({coverage.unseen_cells * bathy.cell_area:.4g} '
+            f'{_area_units(bathy)}, {100 * (1 - coverage.coverage):.2f} %) are seen by no station'
+        )
     datum, map_route, route_lonlat = _georeference(bathy, route.xy)
     return Plan(
         opts,
@@ -186,7 +212,7 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         stations,
         start,
         opts['closed'],
-        report(survey, stations, counts),
+        coverage,
         counts,
         route,
         time.perf_counter() - t0,
@@ -194,6 +220,24 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         map_route,
         route_lonlat,
         navigable_grid(survey, datum),
+        tuple(warnings),
+    )
+
+
+def _area_units(bathy: Bathymetry) -> str:
+    return 'm²' if bathy.units == 'm' else f'{bathy.units} units²'
+
+
+def _raised_text(survey: Survey) -> str:
+    """The warning for footprints smaller than the grid resolves."""
+    b = survey.bathy
+    n = survey.raised_cells
+    share = n / max(int(survey.surveyed.sum()), 1)
+    return (
+        f'{n} surveyed cells ({100 * share:.1f} %, {n * b.cell_area:.4g} {_area_units(b)}) have footprints smaller '
+        f'than a {max(abs(b.dx), abs(b.dy)):g} {b.units} cell resolves (down to {survey.true_r_min:.3g} {b.units}): '
+        f'they are planned with footprint radius {survey.resolved_radius:.3g} {b.units}, so there a station sees '
+        'the cell centre, not all of the lakebed in the cell; use a finer grid or a larger --min-depth'
     )
 
 

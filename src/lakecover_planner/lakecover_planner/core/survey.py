@@ -3,6 +3,11 @@ each lakebed cell can be seen from.
 
 A lakebed point p is seen from a station s iff their horizontal distance is at most
 ``(depth(p) − draft)·tanθ`` (thesis eq. 2.1, with the transducer ``draft`` below the surface).
+
+Coverage is judged at cell centres, so the grid cannot resolve a footprint smaller than the
+disc circumscribing one cell (radius ``RESOLVED_CELLS``·cell): such footprints are planned
+at that radius, which bounds the station count by the cell count (time and memory grow with
+the lake, not with 1/r²), and the survey records how many cells it raised.
 """
 
 from __future__ import annotations
@@ -18,6 +23,8 @@ from scipy.spatial import cKDTree
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
 
+RESOLVED_CELLS = math.sqrt(0.5)  # smallest footprint radius the grid resolves, in cells (half the diagonal)
+
 
 @dataclass(frozen=True)
 class Survey:
@@ -31,6 +38,18 @@ class Survey:
     surveyed: NDArray[np.bool_]  # cells that must be seen
     navigable: NDArray[np.bool_]  # cells a station may sit over
     excluded_area: float  # water area left out as shallower than min_depth or the draft
+    true_r_min: float = math.nan  # smallest footprint radius before the resolution floor (grid units)
+    raised: NDArray[np.bool_] | None = None  # surveyed cells whose footprint was raised to the floor
+
+    @property
+    def resolved_radius(self) -> float:
+        """The smallest footprint radius the grid resolves (grid units)."""
+        return RESOLVED_CELLS * max(abs(self.bathy.dx), abs(self.bathy.dy))
+
+    @property
+    def raised_cells(self) -> int:
+        """How many surveyed cells were planned with the resolved radius instead of their own."""
+        return 0 if self.raised is None else int(self.raised.sum())
 
     @cached_property
     def r_max(self) -> float:
@@ -106,6 +125,10 @@ def make_survey(
     if boundary is not None:
         excluded &= boundary
     radius = np.where(surveyed, (depth - draft) * math.tan(math.radians(half_angle_deg)), np.nan)
+    true_r_min = float(np.nanmin(radius))
+    floor = RESOLVED_CELLS * max(abs(bathy.dx), abs(bathy.dy))
+    raised = surveyed & (radius < floor)
+    radius[raised] = floor
     return Survey(
         bathy,
         float(half_angle_deg),
@@ -115,4 +138,6 @@ def make_survey(
         surveyed,
         navigable,
         float(excluded.sum() * bathy.cell_area),
+        true_r_min,
+        raised,
     )

@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.stations.lattice import warped_hex
 from lakecover_planner.core.stations.setcover import resolve_window
@@ -73,9 +74,13 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
     best: NDArray[np.float64] | None = None
     for density in effort.starts:
         lattice = warped_hex(survey, math.sqrt(unit / (density * bound)))
-        stations = settle(survey, relax(survey, lattice), effort.settle_iterations)
-        say(f'adaptive: from {density:.2f} N*: {len(stations)} stations relaxed and settled; closing the holes')
-        stations = prune(survey, close_holes(survey, stations, effort.hole_window))
+        label = f'adaptive: from {density:.2f} N*'
+        with task(progress, f'{label}: relaxing', LLOYD_ITERATIONS + LP_ITERATIONS) as advance:
+            stations = relax(survey, lattice, advance=advance)
+        with task(progress, f'{label}: settling', len(SETTLE_TAUS) * effort.settle_iterations) as advance:
+            stations = settle(survey, stations, effort.settle_iterations, advance=advance)
+        say(f'{label}: {len(stations)} stations relaxed and settled; closing the holes')
+        stations = prune(survey, close_holes(survey, stations, effort.hole_window, progress=progress))
         say(f'adaptive: from {density:.2f} N*: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
         if best is not None and len(stations) >= len(best):
             break  # fewer first stations only leave more holes from here on
@@ -83,19 +88,28 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
     assert best is not None
     for _ in range(effort.polish_rounds):
         before = len(best)
-        best = prune(survey, polish(survey, best, effort.polish_steps, effort.polish_passes))
+        with task(progress, 'adaptive: polishing', effort.polish_passes * len(best)) as advance:
+            best = prune(survey, polish(survey, best, effort.polish_steps, effort.polish_passes, advance=advance))
         say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
         if before - len(best) < POLISH_GAIN * before:
             break
     return best
 
 
-def polish(survey: Survey, stations: NDArray[np.float64], steps: tuple[float, ...], passes: int) -> NDArray[np.float64]:
+def polish(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    steps: tuple[float, ...],
+    passes: int,
+    *,
+    advance: Callable[[int], None] | None = None,
+) -> NDArray[np.float64]:
     """Stations nudged, one at a time, to where they overlap their neighbours least.
 
     Each station tries 8 directions at ``steps`` of its own radius and takes the position
     that adds the fewest cells seen twice, provided it still sees every cell no other station
-    sees; so coverage stays complete and the overlap only falls. Up to ``passes`` passes.
+    sees; so coverage stays complete and the overlap only falls. Up to ``passes`` passes;
+    ``advance(n)`` is told of each station done.
     """
     stations = np.array(stations, dtype=np.float64)
     cover = Cover.of(survey, stations)
@@ -127,6 +141,8 @@ def polish(survey: Survey, stations: NDArray[np.float64], steps: tuple[float, ..
                 moved += 1
             fps[i], stations[i] = best_cells, best_xy
             counts[best_cells] += 1
+            if advance is not None and i % 100 == 99:
+                advance(100)
         if moved == 0:
             break
     return stations
@@ -150,6 +166,7 @@ def relax(
     *,
     iterations: int = LLOYD_ITERATIONS,
     lp_iterations: int = LP_ITERATIONS,
+    advance: Callable[[int], None] | None = None,
 ) -> NDArray[np.float64]:
     """``stations`` moved by weighted Lloyd steps, then by L_p steps (p = LP_POWER).
 
@@ -163,7 +180,7 @@ def relax(
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
-            d, label = cKDTree(stations).query(pts, workers=-1)
+            d, label = cKDTree(stations).query(pts)
             weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
             mass = np.bincount(label, weight, minlength=count)
             alive = mass > 0
@@ -173,6 +190,8 @@ def relax(
             new = survey.snap_to_navigable(new)
             shift = float(np.max(np.hypot(*(new - stations).T)))
             stations = new
+            if advance is not None:
+                advance(1)
             if shift < 0.01 * survey.r_min:
                 break
     return stations
@@ -186,6 +205,7 @@ def refine(
     *,
     iterations: int,
     tau: float,
+    advance: Callable[[int], None] | None = None,
 ) -> NDArray[np.float64]:
     """Stations moved toward the cells ``pts`` of their Voronoi regions lying beyond ``tau``·r.
 
@@ -195,9 +215,11 @@ def refine(
     k = len(stations)
     watch = np.arange(len(pts))
     for it in range(iterations):
+        if advance is not None:
+            advance(1)
         if it % REFINE_FULL_EVERY == 0:
             watch = np.arange(len(pts))
-        d, lab = cKDTree(stations).query(pts[watch], workers=-1)
+        d, lab = cKDTree(stations).query(pts[watch])
         e = d / r[watch]
         if it % REFINE_FULL_EVERY == 0:
             # Cells well inside a footprint cannot fall out of it in a few small steps.
@@ -221,29 +243,36 @@ def refine(
     return stations
 
 
-def settle(survey: Survey, stations: NDArray[np.float64], iterations: int) -> NDArray[np.float64]:
+def settle(
+    survey: Survey, stations: NDArray[np.float64], iterations: int, *, advance: Callable[[int], None] | None = None
+) -> NDArray[np.float64]:
     """``stations`` refined at each τ of SETTLE_TAUS in turn, so the unseen cells shrink to
     a few small holes (the exact hole closing afterwards sees to the cells between samples)."""
     pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_SETTLE)
     for tau in SETTLE_TAUS:
-        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau)
+        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance)
     return stations
 
 
-def close_holes(survey: Survey, stations: NDArray[np.float64], window: float) -> NDArray[np.float64]:
+def close_holes(
+    survey: Survey, stations: NDArray[np.float64], window: float, *, progress: Say | None = None
+) -> NDArray[np.float64]:
     """``stations`` re-solved around each patch of unseen cells until every cell is seen.
 
     The window reaches ``window`` times the patch's median radius and takes every unseen
     cell within that reach, so nearby holes are closed together.
     """
     cover = Cover.of(survey, stations)
-    for patch in cover.unseen_patches():
-        if not np.any(cover.counts[patch] == 0):  # an earlier window saw to it
-            continue
-        rows, cols = np.unravel_index(patch, survey.surveyed.shape)
-        radius = float(np.median(survey.radius[rows, cols]))
-        x, y = (float(v) for v in survey.bathy.centres(rows.mean(), cols.mean())[0])
-        resolve_window(cover, x, y, window * radius, radius, cover.unseen_near(x, y, window * radius))
+    patches = cover.unseen_patches()
+    with task(progress, 'adaptive: closing holes', len(patches)) as advance:
+        for patch in patches:
+            advance(1)
+            if not np.any(cover.counts[patch] == 0):  # an earlier window saw to it
+                continue
+            rows, cols = np.unravel_index(patch, survey.surveyed.shape)
+            radius = float(np.median(survey.radius[rows, cols]))
+            x, y = (float(v) for v in survey.bathy.centres(rows.mean(), cols.mean())[0])
+            resolve_window(cover, x, y, window * radius, radius, cover.unseen_near(x, y, window * radius))
     return cover.stations()
 
 

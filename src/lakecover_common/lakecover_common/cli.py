@@ -11,9 +11,10 @@ from lakecover_common.errors import LakecoverError
 EXIT_BAD_INPUT = 2
 
 
-def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None) -> int:
-    """Run ``main``; a LakecoverError or OSError becomes ``prog: error: ...`` and exit 2."""
-    prog = sys.argv[0].rsplit('/', 1)[-1] if sys.argv and sys.argv[0] else 'lakecover'
+def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None, prog: str = '') -> int:
+    """Run ``main``; a LakecoverError or OSError becomes ``prog: error: ...`` and exit 2, Ctrl-C
+    ``prog: interrupted`` and exit 130. ``prog`` defaults to the name the command was run by."""
+    prog = prog or (sys.argv[0].rsplit('/', 1)[-1] if sys.argv and sys.argv[0] else 'lakecover')
     try:
         return main(argv)
     except BrokenPipeError:  # stdout closed early (e.g. piped into head): not an error

@@ -1,6 +1,8 @@
-"""``lakecover-plan``: plan a survey offline and write plan.json, .geojson, .png, a bag and a mission.
+"""``lakecover-plan``: plan a survey offline and write plan.json, .geojson, .png, .html, a bag and a mission.
 
-Options mirror the ``plan`` node's parameters (one table, :data:`~core.planner.PARAMS`);
+Exit codes: 0 done, 2 bad input, 3 surveyed cells left unseen with ``--strict``, 130
+interrupted (nothing written). Warnings go to stderr (even with ``--quiet``), plan.json and
+the diagnostics. Options mirror the ``plan`` node's parameters (one table, :data:`~core.planner.PARAMS`);
 ``--params-file`` reads the node's ROS 2 parameters YAML, and options given on the command
 line win over it. A sample brings its own defaults (θ, min depth) for options left unset.
 """
@@ -14,16 +16,24 @@ from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.params import load_ros_params
-from lakecover_planner.core.planner import PARAMS, make_plan
-from lakecover_planner.core.samples import SAMPLES
-from lakecover_planner.export import write_outputs
+from lakecover_common.progress import Reporter
 
+# numpy, scipy and the planner are imported inside the functions, so that a Ctrl-C while they
+# load is handled by cli.run like any other (a clean "interrupted", exit 130).
 NODE_NAME = 'lakecover_planner'
 _SPECIAL = {'bathymetry', 'sample', 'start_x', 'start_y'}
+EXIT_UNSEEN = 3
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog='lakecover-plan', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    from lakecover_planner.core.planner import PARAMS
+    from lakecover_planner.core.samples import SAMPLES
+
+    p = argparse.ArgumentParser(
+        prog='lakecover-plan',
+        description=__doc__.splitlines()[0].split(': ', 1)[1],
+        epilog='exit codes: 0 done, 2 bad input, 3 unseen cells with --strict, 130 interrupted (nothing written)',
+    )
     p.add_argument('bathymetry', nargs='?', help=PARAMS[0].description)
     p.add_argument(
         '--sample',
@@ -33,13 +43,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--out', required=True, metavar='DIR', help='output directory')
     p.add_argument('--start', nargs=2, type=float, metavar=('X', 'Y'), help='start (dock) position, grid units')
     p.add_argument('--params-file', metavar='YAML', help=f'ROS 2 parameters file (node {NODE_NAME})')
-    p.add_argument('--no-plot', action='store_true', help='skip plan.png')
-    p.add_argument('--quiet', action='store_true', help='no progress lines')
+    p.add_argument('--no-plot', action='store_true', help='skip plan.png and plan.html')
+    p.add_argument('--quiet', action='store_true', help='no progress (warnings are still shown)')
+    p.add_argument('--strict', action='store_true', help=f'exit {EXIT_UNSEEN} if any surveyed cell is left unseen')
     for spec in PARAMS:
         if spec.name in _SPECIAL:
             continue
         flag = '--' + spec.name.replace('_', '-')
-        text = spec.description + (f' (default {spec.default!r})' if spec.default not in ('', False) else '')
+        shown = spec.default != '' and not isinstance(spec.default, bool) and spec.default == spec.default  # not NaN
+        text = spec.description + (f' (default {spec.default})' if shown else '')
         if isinstance(spec.default, bool):
             p.add_argument(flag, action='store_true', default=None, help=spec.description)
         elif spec.choices:
@@ -51,6 +63,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
     """Planner options: sample defaults < parameters file < command line."""
+    from lakecover_planner.core.planner import PARAMS
+    from lakecover_planner.core.samples import SAMPLES
+
     values: dict[str, Any] = {}
     if args.sample:
         values.update(SAMPLES[args.sample].defaults)
@@ -70,32 +85,37 @@ def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _main(argv: Sequence[str] | None) -> int:
+    from lakecover_planner.core.planner import make_plan
+    from lakecover_planner.export import check_out_dir, write_outputs
+    from lakecover_planner.layers import length_text
+
     args = build_parser().parse_args(argv)
-
-    def say(text: str) -> None:
-        if not args.quiet:
-            print(f'lakecover-plan: {text}', file=sys.stderr, flush=True)
-
+    check_out_dir(args.out)
+    say = Reporter.for_terminal('lakecover-plan', quiet=args.quiet)
     plan = make_plan(options_from_args(args), say)
     say('writing outputs')
     written = write_outputs(plan, args.out, plot=not args.no_plot)
     rep = plan.report()
-    u = rep['units']
     print(
         f'{rep["stations"]} stations ({rep["stations_per_n_star"]:.3f} N*), coverage {100 * rep["coverage"]:.2f} %, '
         f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'
     )
     print(
-        f'tour {rep["tour_length"]:.1f} {u}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
+        f'tour {length_text(rep["tour_length"], rep["units"])}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
         f'planned in {rep["planning_time_s"]:.1f} s'
     )
     for path in written:
         print(path)
+    if plan.warnings:
+        print(f'lakecover-plan: {len(plan.warnings)} warning(s), listed above and in plan.json', file=sys.stderr)
+    if args.strict and plan.coverage.unseen_cells:
+        print(f'lakecover-plan: --strict: {plan.coverage.unseen_cells} surveyed cells unseen', file=sys.stderr)
+        return EXIT_UNSEEN
     return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog='lakecover-plan')
 
 
 if __name__ == '__main__':

@@ -1,16 +1,23 @@
-"""Writing a plan: plan.json, plan.geojson, plan.png, plan_bag/ (rosbag2 MCAP), mission.waypoints.
+"""Writing a plan: plan.json, plan.geojson, plan.png, plan.html, plan_bag/ (rosbag2 MCAP), mission.waypoints.
 
-Everything is written into a scratch directory beside ``DIR`` and moved into ``DIR`` only
-when all files are complete, so a failure never leaves a half-written plan.
+Everything is written into a scratch folder beside ``DIR``, which then replaces ``DIR`` whole
+(the previous plan is renamed aside and removed), so ``DIR`` never holds a partial plan or
+a stale file of an earlier one. GeoJSON and the mission are WGS 84 (RFC 7946), so a plan
+without a CRS has neither.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import os
 import shutil
+import signal
 import tempfile
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -19,6 +26,7 @@ from numpy.typing import NDArray
 
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
+from lakecover_common.errors import LakecoverError
 from lakecover_common.types import typestore
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
@@ -59,14 +67,17 @@ def station_radii(plan: Plan) -> NDArray[np.float64]:
 
 
 def geojson_document(plan: Plan) -> dict[str, Any]:
-    """Stations, footprints and the tour as a GeoJSON FeatureCollection (lon/lat when georeferenced)."""
+    """Stations, footprints and the tour as a GeoJSON FeatureCollection in WGS 84 lon/lat.
+
+    The plan needs a CRS: RFC 7946 GeoJSON has no other coordinates.
+    """
     bathy = plan.survey.bathy
+    if bathy.crs is None:
+        raise LakecoverError(f'{bathy.name} has no CRS, so the plan has no GeoJSON (WGS 84 only)')
 
     def coords(xy: NDArray[np.float64]) -> list[list[float]]:
-        if bathy.crs is not None:
-            lon, lat = bathy.to_lonlat(xy[:, 0], xy[:, 1])
-            return np.column_stack([lon, lat]).round(8).tolist()
-        return np.asarray(xy).round(6).tolist()
+        lon, lat = bathy.to_lonlat(xy[:, 0], xy[:, 1])
+        return np.column_stack([lon, lat]).round(8).tolist()
 
     features: list[dict[str, Any]] = []
     angles = np.linspace(0.0, 2.0 * math.pi, FOOTPRINT_VERTICES + 1)
@@ -131,30 +142,87 @@ def write_bag(plan: Plan, path: Path, stamp: int) -> None:
         bag.write(DIAGNOSTICS_TOPIC, plan_diagnostics(backend, plan, stamp), stamp)
 
 
-def write_outputs(plan: Plan, out_dir: str | Path, *, stamp: int | None = None, plot: bool = True) -> list[Path]:
-    """Write every output into ``out_dir`` (created if needed); return the written paths."""
+def check_out_dir(out_dir: str | Path) -> Path:
+    """``out_dir`` if a plan may be written there: new, empty, or an earlier plan's folder
+    (it holds plan.json), with a writable parent; else LakecoverError. Checked before planning."""
     out = Path(out_dir)
+    if out.exists() and not out.is_dir():
+        raise LakecoverError(f'--out {out} is a file, not a folder')
+    if out.is_dir() and any(out.iterdir()) and not (out / 'plan.json').is_file():
+        raise LakecoverError(f'--out {out} holds files that are not a plan; give a new or empty folder')
+    parent = out.resolve().parent
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
+        raise LakecoverError(f'--out {out}: cannot write in {parent}')
+    return out
+
+
+def write_outputs(
+    plan: Plan,
+    out_dir: str | Path,
+    *,
+    stamp: int | None = None,
+    plot: bool = True,
+    unreachable: NDArray[np.bool_] | None = None,
+) -> list[Path]:
+    """Write every output into a scratch folder, then swap it in as ``out_dir``; return the
+    written paths. ``unreachable``: water cells the boat cannot reach, drawn on the maps."""
+    out = check_out_dir(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)
     stamp = time.time_ns() if stamp is None else stamp
-    scratch = Path(tempfile.mkdtemp(prefix=f'.{out.name}.', dir=out.parent))
+    scratch = Path(tempfile.mkdtemp(prefix=f'.{out.name}.new-', dir=out.parent))
     try:
         (scratch / 'plan.json').write_text(json.dumps(plan_document(plan), indent=1) + '\n')
-        (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan)) + '\n')
         if plan.lonlat is not None:
+            (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan)) + '\n')
             (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
         write_bag(plan, scratch / 'plan_bag', stamp)
         if plot:
-            from lakecover_planner.plot import plot_plan
+            from lakecover_planner.layers import plan_layers
+            from lakecover_planner.plot import plot_map
+            from lakecover_planner.webmap import write_html_map
 
-            plot_plan(plan, scratch / 'plan.png')
-        out.mkdir(exist_ok=True)
-        written = []
-        for item in sorted(scratch.iterdir()):
-            target = out / item.name
-            if target.is_dir():
-                shutil.rmtree(target)
-            item.replace(target)
-            written.append(target)
-        return written
+            layers = plan_layers(plan, unreachable=unreachable)
+            plot_map(layers, scratch / 'plan.png')
+            write_html_map(layers, scratch / 'plan.html')
+        names = sorted(item.name for item in scratch.iterdir())
+        _swap_in(scratch, out)
+        return [out / name for name in names]
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _swap_in(scratch: Path, out: Path) -> None:
+    """``scratch`` renamed to ``out``; an earlier ``out`` is renamed aside first, then removed.
+    Ctrl-C is held back between the renames, so ``out`` is always a whole plan or absent."""
+    old = out.with_name(f'.{out.name}.old-{os.getpid()}') if out.exists() else None
+    with _sigint_held():
+        if signal.SIGINT in _pending():  # a Ctrl-C before the swap: nothing is written
+            signal.sigwait({signal.SIGINT})
+            raise KeyboardInterrupt
+        if old is not None:
+            out.rename(old)
+        scratch.rename(out)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def _pending() -> set[int]:
+    """Signals held back from this thread."""
+    if threading.current_thread() is not threading.main_thread():
+        return set()
+    return set(signal.sigpending())
+
+
+@contextmanager
+def _sigint_held() -> Iterator[None]:
+    """SIGINT blocked for the duration (main thread only); a Ctrl-C is delivered at the end."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)

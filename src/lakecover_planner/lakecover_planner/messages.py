@@ -59,9 +59,14 @@ def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
 
 
 def plan_diagnostics(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
-    """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen)."""
+    """The coverage report as a diagnostic_msgs/DiagnosticArray: WARN if any cell is unseen or
+    the plan has warnings, each of which is a ``warning N`` value."""
     rep = plan.report()
-    level = DIAG_OK if plan.coverage.unseen_cells == 0 else DIAG_WARN
+    warnings = rep.pop('warnings')
+    level = DIAG_OK if plan.coverage.unseen_cells == 0 and not warnings else DIAG_WARN
     text = f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
+    if warnings:
+        text += f'; {len(warnings)} warning(s): {warnings[0]}'
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
+    values.update({f'warning {i}': w for i, w in enumerate(warnings, start=1)})
     return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

@@ -17,6 +17,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, diagnostic_array_msg
+from lakecover_common.progress import Reporter
 from lakecover_planner.core.planner import PARAMS, Plan, make_plan
 from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_navigable, plan_path
 
@@ -65,7 +66,8 @@ class PlannerNode(Node):
     def _plan(self, values: dict[str, Any]) -> None:
         stamp = self.get_clock().now().nanoseconds
         try:
-            plan = make_plan(values, lambda text: self.get_logger().info(text))
+            log = self.get_logger()
+            plan = make_plan(values, Reporter(log.info, log.warning))  # progress every few s, warnings as WARN
         except (LakecoverError, OSError) as exc:
             self.get_logger().error(f'planning failed: {exc}')
             status = (DIAGNOSTIC_NAME, NODE_NAME, DIAG_ERROR, str(exc), {})

@@ -1,55 +1,160 @@
-"""plan.png: depth map, footprints, the tour, and any unseen cells in red."""
+"""plan.png: a printable map of a plan, with every layer in the legend and the coverage in a caption.
+
+Axes are in the CRS's units with its name, with a scale bar and a north arrow (grid north).
+Footprints are thin outlines while they are big enough to read; on denser plans the cells
+seen twice or more are shaded instead, so the map never turns into a solid mass.
+"""
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from lakecover_planner.core.planner import Plan
-from lakecover_planner.export import station_radii
+from lakecover_planner.layers import MapLayers, plan_layers
+
+LAND = '#e8e3d3'
+SHALLOWS = '#f2c14e'
+UNREACHABLE = '#8c8c8c'
+UNSEEN = '#d7191c'
+FOOTPRINT = '#e66101'
+TOUR = '#252525'
+START = '#1a9641'
+MIN_FOOTPRINT_PX = 3.0  # footprints with a smaller radius on the page are shaded, not outlined
+WIDTH_IN, DPI = 10.0, 150
 
 
 def plot_plan(plan: Plan, path: str | Path) -> None:
-    """Render the plan to a PNG file."""
+    """Render ``plan`` (no unreachable water) to a PNG file."""
+    plot_map(plan_layers(plan), path)
+
+
+def axis_names(crs_wkt: str | None, units: str) -> tuple[str, str]:
+    """Labels of the x and y axes: the CRS's axis names, units and name."""
+    if crs_wkt is None:
+        return f'x ({units}, no CRS)', f'y ({units}, no CRS)'
+    from pyproj import CRS
+
+    crs = CRS.from_wkt(crs_wkt)
+    names = [a.name.lower() for a in crs.axis_info[:2]] or ['easting', 'northing']
+    return f'{names[0]} (m), {crs.name}', f'{names[1]} (m), {crs.name}'
+
+
+def nice_length(span: float) -> float:
+    """A round scale-bar length near a fifth of ``span`` (1, 2 or 5 × 10^k)."""
+    target = span / 5
+    k = 10 ** math.floor(math.log10(target))
+    return max(f * k for f in (1, 2, 5) if f * k <= target)
+
+
+def _mask_image(mask: np.ndarray, colour: str, alpha: float = 1.0) -> np.ndarray:
+    from matplotlib.colors import to_rgba
+
+    rgba = np.zeros((*mask.shape, 4))
+    rgba[mask] = to_rgba(colour, alpha)
+    return rgba
+
+
+def plot_map(layers: MapLayers, path: str | Path) -> None:
+    """Render ``layers`` to a PNG file."""
     import matplotlib
 
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
     from matplotlib.collections import PatchCollection
-    from matplotlib.patches import Circle
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Patch
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
-    b = plan.survey.bathy
+    b = layers.bathy
     xmin, ymin, xmax, ymax = b.bounds()
     extent = (xmin, xmax, ymin, ymax) if b.dy < 0 else (xmin, xmax, ymax, ymin)
-    fig, ax = plt.subplots(figsize=(9, 9 * (ymax - ymin) / max(xmax - xmin, 1e-9) + 0.8), dpi=110)
-    depth = np.ma.masked_invalid(b.depth)
-    img = ax.imshow(depth, extent=extent, origin='upper', cmap='Blues', interpolation='nearest')
-    fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
-    circles = [Circle((x, y), r) for (x, y), r in zip(plan.stations, station_radii(plan), strict=False)]
-    ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor='darkorange', linewidth=0.4, alpha=0.8))
-    route = plan.route.xy
-    ax.plot(route[:, 0], route[:, 1], '-', color='black', linewidth=0.5)
-    ax.plot(plan.stations[:, 0], plan.stations[:, 1], '.', color='black', markersize=1.5)
-    if plan.start is not None:
-        ax.plot(*plan.start, marker='*', color='green', markersize=12, label='start')
-    unseen = plan.survey.surveyed & (plan.counts == 0)
-    if unseen.any():
-        rows, cols = np.nonzero(unseen)
+    aspect = (ymax - ymin) / max(xmax - xmin, 1e-12)
+    fig, ax = plt.subplots(figsize=(WIDTH_IN, WIDTH_IN * 0.82 * aspect + 0.6), dpi=DPI)
+    ax.set_facecolor(LAND)
+    show = {'extent': extent, 'origin': 'upper', 'interpolation': 'nearest'}
+    depth = np.ma.masked_invalid(np.where(b.water, b.depth, np.nan))
+    img = ax.imshow(depth, cmap='Blues', vmin=0.0, **show)
+    fig.colorbar(img, ax=ax, shrink=0.75, pad=0.02, label='depth (m)' if b.units == 'm' else f'depth ({b.units} units)')
+    ax.imshow(_mask_image(layers.shallows, SHALLOWS), **show)
+    ax.imshow(_mask_image(layers.unreachable, UNREACHABLE), **show)
+
+    px_per_unit = WIDTH_IN * DPI * 0.8 / max(xmax - xmin, 1e-12)
+    typical = float(np.median(layers.radii)) if len(layers.radii) else 0.0
+    outlines = typical * px_per_unit >= MIN_FOOTPRINT_PX
+    if outlines:
+        lw = 0.5 if typical * px_per_unit > 12 else 0.25
+        circles = [Circle((x, y), r) for (x, y), r in zip(layers.stations, layers.radii, strict=True)]
+        ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor=FOOTPRINT, linewidth=lw, alpha=0.75))
+        label = f'sensor footprints ({len(layers.radii):,})'
+        footprint_handle = Line2D([], [], ls='', marker='o', mfc='none', mec=FOOTPRINT, ms=9, label=label)
+    else:
+        ax.imshow(_mask_image(layers.surveyed & (layers.counts >= 2), FOOTPRINT, 0.45), **show)
+        footprint_handle = Patch(
+            facecolor=FOOTPRINT, alpha=0.45, label='footprints overlap (cells seen ≥ 2×; too small to outline)'
+        )
+    dense = len(layers.stations) * MIN_FOOTPRINT_PX**2 > (WIDTH_IN * DPI) ** 2 * aspect * 0.02
+    route = layers.route
+    ax.plot(route[:, 0], route[:, 1], '-', color=TOUR, linewidth=0.25 if dense else 0.6, alpha=0.8)
+    ax.plot(layers.stations[:, 0], layers.stations[:, 1], 'o', color=TOUR, markersize=0.6 if dense else 1.6, mew=0)
+    if layers.start is not None:
+        ax.plot(*layers.start, marker='*', color=START, markersize=14, mec='white', mew=0.8, zorder=5)
+    unseen = int(layers.unseen.sum())
+    if unseen:
+        rows, cols = np.nonzero(layers.unseen)
         xy = b.centres(rows, cols)
-        ax.plot(xy[:, 0], xy[:, 1], 's', color='red', markersize=2, label='unseen')
-    rep = plan.coverage
-    ax.set_title(
-        f'{b.name}: {plan.options["method"]}, θ = {plan.survey.half_angle_deg:g}°, {rep.stations} stations '
-        f'({rep.stations_per_n_star:.2f} N*)\ncoverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %, '
-        f'tour {plan.tour_length:.0f} {b.units}',
-        fontsize=10,
-    )
+        ax.plot(xy[:, 0], xy[:, 1], 's', color=UNSEEN, markersize=3.5, mec='white', mew=0.3, zorder=6)
+
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect('equal')
-    if plan.start is not None or unseen.any():
-        ax.legend(loc='upper right', fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
+    xlabel, ylabel = axis_names(b.crs, b.units)
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(MaxNLocator(6))
+        fmt = ScalarFormatter(useOffset=False)
+        fmt.set_scientific(False)
+        axis.set_major_formatter(fmt)
+    ax.tick_params(labelsize=8)
+    bar = nice_length(xmax - xmin)
+    bar_label = (f'{bar / 1000:g} km' if bar >= 1000 else f'{bar:g} m') if b.units == 'm' else f'{bar:g} ({b.units})'
+    scalebar = AnchoredSizeBar(
+        ax.transData, bar, bar_label, 'lower left', frameon=True, size_vertical=(ymax - ymin) / 150, pad=0.4, sep=4
+    )
+    scalebar.patch.set_alpha(0.85)
+    ax.add_artist(scalebar)
+    ax.annotate(
+        '',
+        xy=(0.955, 0.90),
+        xytext=(0.955, 0.79),
+        xycoords='axes fraction',
+        arrowprops={'facecolor': 'black', 'edgecolor': 'white', 'width': 3, 'headwidth': 11, 'headlength': 11},
+    )
+    north = 'N' if b.crs is None else 'N\n(grid)'
+    ax.text(0.955, 0.915, north, transform=ax.transAxes, ha='center', va='bottom', fontsize=12, fontweight='bold')
+    handles = [
+        Patch(facecolor=plt.get_cmap('Blues')(0.65), label='water: depth (colour bar)'),
+        footprint_handle,
+        Line2D([], [], color=TOUR, lw=1.0, label='tour'),
+        Line2D([], [], ls='', marker='o', color=TOUR, ms=3, label=f'stations ({len(layers.stations):,})'),
+        Line2D(
+            [], [], ls='', marker='*', color=START, ms=11, label='start' if layers.start else 'start: first station'
+        ),
+        Patch(facecolor=SHALLOWS, label=f'left-out shallows ({int(layers.shallows.sum()):,} cells)'),
+        Patch(facecolor=UNREACHABLE, label=f'unreachable water ({int(layers.unreachable.sum()):,} cells)'),
+        Line2D([], [], ls='', marker='s', color=UNSEEN, ms=5, label=f'unseen cells ({unseen:,})'),
+        Patch(facecolor=LAND, edgecolor='0.6', label='land / no data'),
+    ]
+    legend = ax.legend(
+        handles=handles, loc='upper center', bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=8, frameon=False
+    )
+    ax.set_title(layers.title, fontsize=10)
+    fig.canvas.draw()  # to place the caption under the legend
+    below = fig.transFigure.inverted().transform(legend.get_window_extent().p0)[1]
+    fig.text(0.5, below - 0.01, layers.caption, ha='center', va='top', fontsize=8, linespacing=1.5)
+    fig.savefig(path, bbox_inches='tight', pad_inches=0.15)
     plt.close(fig)

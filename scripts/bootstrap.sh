@@ -7,6 +7,7 @@ PYTHON=${PYTHON:-python3}
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
 fi
+echo "bootstrap: installing lakecover and its Python dependencies into .venv (a minute or two the first time)" >&2
 .venv/bin/python -m pip install --quiet --disable-pip-version-check --upgrade pip
 rm -rf src/*/build  # setuptools reuses stale build/lib trees
 .venv/bin/python -m pip install --quiet --disable-pip-version-check \

@@ -17,7 +17,8 @@ class MapLayers:
     """Everything drawn on a plan's map, in grid units; masks are grid-shaped.
 
     ``surveyed``: cells to be seen; ``shallows``: water left out as shallower than the min
-    depth or the draft; ``unreachable``: water the boat cannot reach; ``unseen``: surveyed
+    depth or the draft; ``unreachable``: water the boat cannot reach; ``outside``: water
+    outside the survey boundary (neither of those, nor surveyed); ``unseen``: surveyed
     cells no station sees; ``counts``: how many stations see each cell.
     """
 
@@ -25,6 +26,7 @@ class MapLayers:
     surveyed: NDArray[np.bool_]
     shallows: NDArray[np.bool_]
     unreachable: NDArray[np.bool_]
+    outside: NDArray[np.bool_]
     unseen: NDArray[np.bool_]
     counts: NDArray[np.int32]
     stations: NDArray[np.float64]  # K×2, tour order
@@ -45,6 +47,7 @@ def plan_layers(plan: Plan, *, unreachable: NDArray[np.bool_] | None = None) -> 
         surveyed=survey.surveyed,
         shallows=b.water & ~survey.navigable & ~blocked,
         unreachable=blocked,
+        outside=b.water & survey.navigable & ~survey.surveyed & ~blocked,
         unseen=survey.surveyed & (plan.counts == 0),
         counts=plan.counts,
         stations=plan.stations,

@@ -19,10 +19,11 @@ LAND = '#e8e3d3'
 SHALLOWS = '#f2c14e'
 UNREACHABLE = '#8c8c8c'
 UNSEEN = '#d7191c'
+OUTSIDE = '#ffffff'  # a veil over water outside the survey boundary
 FOOTPRINT = '#e66101'
 TOUR = '#252525'
 START = '#1a9641'
-MIN_FOOTPRINT_PX = 3.0  # footprints with a smaller radius on the page are shaded, not outlined
+MIN_FOOTPRINT_PX = 5.0  # footprints with a smaller radius on the page are shaded, not outlined
 WIDTH_IN, DPI = 10.0, 150
 
 
@@ -81,6 +82,7 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     fig.colorbar(img, ax=ax, shrink=0.75, pad=0.02, label='depth (m)' if b.units == 'm' else f'depth ({b.units} units)')
     ax.imshow(_mask_image(layers.shallows, SHALLOWS), **show)
     ax.imshow(_mask_image(layers.unreachable, UNREACHABLE), **show)
+    ax.imshow(_mask_image(layers.outside, OUTSIDE, 0.6), **show)
 
     px_per_unit = WIDTH_IN * DPI * 0.8 / max(xmax - xmin, 1e-12)
     typical = float(np.median(layers.radii)) if len(layers.radii) else 0.0
@@ -136,6 +138,7 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     )
     north = 'N' if b.crs is None else 'N\n(grid)'
     ax.text(0.955, 0.915, north, transform=ax.transAxes, ha='center', va='bottom', fontsize=12, fontweight='bold')
+    outside = int(layers.outside.sum())
     handles = [
         Patch(facecolor=plt.get_cmap('Blues')(0.65), label='water: depth (colour bar)'),
         footprint_handle,
@@ -146,6 +149,7 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
         ),
         Patch(facecolor=SHALLOWS, label=f'left-out shallows ({int(layers.shallows.sum()):,} cells)'),
         Patch(facecolor=UNREACHABLE, label=f'unreachable water ({int(layers.unreachable.sum()):,} cells)'),
+        Patch(facecolor='#c6dbef', edgecolor='0.6', label=f'outside the boundary ({outside:,} cells)'),
         Line2D([], [], ls='', marker='s', color=UNSEEN, ms=5, label=f'unseen cells ({unseen:,})'),
         Patch(facecolor=LAND, edgecolor='0.6', label='land / no data'),
     ]

@@ -21,7 +21,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.layers import MapLayers
-from lakecover_planner.plot import FOOTPRINT, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
+from lakecover_planner.plot import FOOTPRINT, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
 
 LAYER_NAMES = (
     'depth',
@@ -31,6 +31,7 @@ LAYER_NAMES = (
     'start',
     'left-out shallows',
     'unreachable water',
+    'outside the boundary',
     'unseen cells',
 )
 
@@ -58,11 +59,11 @@ def _depth_rgba(depth: NDArray[np.float64], water: NDArray[np.bool_]) -> NDArray
     return rgba
 
 
-def _mask_rgba(mask: NDArray[np.bool_], colour: str) -> NDArray[np.float64]:
+def _mask_rgba(mask: NDArray[np.bool_], colour: str, alpha: float = 0.85) -> NDArray[np.float64]:
     from matplotlib.colors import to_rgba
 
     rgba = np.zeros((*mask.shape, 4))
-    rgba[mask] = to_rgba(colour, 0.85)
+    rgba[mask] = to_rgba(colour, alpha)
     return rgba
 
 
@@ -89,11 +90,13 @@ def map_data(layers: MapLayers) -> dict[str, Any]:
             'depth': _png(_depth_rgba(b.depth, b.water)),
             'left-out shallows': _png(_mask_rgba(layers.shallows, SHALLOWS)),
             'unreachable water': _png(_mask_rgba(layers.unreachable, UNREACHABLE)),
+            'outside the boundary': _png(_mask_rgba(layers.outside, OUTSIDE, 0.6)),
         },
         'counts': {
             'depth': int(b.water.sum()),
             'left-out shallows': int(layers.shallows.sum()),
             'unreachable water': int(layers.unreachable.sum()),
+            'outside the boundary': int(layers.outside.sum()),
         },
         'stations': latlng(layers.stations),
         'radii': np.asarray(layers.radii, dtype=np.float64).round(4).tolist(),
@@ -125,6 +128,8 @@ add('left-out shallows', L.imageOverlay(D.rasters['left-out shallows'], D.bounds
     D.counts['left-out shallows']);
 add('unreachable water', L.imageOverlay(D.rasters['unreachable water'], D.bounds, {className: 'raster'}),
     D.counts['unreachable water']);
+add('outside the boundary', L.imageOverlay(D.rasters['outside the boundary'], D.bounds, {className: 'raster'}),
+    D.counts['outside the boundary']);
 const c = D.colours;
 const fp = L.layerGroup();
 D.stations.forEach((p, i) => L.circle(p, {radius: D.radii[i], color: c.footprints, weight: 0.7, fill: false})
@@ -149,7 +154,7 @@ const legend = L.control({position: 'bottomright'});
 legend.onAdd = function () {
   const div = L.DomUtil.create('div', 'legend');
   const rows = [['depth (darker is deeper)', '#4292c6'], ['left-out shallows', c['left-out shallows']],
-                ['unreachable water', c['unreachable water']],
+                ['unreachable water', c['unreachable water']], ['outside the boundary (veiled)', '#c6dbef'],
                 ['unseen cells', c['unseen cells']], ['footprints', c.footprints], ['tour / stations', c.tour],
                 ['start', c.start]];
   div.innerHTML = '<b>' + D.title + '</b><br>' + rows.map(r => '<i style="background:' + r[1] + '"></i>' + r[0])

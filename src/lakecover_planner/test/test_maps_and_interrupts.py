@@ -125,7 +125,8 @@ def test_html_map_renders_every_layer_offline(case, pond_plan, tmp_path):
     assert drawn['left-out shallows'] == int(layers.shallows.sum()) and drawn['depth'] == int(
         plan.survey.bathy.water.sum()
     )
-    assert dom.count('leaflet-image-layer') >= 3  # depth, shallows, unreachable
+    assert drawn['outside the boundary'] == int(layers.outside.sum())
+    assert dom.count('leaflet-image-layer') >= 4  # depth, shallows, unreachable, outside the boundary
     assert 'leaflet-control-scale' in dom if case == 'pond' else 'grid units, no CRS' in dom
 
 

@@ -144,3 +144,43 @@ def test_npy_with_nan_land_needs_nodata(tmp_path, capsys):
     assert int(np.isfinite(bathy.depth).sum()) == 18 * 20
     survey = make_survey(bathy, half_angle_deg=30.0)
     assert survey.surveyed.sum() == 18 * 20
+
+
+def test_ctrl_c_pending_at_the_swap_leaves_the_earlier_plan_whole(tmp_path):
+    import os
+    import signal
+
+    from lakecover_planner.export import write_outputs
+
+    plan = make_plan({'sample': 'thesis', 'half_angle_deg': 2.3, 'method': 'uniform'})
+    out = tmp_path / 'o'
+    write_outputs(plan, out, plot=False)
+    before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    try:
+        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C arrives while the outputs are being written
+        with pytest.raises(KeyboardInterrupt):
+            write_outputs(plan, out, plot=False)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+    assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
+    assert [p.name for p in tmp_path.iterdir()] == ['o']  # no scratch or old folder left
+
+
+def test_readme_examples_name_files_the_repo_ships():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[3]
+    text = (root / 'README.md').read_text()
+    named = {w for w in text.replace('\\', ' ').split() if w.startswith(('examples/', 'src/lakecover_planner/'))}
+    named = {w.strip('`,.;()') for w in named}
+    inputs = {w for w in named if w.endswith(('.csv', '.tif', '.geojson', '.yaml'))}
+    assert {'examples/soundings.csv', 'examples/lake_dem.tif', 'examples/survey_boundary.geojson'} <= inputs
+    for name in inputs:
+        assert (root / name).is_file(), name
+    # the soundings header is found by name and the default survey is one navigable basin
+    from scipy import ndimage
+
+    bathy = load_bathymetry(root / 'examples/soundings.csv', crs='EPSG:32617', cell_size=2.0)
+    survey = make_survey(bathy, half_angle_deg=15.0, min_depth=0.5)
+    assert ndimage.label(survey.navigable, structure=np.ones((3, 3)))[1] == 1

@@ -24,6 +24,7 @@ FOOTPRINT = '#e66101'
 TOUR = '#252525'
 START = '#1a9641'
 MIN_FOOTPRINT_PX = 5.0  # footprints with a smaller radius on the page are shaded, not outlined
+DENSE_SPACING_PX = 8.0  # stations closer than this on the page get a thinner tour and smaller dots
 WIDTH_IN, DPI = 10.0, 150
 
 
@@ -98,10 +99,11 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
         footprint_handle = Patch(
             facecolor=FOOTPRINT, alpha=0.45, label='footprints overlap (cells seen ≥ 2×; too small to outline)'
         )
-    dense = len(layers.stations) * MIN_FOOTPRINT_PX**2 > (WIDTH_IN * DPI) ** 2 * aspect * 0.02
+    water_px = float(layers.bathy.water.sum()) * layers.bathy.cell_area * px_per_unit**2
+    dense = water_px / max(len(layers.stations), 1) < DENSE_SPACING_PX**2  # thinner tour and dots
     route = layers.route
     ax.plot(route[:, 0], route[:, 1], '-', color=TOUR, linewidth=0.25 if dense else 0.6, alpha=0.8)
-    ax.plot(layers.stations[:, 0], layers.stations[:, 1], 'o', color=TOUR, markersize=0.6 if dense else 1.6, mew=0)
+    ax.plot(layers.stations[:, 0], layers.stations[:, 1], 'o', color=TOUR, markersize=0.6 if dense else 2.4, mew=0)
     if layers.start is not None:
         ax.plot(*layers.start, marker='*', color=START, markersize=14, mec='white', mew=0.8, zorder=5)
     unseen = int(layers.unseen.sum())

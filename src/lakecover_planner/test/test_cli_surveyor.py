@@ -184,3 +184,13 @@ def test_readme_examples_name_files_the_repo_ships():
     bathy = load_bathymetry(root / 'examples/soundings.csv', crs='EPSG:32617', cell_size=2.0)
     survey = make_survey(bathy, half_angle_deg=15.0, min_depth=0.5)
     assert ndimage.label(survey.navigable, structure=np.ones((3, 3)))[1] == 1
+
+
+def test_footprints_as_large_as_the_lake_plan_in_bounded_time_and_memory():
+    """θ = 30° on the unit-square thesis lakebed: footprints of 0.29–0.87 sides, a handful of
+    stations (this once built a set cover of every cell against every cell: 15 GB)."""
+    import resource
+
+    plan = make_plan({'sample': 'thesis', 'half_angle_deg': 30.0, 'min_depth': 0.0})
+    assert plan.coverage.coverage == 1.0 and plan.coverage.stations <= 10
+    assert resource.getrusage(resource.RUSAGE_SELF).ru_maxrss < 4 * 1024 * 1024  # KiB: under 4 GB

@@ -47,6 +47,7 @@ POLISH_GAIN = 0.02  # polish + prune rounds repeat while one removes this fracti
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_SETTLE = 250  # settling the holes away needs many more
 LARGE_PLAN = 5000  # N* beyond which a plan gets the LARGE effort
+HOLE_CELLS_MAX = 2000  # more unseen cells than this near a patch is no hole (footprints as big as the lake)
 
 
 @dataclass(frozen=True)
@@ -260,7 +261,9 @@ def close_holes(
     """``stations`` re-solved around each patch of unseen cells until every cell is seen.
 
     The window reaches ``window`` times the patch's median radius and takes every unseen
-    cell within that reach, so nearby holes are closed together.
+    cell within that reach, so nearby holes are closed together. Where that is more than
+    HOLE_CELLS_MAX cells (a few stations with lake-sized footprints), a set cover would grow
+    with the square of the cells, so those are closed by :func:`repair` instead.
     """
     cover = Cover.of(survey, stations)
     patches = cover.unseen_patches()
@@ -272,7 +275,11 @@ def close_holes(
             rows, cols = np.unravel_index(patch, survey.surveyed.shape)
             radius = float(np.median(survey.radius[rows, cols]))
             x, y = (float(v) for v in survey.bathy.centres(rows.mean(), cols.mean())[0])
-            resolve_window(cover, x, y, window * radius, radius, cover.unseen_near(x, y, window * radius))
+            unseen = cover.unseen_near(x, y, window * radius)
+            if unseen.size <= HOLE_CELLS_MAX:
+                resolve_window(cover, x, y, window * radius, radius, unseen)
+    if np.any(cover.counts[survey.surveyed.ravel()] == 0):
+        return repair(survey, cover.stations())
     return cover.stations()
 
 

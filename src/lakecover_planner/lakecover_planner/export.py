@@ -195,34 +195,33 @@ def write_outputs(
 
 def _swap_in(scratch: Path, out: Path) -> None:
     """``scratch`` renamed to ``out``; an earlier ``out`` is renamed aside first, then removed.
-    Ctrl-C is held back between the renames, so ``out`` is always a whole plan or absent."""
+    A Ctrl-C during the swap is too late to matter and is dropped (the plan is complete), so
+    ``out`` is always one whole plan; before it, it cancels the write (nothing written)."""
     old = out.with_name(f'.{out.name}.old-{os.getpid()}') if out.exists() else None
-    with _sigint_held():
-        if signal.SIGINT in _pending():  # a Ctrl-C before the swap: nothing is written
-            signal.sigwait({signal.SIGINT})
+    with _sigint_deferred() as caught:
+        if caught:
             raise KeyboardInterrupt
         if old is not None:
             out.rename(old)
         scratch.rename(out)
-    if old is not None:
-        shutil.rmtree(old, ignore_errors=True)
-
-
-def _pending() -> set[int]:
-    """Signals held back from this thread."""
-    if threading.current_thread() is not threading.main_thread():
-        return set()
-    return set(signal.sigpending())
+        if old is not None:
+            shutil.rmtree(old, ignore_errors=True)
 
 
 @contextmanager
-def _sigint_held() -> Iterator[None]:
-    """SIGINT blocked for the duration (main thread only); a Ctrl-C is delivered at the end."""
+def _sigint_deferred() -> Iterator[list[int]]:
+    """SIGINT only recorded (in the yielded list) for the duration, in the main thread.
+
+    A handler, not a signal mask: a process-directed signal reaches whichever thread does
+    not block it (numerical libraries start their own), and Python then raises in the main
+    thread regardless of the main thread's mask.
+    """
     if threading.current_thread() is not threading.main_thread():
-        yield
+        yield []
         return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
+    caught: list[int] = []
+    previous = signal.signal(signal.SIGINT, lambda signum, _frame: caught.append(signum))
     try:
-        yield
+        yield caught
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        signal.signal(signal.SIGINT, previous)

@@ -146,25 +146,41 @@ def test_npy_with_nan_land_needs_nodata(tmp_path, capsys):
     assert survey.surveyed.sum() == 18 * 20
 
 
-def test_ctrl_c_pending_at_the_swap_leaves_the_earlier_plan_whole(tmp_path):
+def test_ctrl_c_while_writing_leaves_the_earlier_plan_whole_and_during_the_swap_is_dropped(tmp_path, monkeypatch):
     import os
     import signal
 
-    from lakecover_planner.export import write_outputs
+    from lakecover_planner import export
 
     plan = make_plan({'sample': 'thesis', 'half_angle_deg': 2.3, 'method': 'uniform'})
     out = tmp_path / 'o'
-    write_outputs(plan, out, plot=False)
+    export.write_outputs(plan, out, plot=False)
     before = {p.name: p.stat().st_mtime_ns for p in out.iterdir()}
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, {signal.SIGINT})
-    try:
-        os.kill(os.getpid(), signal.SIGINT)  # Ctrl-C arrives while the outputs are being written
+
+    def ctrl_c(*_args, **_kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+
+    with monkeypatch.context() as m:
+        m.setattr(export, 'write_bag', ctrl_c)  # Ctrl-C while the outputs are being written
         with pytest.raises(KeyboardInterrupt):
-            write_outputs(plan, out, plot=False)
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+            export.write_outputs(plan, out, plot=False)
     assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
-    assert [p.name for p in tmp_path.iterdir()] == ['o']  # no scratch or old folder left
+    assert [p.name for p in tmp_path.iterdir()] == ['o']  # no scratch folder left
+
+    real_rmtree = export.shutil.rmtree
+
+    def rmtree_then_ctrl_c(path, *args, **kwargs):
+        real_rmtree(path, *args, **kwargs)
+        if '.old-' in str(path):  # Ctrl-C in the middle of the swap
+            ctrl_c()
+
+    monkeypatch.setattr(export.shutil, 'rmtree', rmtree_then_ctrl_c)
+    export.write_outputs(plan, out, plot=False)  # completes: the plan is whole
+    assert {p.name for p in out.iterdir()} == set(before) and (out / 'plan.json').stat().st_mtime_ns > before[
+        'plan.json'
+    ]
+    assert [p.name for p in tmp_path.iterdir()] == ['o']
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
 def test_readme_examples_name_files_the_repo_ships():

@@ -24,8 +24,8 @@ FOOTPRINT = '#e66101'
 TOUR = '#252525'
 START = '#1a9641'
 MIN_FOOTPRINT_PX = 5.0  # footprints with a smaller radius on the page are shaded, not outlined
-DENSE_SPACING_PX = 8.0  # stations closer than this on the page get a thinner tour and smaller dots
 WIDTH_IN, DPI = 10.0, 150
+PT_PER_PX = 72.0 / DPI
 
 
 def plot_plan(plan: Plan, path: str | Path) -> None:
@@ -65,7 +65,7 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
 
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    from matplotlib.collections import PatchCollection
+    from matplotlib.collections import LineCollection, PatchCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Patch
     from matplotlib.ticker import MaxNLocator, ScalarFormatter
@@ -99,11 +99,14 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
         footprint_handle = Patch(
             facecolor=FOOTPRINT, alpha=0.45, label='footprints overlap (cells seen ≥ 2×; too small to outline)'
         )
-    water_px = float(layers.bathy.water.sum()) * layers.bathy.cell_area * px_per_unit**2
-    dense = water_px / max(len(layers.stations), 1) < DENSE_SPACING_PX**2  # thinner tour and dots
+    # Where stations crowd (small footprints, short legs) dots and legs are drawn finer, so the
+    # shore band stays readable: dot diameter ~ r/4, leg width ~ leg length/30 (page pixels).
     route = layers.route
-    ax.plot(route[:, 0], route[:, 1], '-', color=TOUR, linewidth=0.25 if dense else 0.6, alpha=0.8)
-    ax.plot(layers.stations[:, 0], layers.stations[:, 1], 'o', color=TOUR, markersize=0.6 if dense else 2.4, mew=0)
+    legs = np.stack([route[:-1], route[1:]], axis=1)
+    leg_px = np.hypot(*(legs[:, 1] - legs[:, 0]).T) * px_per_unit
+    ax.add_collection(LineCollection(legs, colors=TOUR, linewidths=np.clip(leg_px / 30, 0.2, 0.55), alpha=0.85))
+    dot_pt = np.clip(layers.radii * px_per_unit / 4 * PT_PER_PX, 0.5, 2.6)
+    ax.scatter(layers.stations[:, 0], layers.stations[:, 1], s=dot_pt**2, color=TOUR, linewidths=0, zorder=4)
     if layers.start is not None:
         ax.plot(*layers.start, marker='*', color=START, markersize=14, mec='white', mew=0.8, zorder=5)
     unseen = int(layers.unseen.sum())

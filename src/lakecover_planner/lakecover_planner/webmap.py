@@ -74,9 +74,10 @@ def map_data(layers: MapLayers) -> dict[str, Any]:
 
     def latlng(xy: NDArray[np.float64]) -> list[list[float]]:
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-        if georef:
-            lon, lat = b.to_lonlat(xy[:, 0], xy[:, 1])
-            return np.column_stack([lat, lon]).round(7).tolist()
+        if georef and len(xy):
+            both = np.vstack([xy, xy[:1]])  # never one point: pyproj 3.6 with numpy 1.26 warns on those
+            lon, lat = b.to_lonlat(both[:, 0], both[:, 1])
+            return np.column_stack([lat, lon])[: len(xy)].round(7).tolist()
         return xy[:, ::-1].round(6).tolist()
 
     xmin, ymin, xmax, ymax = b.bounds()

@@ -145,7 +145,7 @@ def test_ctrl_c_at_random_moments_exits_130_and_writes_nothing(tmp_path):
             text=True,
             env=env,
         )
-        delay = rng.uniform(0.5, 12.0)
+        delay = rng.uniform(0.5, 10.0)  # a plan of the sample lake takes 20 s or more
         time.sleep(delay)
         proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=120)

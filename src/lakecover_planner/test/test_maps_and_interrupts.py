@@ -156,3 +156,34 @@ def test_ctrl_c_at_random_moments_exits_130_and_writes_nothing(tmp_path):
         assert err.rstrip().endswith('lakecover-plan: interrupted'), where
         assert 'Traceback' not in err and 'Fatal Python error' not in err, where
         assert not out.exists() and list(tmp_path.iterdir()) == [], where
+
+
+def test_ctrl_c_in_the_tour_solver_and_the_writing_is_clean_or_too_late(tmp_path):
+    """A short plan (thesis, uniform: ordering ~1,000 stations with fast-tsp, then the outputs)
+    SIGINTed at random moments up to past its end: either a whole plan and exit 0 (the Ctrl-C
+    came too late) or exit 130 with nothing written; never a crash or a partial folder."""
+    seed = random.randrange(1 << 30)
+    rng = random.Random(seed)
+    for k in range(4):
+        out = tmp_path / f'o{k}'
+        proc = subprocess.Popen(
+            [sys.executable, '-m', 'lakecover_planner.cli', '--sample', 'thesis', '--method', 'uniform', '--out', out],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env={**os.environ, 'PYTHONFAULTHANDLER': '1'},
+        )
+        delay = rng.uniform(0.5, 3.5)  # the run takes about 3 s: imports, planning and tour, writing, done
+        time.sleep(delay)
+        if proc.poll() is None:
+            proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=120)
+        where = f'seed {seed}, run {k}, SIGINT after {delay:.1f} s: {err[-600:]}'
+        assert 'Traceback' not in err and 'Fatal Python error' not in err, where
+        if proc.returncode == 0:
+            assert sorted(p.name for p in out.iterdir()) == ['plan.html', 'plan.json', 'plan.png', 'plan_bag'], where
+        else:
+            assert proc.returncode == 130 and err.rstrip().endswith('lakecover-plan: interrupted'), where
+            assert not out.exists(), where
+    leftovers = [p.name for p in tmp_path.iterdir() if p.name.startswith('.')]
+    assert leftovers == [], leftovers  # no scratch or old folder, whatever the outcome

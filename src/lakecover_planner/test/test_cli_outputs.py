@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+from pyproj import Transformer
 
 from lakecover_common.bag import read_bag
 from lakecover_common.gridmap import water_grid
@@ -145,9 +146,13 @@ def sill(tmp_path):
     return tmp_path / 'sill.npy'
 
 
+SILL_CRS = ['--crs', 'EPSG:32617']  # grid metres as UTM 17N, so the plan has lon/lat and a GeoJSON
+
+
 def test_a_sill_shallower_than_min_depth_but_navigable_is_crossed(tmp_path, sill, capsys):
     out = tmp_path / 'o'
-    code, _, _ = run([sill, '--half-angle-deg', 30, '--min-depth', 2, '--out', out, '--quiet', '--no-plot'], capsys)
+    args = [sill, *SILL_CRS, '--half-angle-deg', 30, '--min-depth', 2, '--out', out, '--quiet', '--no-plot']
+    code, _, _ = run(args, capsys)
     rep = json.loads((out / 'plan.json').read_text())['report']
     assert code == 0 and rep['nav_depth'] == 0.5  # the draft (0) plus the 0.5 m margin
     assert rep['surveyed_area'] == 29 * 38 and rep['coverage'] == 1.0 and rep['unreachable_surveyed_area'] == 0
@@ -156,7 +161,7 @@ def test_a_sill_shallower_than_min_depth_but_navigable_is_crossed(tmp_path, sill
 
 def test_an_unreachable_basin_is_left_out_with_a_warning(tmp_path, sill, capsys):
     out = tmp_path / 'o'
-    args = [sill, '--half-angle-deg', 30, '--min-depth', 2, '--nav-depth', 2, '--out', out, '--no-plot']
+    args = [sill, *SILL_CRS, '--half-angle-deg', 30, '--min-depth', 2, '--nav-depth', 2, '--out', out, '--no-plot']
     code, _, stderr = run(args, capsys)
     doc = json.loads((out / 'plan.json').read_text())
     rep = doc['report']
@@ -167,8 +172,9 @@ def test_an_unreachable_basin_is_left_out_with_a_warning(tmp_path, sill, capsys)
     kinds = {f['properties']['kind']: f for f in json.loads((out / 'plan.geojson').read_text())['features']}
     unreachable = kinds['unreachable']
     assert unreachable['properties']['area'] == 29 * 13
-    xs = [x for poly in unreachable['geometry']['coordinates'] for x, _ in poly[0]]
-    assert min(xs) == 27.0 and max(xs) == 40.0  # the east basin's cells, edge to edge
+    to_grid = Transformer.from_crs('EPSG:4326', 'EPSG:32617', always_xy=True)
+    xs = [to_grid.transform(lon, lat)[0] for poly in unreachable['geometry']['coordinates'] for lon, lat in poly[0]]
+    assert min(xs) == pytest.approx(27.0, abs=0.02) and max(xs) == pytest.approx(40.0, abs=0.02)  # east basin, ±1e-7°
     assert kinds['navigable']['properties']['area'] == 29 * 38 and kinds['surveyed']['properties']['area'] == 29 * 25
 
 

@@ -48,7 +48,8 @@ def test_help_shows_defaults():
 
 
 def test_footprints_smaller_than_a_cell_are_planned_at_what_the_grid_resolves(shore):
-    plan = make_plan({'bathymetry': str(shore), 'half_angle_deg': 30.0, 'min_depth': 0.0})
+    # nav depth 0: the boat may go over all of it, so every cell is planned (the floor, not reach)
+    plan = make_plan({'bathymetry': str(shore), 'half_angle_deg': 30.0, 'min_depth': 0.0, 'nav_depth': 0.0})
     survey, rep = plan.survey, plan.report()
     # 0.01 m and 0.3 m water: radii 0.0058 m and 0.17 m; 0.8 m water: 0.46 m; all below √½·2 m = 1.41 m
     floor = RESOLVED_CELLS * 2.0

@@ -73,16 +73,19 @@ def test_no_reachable_water_is_an_error(kwargs, message):
 
 
 def test_centre_bound_on_cells_coarser_than_the_footprint():
-    # r = 2·tan 8.53° = 0.3 cells: no disc sees two centres (1 apart), so 100 stations are needed
-    # for 10 × 10 cells, fewer than N* = (2π/√27)·100/(π 0.3²) = 427.6.
+    # r = 2·tan 8.53° = 0.3 cells, raised to what the grid resolves, √½ cell: a disc that small
+    # holds at most the 4 centres round one cell corner, so 10 × 10 cells need 25 stations, and a
+    # station on every other corner is optimal; N* = (2π/√27)·100/(π·½) = 77.0 says it is better
+    # than the thinnest covering.
     depth = np.full((12, 12), 2.0)
     depth[0, :] = depth[-1, :] = depth[:, 0] = depth[:, -1] = 0.0
     s = make_survey(grid(depth), half_angle_deg=math.degrees(math.atan(0.15)), nav_depth=0.0)
-    assert n_star(s) == pytest.approx(2 * math.pi / math.sqrt(27) * 100 / (math.pi * 0.09))
-    assert centre_bound(s) == 100  # a disc of radius 0.3 holds at most one centre: the bound is exact
-    stations = s.bathy.centres(*np.nonzero(s.surveyed))
-    rep = report(s, stations)
-    assert rep.coverage == 1.0 and rep.stations == 100
+    assert s.r_min == pytest.approx(math.sqrt(0.5)) and s.raised_cells == 100
+    assert n_star(s) == pytest.approx(2 * math.pi / math.sqrt(27) * 100 / (math.pi * 0.5))
+    assert centre_bound(s) == 25
+    corners = np.array([[x, y] for x in range(2, 11, 2) for y in range(2, 11, 2)], dtype=float)
+    rep = report(s, corners)
+    assert rep.coverage == 1.0 and rep.stations == 25
     assert rep.stations_per_n_star < 1  # N* would say the plan beats the thinnest covering
     assert rep.bound_kind == 'cell_centres' and rep.stations_per_bound == 1.0  # the plan is optimal
 
@@ -128,18 +131,21 @@ def test_reservoir_has_an_unreachable_pond_and_orders_on_water():
 
 
 def test_centre_bound_follows_the_local_footprint_size():
-    # 10 × 10 shallow cells (r = 0.3) beside 10 × 10 deep ones (r = 3) across 4 cells of land.
-    # A station seeing a shallow cell more than 3.3 + 1 cells from the deep block can see no
-    # deep cell, so it sees that one centre only; with the largest radius anywhere (3) every
-    # one of these cells would count only 1/29 (a disc of radius 3 holds up to 29 centres).
+    # 10 × 10 shallow cells (r = 0.3, raised to √½) and 10 × 10 deep ones (r = 3), 4 cells of land
+    # apart, joined by a shallow channel along row 11. A station seeing a shallow cell more than
+    # √½ + 3 + 1 cells from the deep block sees no deep cell, so at most the 4 centres round a
+    # corner; with the largest radius anywhere (3) every one of these cells would count only 1/29
+    # (a disc of radius 3 holds up to 29 centres).
     tan = 0.15
-    depth = np.zeros((12, 26))
+    depth = np.zeros((13, 26))
     depth[1:11, 1:11] = 2.0  # r = 0.3
     depth[1:11, 15:25] = 20.0  # r = 3
+    depth[11, 1:25] = 2.0  # the channel that makes one basin
     s = make_survey(grid(depth), half_angle_deg=math.degrees(math.atan(tan)), nav_depth=0.0)
+    assert s.surveyed.sum() == 224 and s.r_max == pytest.approx(3.0)
     far_shallow = 10 * 5  # columns 1–5: at least 10 cells from the deep block (column 15)
-    assert centre_bound(s) >= far_shallow
-    assert centre_bound(s) <= 200  # a station on every centre sees them all
+    assert centre_bound(s) >= far_shallow / 4
+    assert centre_bound(s) <= 224  # a station on every centre sees them all
 
 
 def test_coverage_margin_sees_the_bed_near_every_centre():

@@ -7,11 +7,11 @@ rosbag2_bagfile_information:
   files:
   - duration:
       nanoseconds: 212901400000
-    message_count: 26736
+    message_count: 27491
     path: drive_sample.mcap.zstd
     starting_time:
       nanoseconds_since_epoch: 1781000000000000000
-  message_count: 26736
+  message_count: 27491
   relative_file_paths:
   - drive_sample.mcap.zstd
   ros_distro: rosbags
@@ -63,7 +63,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/UInt8MultiArray
       type_description_hash: 
         RIHS01_5687e861b8d307a5e48b7515467ae7a5fc2daf805bd0ce6d8e9e604bade9f385
-  - message_count: 16087
+  - message_count: 16842
     topic_metadata:
       name: /radar/can_frames
       offered_qos_profiles: "- avoid_ros_namespace_conventions: false\n  deadline:

@@ -309,13 +309,18 @@ def replan_rest(
 
 
 def survey_of(plan_options: Mapping[str, Any]) -> Survey:
-    """The planner's survey (sensor model, masks) for the options."""
-    bathy = load_input(plan_options)
-    mask = boundary_mask(bathy, plan_options['boundary']) if plan_options['boundary'] else None
+    """The planner's survey (sensor model, masks) for the options, as make_plan builds it."""
+    o = plan_options
+    bathy = load_input(o)
+    mask = boundary_mask(bathy, o['boundary']) if o['boundary'] else None
+    start = None if math.isnan(o['start_x']) else (o['start_x'], o['start_y'])
     return make_survey(
         bathy,
-        half_angle_deg=plan_options['half_angle_deg'],
-        draft=plan_options['draft'],
-        min_depth=plan_options['min_depth'],
+        half_angle_deg=o['half_angle_deg'],
+        draft=o['draft'],
+        min_depth=o['min_depth'],
         boundary=mask,
+        nav_depth=o['nav_depth'],
+        start=start,
+        margin_cells=o['coverage_margin'],
     )

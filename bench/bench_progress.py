@@ -85,14 +85,15 @@ def lake_progress() -> None:
         f'{rep["stations"]} stations, coverage of the rest {100 * rep["coverage"]:.2f} %'
     )
     planned = seen_counts(p.survey, rest.stations) > 0
-    fast = Progress({**options, 'replan_method': 'uniform'})
-    fast.on_datum(d.latitude, d.longitude, d.altitude)
-    fast.counts, fast.position = p.counts, p.position
+    anew = Progress({**options, 'replan_method': ''})  # the planner's own method, placing afresh
+    anew.on_datum(d.latitude, d.longitude, d.altitude)
+    anew.counts, anew.position = p.counts, p.position
     t = time.perf_counter()
-    quick = fast.replan()
+    fresh = anew.replan()
     print(
-        f'the same with replan_method uniform: {time.perf_counter() - t:.1f} s, {len(quick.stations)} stations, '
-        f"{quick.survey_time_s / 3600:.2f} h against adaptive's {rest.survey_time_s / 3600:.2f} h"
+        f'the same planned anew (adaptive): {time.perf_counter() - t:.1f} s, {len(fresh.stations)} stations, '
+        f"{fresh.survey_time_s / 3600:.2f} h against reusing the plan's stations: {len(rest.stations)} stations, "
+        f'{rest.survey_time_s / 3600:.2f} h'
     )
     print(f'seen + the rest covers {100 * float((p.seen() | planned)[p.survey.surveyed].mean()):.2f} % of the lakebed')
 

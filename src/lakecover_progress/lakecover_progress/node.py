@@ -130,7 +130,7 @@ class ProgressNode(Node):
                 p = self._progress
                 if p.position is None or p.frames is None:
                     raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-                args = (p.survey, p.replan_options(), p.frames, p.position, p.seen())
+                args = (p.survey, p.replan_options(), p.frames, p.position, p.seen(), None, p.pending_stations())
             plan = replan_rest(*args)
         except LakecoverError as exc:
             return False, str(exc)

@@ -23,6 +23,7 @@ from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
 from lakecover_planner.core.samples import SAMPLES, load_sample
 from lakecover_planner.core.stations import adaptive, sigma, uniform
+from lakecover_planner.core.stations.reuse import reuse_stations
 from lakecover_planner.core.survey import Survey, make_survey
 from lakecover_planner.core.waterdist import MAX_WATER_STATIONS, water_distances
 
@@ -208,12 +209,19 @@ def place_stations(survey: Survey, method: str, points: int, say: Callable[[str]
     return sigma.plan_sigma2d_sqrt(survey, points=points)
 
 
-def make_plan(values: Mapping[str, Any], say: Say | None = None, seen: NDArray[np.bool_] | None = None) -> Plan:
+def make_plan(
+    values: Mapping[str, Any],
+    say: Say | None = None,
+    seen: NDArray[np.bool_] | None = None,
+    reuse: NDArray[np.float64] | None = None,
+) -> Plan:
     """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines and
     warnings (a :class:`~lakecover_common.progress.Reporter` also shows counted progress).
 
     Cells already seen (``seen``, on the bathymetry grid, or the ``seen`` raster option) are
-    left out of the survey: only the rest is planned (the boat still navigates over them)."""
+    left out of the survey: only the rest is planned (the boat still navigates over them).
+    ``reuse``: stations of an earlier plan (K×2, grid units) to start from instead of placing
+    anew (:func:`~lakecover_planner.core.stations.reuse.reuse_stations`)."""
     say = say or (lambda _text: None)
     warnings: list[str] = []
 
@@ -247,7 +255,11 @@ def make_plan(values: Mapping[str, Any], say: Say | None = None, seen: NDArray[n
         caution('no CRS: the plan is in grid units, with no datum, lon/lat, plan.geojson or mission.waypoints')
     if survey.raised_cells:
         caution(_raised_text(survey))
-    stations = place_stations(survey, opts['method'], opts['points'], say)
+    if reuse is not None:
+        stations = reuse_stations(survey, reuse)
+        say(f'{len(stations)} stations from the {len(reuse)} of the earlier plan, holes filled')
+    else:
+        stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
     say(f'ordering {len(stations)} stations')

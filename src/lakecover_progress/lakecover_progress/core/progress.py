@@ -43,6 +43,7 @@ from lakecover_planner.core.survey import Survey, make_survey
 from lakecover_progress.core.frames import GridFrames
 
 MODES = ('stations', 'lines')
+REUSE = 'reuse'
 PENDING, VISITED, PASSED, SKIPPED = 0, 1, 2, 3
 MAX_FIX_GAP_NS = 1_000_000_000  # a dwell survives fixes outside the tolerance, or none, this long
 NEAREST = 8  # waypoints looked at around each fix
@@ -54,7 +55,12 @@ PARAMS: tuple[ParamSpec, ...] = (
     ),
     ParamSpec('mode', 'stations', 'stations: seen while dwelling; lines: seen along the whole track', choices=MODES),
     ParamSpec(
-        'replan_method', '', "station method for replanning the rest ('': the planner's method)", choices=('', *METHODS)
+        'replan_method',
+        REUSE,
+        "replanning the rest: 'reuse' keeps the plan's pending stations that still see unseen cells, fills "
+        "the holes and drops the redundant ones (seconds); a station method plans the rest anew ('': the "
+        "planner's method)",
+        choices=(REUSE, '', *METHODS),
     ),
 )
 
@@ -282,12 +288,20 @@ class Progress:
         """Plan the still-unseen cells from the boat's position (see :func:`replan_rest`)."""
         if self.position is None or self.frames is None:
             raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-        return replan_rest(self.survey, self.replan_options(), self.frames, self.position, self.seen(), say)
+        reuse = self.pending_stations()
+        return replan_rest(self.survey, self.replan_options(), self.frames, self.position, self.seen(), say, reuse)
 
     def replan_options(self) -> dict[str, Any]:
-        """The planner's options for replanning: its own, but for ``replan_method`` if set."""
+        """The planner's options for replanning: its own, but for a ``replan_method`` station method."""
         method = self.options['replan_method']
-        return dict(self.plan_options, method=method) if method else dict(self.plan_options)
+        return dict(self.plan_options, method=method) if method not in ('', REUSE) else dict(self.plan_options)
+
+    def pending_stations(self) -> NDArray[np.float64] | None:
+        """The pending waypoints (grid units) to replan from with ``replan_method`` 'reuse', else None."""
+        if self.options['replan_method'] != REUSE:
+            return None
+        pending = [i for i in range(self.cursor, len(self.poses)) if self.state[i] == PENDING]
+        return self.grid_xy[pending]
 
 
 def replan_rest(
@@ -297,13 +311,15 @@ def replan_rest(
     position: tuple[float, float],
     seen: NDArray[np.bool_],
     say: Callable[[str], None] | None = None,
+    reuse: NDArray[np.float64] | None = None,
 ) -> Plan:
     """Plan the cells not ``seen`` from ``position`` (grid units) with the planner core and the
-    same options; the plan's ``map_route`` is in the map frame of ``frames``."""
+    same options, from the ``reuse`` stations if given; the plan's ``map_route`` is in the map
+    frame of ``frames``."""
     if not (survey.surveyed & ~seen).any():
         raise LakecoverError('every surveyed cell has been seen: nothing left to plan')
     opts = dict(plan_options, start_x=position[0], start_y=position[1], closed=False)
-    plan = make_plan(opts, say, seen=seen)
+    plan = make_plan(opts, say, seen=seen, reuse=reuse)
     xy = frames.grid_to_map(plan.route.xy[:, 0], plan.route.xy[:, 1])
     return dataclasses.replace(plan, datum=frames.datum, map_route=xy)
 

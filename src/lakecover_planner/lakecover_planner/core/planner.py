@@ -1,4 +1,5 @@
-"""The planning pipeline: options → bathymetry → survey → stations → tour → :class:`Plan`."""
+"""The planning pipeline: options → bathymetry → survey → stations → tour → :class:`Plan`
+(or, with ``mode: lines``, survey lines → drivable path → :class:`~.lines.plan.LinesPlan`)."""
 
 from __future__ import annotations
 
@@ -17,6 +18,8 @@ from lakecover_common.gridmap import WaterGrid
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry
 from lakecover_planner.core.coverage import CoverageReport, report, seen_counts
+from lakecover_planner.core.lines.plan import LinesPlan, plan_lines_path
+from lakecover_planner.core.lines.sweep import sweep_report
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
@@ -25,6 +28,7 @@ from lakecover_planner.core.stations import adaptive, sigma, uniform
 from lakecover_planner.core.survey import Survey, make_survey
 
 METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
+MODES = ('stations', 'lines')
 NAN = float('nan')
 
 PARAMS: tuple[ParamSpec, ...] = (
@@ -53,6 +57,14 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('route_solver', 'fast-tsp', 'tour solver', choices=SOLVERS),
     ParamSpec('route_budget', 0.0, 'tour solver time budget (s); 0 = automatic', low=0.0),
     ParamSpec('frame_id', 'map', 'frame of the published path (ENU at the datum)'),
+    ParamSpec(
+        'mode', 'stations', 'stations: stop-and-look stations; lines: survey lines logged on the move', choices=MODES
+    ),
+    ParamSpec(
+        'overlap', 0.1, 'lines: fraction by which neighbouring swaths overlap', low=0.0, high=1.0, open_high=True
+    ),
+    ParamSpec('turn_radius', 5.0, 'lines: smallest turning radius of the boat (grid units)', low=0.0, open_low=True),
+    ParamSpec('path_spacing', 0.0, 'lines: spacing of the published path samples; 0 = turn radius / 4', low=0.0),
 )
 
 
@@ -148,7 +160,7 @@ def place_stations(survey: Survey, method: str, points: int, say: Callable[[str]
     return sigma.plan_sigma2d_sqrt(survey, points=points)
 
 
-def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = None) -> Plan:
+def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = None) -> Plan | LinesPlan:
     """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines."""
     say = say or (lambda _text: None)
     t0 = time.perf_counter()
@@ -158,17 +170,20 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
     survey = make_survey(
         bathy, half_angle_deg=opts['half_angle_deg'], draft=opts['draft'], min_depth=opts['min_depth'], boundary=mask
     )
-    say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
+    what = 'survey lines' if opts['mode'] == 'lines' else f'method {opts["method"]}'
+    say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, {what}')
     cell = max(abs(bathy.dx), abs(bathy.dy))
     if cell > survey.r_min:
         say(
             f'warning: {cell:g} {bathy.units} cells are coarser than the smallest footprint radius '
             f'({survey.r_min:.3g}); coverage is judged at cell centres only'
         )
+    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
+    if opts['mode'] == 'lines':
+        return _lines_plan(opts, survey, start, t0, say)
     stations = place_stations(survey, opts['method'], opts['points'], say)
     if len(stations) == 0:
         raise LakecoverError('the method placed no station')
-    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
     say(f'ordering {len(stations)} stations')
     tour = order_stations(
         stations, start=start, closed=opts['closed'], solver=opts['route_solver'], budget_s=opts['route_budget'] or None
@@ -195,6 +210,21 @@ def make_plan(values: Mapping[str, Any], say: Callable[[str], None] | None = Non
         route_lonlat,
         navigable_grid(survey, datum),
     )
+
+
+def _lines_plan(
+    opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, t0: float, say: Callable[[str], None]
+) -> LinesPlan:
+    """The lines mode (core/lines): the drivable covering path, georeferenced like the station tour."""
+    drv, seen, before, step = plan_lines_path(opts, survey, start, say)
+    xy, _, kind, waypoint = drv.drive.arrays()
+    datum, map_route, route_lonlat = _georeference(survey.bathy, xy)
+    d = drv.drive
+    return LinesPlan(
+        opts, survey, start, xy, kind, waypoint, d.lines, sweep_report(survey, seen), seen, before,
+        d.turning_length, d.sharp_corners, step, time.perf_counter() - t0, datum, map_route, route_lonlat,
+        navigable_grid(survey, datum),
+    )  # fmt: skip
 
 
 def _visits(

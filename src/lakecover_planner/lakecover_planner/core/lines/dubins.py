@@ -1,0 +1,143 @@
+"""Dubins curves: the shortest forward path between two poses with a bounded turning radius.
+
+No maintained Dubins package installs on Python 3.11 and 3.12 (``dubins`` 1.0.1 ships C
+generated for Python ≤ 3.10 and fails to build; ``fields2cover`` has no wheels and needs
+GDAL and OR-tools to build), so the six words LSL, RSR, LSR, RSL, RLR, LRL are solved here
+in the normalised form of Shkel & Lumelsky (2001). Poses are (x, y, yaw) with yaw in rad,
+CCW from +x (REP 103); lengths are in the poses' units.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+WORDS = ('LSL', 'RSR', 'LSR', 'RSL', 'RLR', 'LRL')
+TWO_PI = 2.0 * math.pi
+EPS = 1e-9  # tangency tolerance: a word that only just exists still counts
+
+
+def _mod2pi(a: float) -> float:
+    return a - TWO_PI * math.floor(a / TWO_PI)
+
+
+def _word(word: str, alpha: float, beta: float, d: float) -> tuple[float, float, float] | None:
+    """Normalised segment lengths (t, p, q) of one word, or None where it does not exist."""
+    sa, sb, ca, cb = math.sin(alpha), math.sin(beta), math.cos(alpha), math.cos(beta)
+    c_ab = math.cos(alpha - beta)
+    if word == 'LSL':
+        p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sa - sb)
+        if p2 < -EPS:
+            return None
+        p2 = max(p2, 0.0)
+        tmp = math.atan2(cb - ca, d + sa - sb)
+        return _mod2pi(tmp - alpha), math.sqrt(p2), _mod2pi(beta - tmp)
+    if word == 'RSR':
+        p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sb - sa)
+        if p2 < -EPS:
+            return None
+        p2 = max(p2, 0.0)
+        tmp = math.atan2(ca - cb, d - sa + sb)
+        return _mod2pi(alpha - tmp), math.sqrt(p2), _mod2pi(tmp - beta)
+    if word == 'LSR':
+        p2 = -2.0 + d * d + 2.0 * c_ab + 2.0 * d * (sa + sb)
+        if p2 < -EPS:
+            return None
+        p2 = max(p2, 0.0)
+        p = math.sqrt(p2)
+        tmp = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
+        return _mod2pi(tmp - alpha), p, _mod2pi(tmp - beta)
+    if word == 'RSL':
+        p2 = -2.0 + d * d + 2.0 * c_ab - 2.0 * d * (sa + sb)
+        if p2 < -EPS:
+            return None
+        p2 = max(p2, 0.0)
+        p = math.sqrt(p2)
+        tmp = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
+        return _mod2pi(alpha - tmp), p, _mod2pi(beta - tmp)
+    if word == 'RLR':
+        c = (6.0 - d * d + 2.0 * c_ab + 2.0 * d * (sa - sb)) / 8.0
+        if abs(c) > 1.0 + EPS:
+            return None
+        c = min(max(c, -1.0), 1.0)
+        phi = math.atan2(ca - cb, d - sa + sb)
+        p = _mod2pi(TWO_PI - math.acos(c))
+        t = _mod2pi(alpha - phi + p / 2.0)
+        return t, p, _mod2pi(alpha - beta - t + p)
+    c = (6.0 - d * d + 2.0 * c_ab + 2.0 * d * (sb - sa)) / 8.0  # LRL
+    if abs(c) > 1.0 + EPS:
+        return None
+    c = min(max(c, -1.0), 1.0)
+    phi = math.atan2(ca - cb, d + sa - sb)
+    p = _mod2pi(TWO_PI - math.acos(c))
+    t = _mod2pi(-alpha - phi + p / 2.0)
+    return t, p, _mod2pi(beta - alpha - t + p)
+
+
+@dataclass(frozen=True)
+class DubinsPath:
+    """One Dubins path: start pose, word, and its three segment lengths (in units of ``radius``)."""
+
+    start: tuple[float, float, float]
+    word: str
+    segments: tuple[float, float, float]
+    radius: float
+
+    @property
+    def length(self) -> float:
+        return self.radius * sum(self.segments)
+
+    @property
+    def turning_length(self) -> float:
+        """Length of the path spent on the turning circles."""
+        return self.radius * sum(s for s, kind in zip(self.segments, self.word, strict=True) if kind != 'S')
+
+    def poses_at(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Poses (K×3) at arc lengths ``s`` along the path (clipped to [0, length])."""
+        s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length) / self.radius
+        x, y, yaw = (np.full(s.shape, v) for v in (0.0, 0.0, self.start[2]))
+        done = np.zeros_like(s)
+        for seg, kind in zip(self.segments, self.word, strict=True):
+            t = np.clip(s - done, 0.0, seg)
+            x, y, yaw = _advance(x, y, yaw, t, kind)
+            done = done + seg
+        return np.column_stack([self.start[0] + self.radius * x, self.start[1] + self.radius * y, yaw])
+
+    def sample(self, step: float) -> NDArray[np.float64]:
+        """Poses every ``step`` along the path, both ends included."""
+        n = max(1, math.ceil(self.length / step))
+        return self.poses_at(np.linspace(0.0, self.length, n + 1))
+
+
+def _advance(x: NDArray, y: NDArray, yaw: NDArray, t: NDArray, kind: str) -> tuple[NDArray, NDArray, NDArray]:
+    """Normalised poses after ``t`` along a left arc, right arc or straight (radius 1)."""
+    if kind == 'L':
+        return x + np.sin(yaw + t) - np.sin(yaw), y - np.cos(yaw + t) + np.cos(yaw), yaw + t
+    if kind == 'R':
+        return x - np.sin(yaw - t) + np.sin(yaw), y + np.cos(yaw - t) - np.cos(yaw), yaw - t
+    return x + t * np.cos(yaw), y + t * np.sin(yaw), yaw
+
+
+def shortest_path(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> DubinsPath:
+    """The shortest of the six Dubins words from pose ``q0`` to pose ``q1`` (radius > 0)."""
+    if radius <= 0:
+        raise ValueError(f'turning radius must be > 0, got {radius}')
+    dx, dy = q1[0] - q0[0], q1[1] - q0[1]
+    d = math.hypot(dx, dy) / radius
+    theta = _mod2pi(math.atan2(dy, dx)) if d > 0 else 0.0
+    alpha, beta = _mod2pi(q0[2] - theta), _mod2pi(q1[2] - theta)
+    best: DubinsPath | None = None
+    for word in WORDS:
+        seg = _word(word, alpha, beta, d)
+        if seg is not None and (best is None or sum(seg) < sum(best.segments)):
+            best = DubinsPath((float(q0[0]), float(q0[1]), float(q0[2])), word, seg, float(radius))
+    assert best is not None  # LSL or RSR always exists
+    return best
+
+
+def shortest_length(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> float:
+    """Length of :func:`shortest_path` (for ranking candidate connections)."""
+    return shortest_path(q0, q1, radius).length

@@ -1,0 +1,194 @@
+"""Survey lines over the surveyed area: cells, a line direction per cell, adaptive offsets.
+
+The area is first split into depth bands (a straight line is spaced for the shallowest
+water it crosses, so lines should not run from deep water into the shallows), each band is
+decomposed into boustrophedon cells along the direction whose lines come out shortest, and
+each cell is planned again in every direction (split further where it is not monotone in
+it), keeping the shortest. Cost = line
+length plus one turn per line (π·turn radius, or the spacing where that is wider).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from lakecover_planner.core.lines.decomposition import Cell, Raster, _runs, decompose, raster
+from lakecover_planner.core.lines.spacing import line_offsets
+from lakecover_planner.core.passage import leg_is_clear
+from lakecover_planner.core.survey import Survey
+
+DIRECTIONS = 12  # line directions tried, evenly over 180°, then refined around the best
+REFINE_STEPS = 3  # halvings of the direction step around the best (to 1.9°)
+BAND_RATIO = 1.6  # footprint radius ratio between depth bands
+BAND_SMOOTH_CELLS = 3.0  # the radius is smoothed this much (σ, cells) before banding
+
+
+@dataclass(frozen=True)
+class SurveyLine:
+    """One straight survey line (grid units), in the cell it belongs to."""
+
+    a: tuple[float, float]
+    b: tuple[float, float]
+    cell: int
+    phi: float  # line direction (rad)
+    offset: float  # v of the line in its cell's frame
+
+    @property
+    def length(self) -> float:
+        return math.hypot(self.b[0] - self.a[0], self.b[1] - self.a[1])
+
+
+@dataclass(frozen=True)
+class CellPlan:
+    """A cell's lines in offset order, and their cost (length + turns, grid units)."""
+
+    lines: list[SurveyLine]
+    cost: float
+    phi: float
+
+
+def lines_of_cell(
+    survey: Survey, ras: Raster, cell: Cell, overlap: float, turn_radius: float, cell_id: int = 0
+) -> CellPlan:
+    """Lines across one boustrophedon cell, spaced so neighbouring swath edges meet."""
+    f = ras.frame
+    v = f.v0 + f.h * cell.rows
+    rho = np.array([np.nanmin(ras.radius[j, a : b + 1]) for j, a, b in zip(cell.rows, cell.lo, cell.hi, strict=True)])
+    rho = (1.0 - overlap) * rho
+    offsets = line_offsets(v, rho)
+    lines: list[SurveyLine] = []
+    for vk in offsets:
+        k = int(np.clip(round((vk - v[0]) / f.h), 0, len(v) - 1))
+        near = np.abs(v - vk) <= rho
+        near[k] = True
+        lo, hi = int(cell.lo[near].min()), int(cell.hi[near].max())
+        starts, ends = _runs(ras.navigable[cell.rows[k]])
+        run = np.flatnonzero((starts <= cell.lo[k]) & (ends >= cell.lo[k]))
+        if len(run):
+            lo, hi = max(lo, int(starts[run[0]])), min(hi, int(ends[run[0]]))
+        ends_xy = f.to_xy(np.array([f.u0 + f.h * lo, f.u0 + f.h * hi]), np.array([vk, vk]))
+        seg = _clear_segment(survey, ends_xy[0], ends_xy[1], f.h)
+        if seg is not None:
+            a, b = seg
+            lines.append(SurveyLine((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), cell_id, f.phi, float(vk)))
+    spacing = np.diff(offsets).mean() if len(offsets) > 1 else 0.0
+    turn = max(math.pi * turn_radius, float(spacing))
+    return CellPlan(lines, sum(ln.length for ln in lines) + turn * len(lines), f.phi)
+
+
+def _clear_segment(
+    survey: Survey, a: NDArray[np.float64], b: NDArray[np.float64], h: float
+) -> tuple[NDArray[np.float64], NDArray[np.float64]] | None:
+    """The segment A→B shortened from both ends, a cell at a time, until it stays on navigable water."""
+    length = float(np.hypot(*(b - a)))
+    d = (b - a) / length if length > 0 else np.zeros(2)
+    for _ in range(int(length / (2 * h)) + 2):
+        if survey.over_water(np.vstack([a, b])).all() and leg_is_clear(survey, survey.navigable, a, b):
+            return a, b
+        if float(np.hypot(*(b - a))) < 2 * h:
+            return None
+        a, b = a + h * d, b - h * d
+    return None
+
+
+def plan_region(
+    survey: Survey, phi: float, overlap: float, turn_radius: float, within: NDArray[np.bool_] | None = None
+) -> tuple[list[CellPlan], float]:
+    """Every cell's lines for one direction over the surveyed cells (of ``within``), and the total cost."""
+    ras = raster(survey, phi, within)
+    plans = [lines_of_cell(survey, ras, c, overlap, turn_radius) for c in decompose(ras.surveyed)]
+    return plans, sum(p.cost for p in plans)
+
+
+def plan_lines(
+    survey: Survey,
+    overlap: float,
+    turn_radius: float,
+    say: Callable[[str], None] | None = None,
+    band_ratio: float = BAND_RATIO,
+) -> list[CellPlan]:
+    """Cells with their lines: the area whole or split into depth bands (whichever is cheaper),
+    each part decomposed along its best direction, then each cell re-planned in its own best direction."""
+    say = say or (lambda _t: None)
+    out: list[CellPlan] = []
+    for ratio in (math.inf, band_ratio):
+        plans = [p for mask in depth_bands(survey, ratio) for p in _plan_area(survey, mask, overlap, turn_radius)]
+        if not out or sum(p.cost for p in plans) < sum(p.cost for p in out):
+            out = plans
+    say(f'{len(out)} cells, {sum(len(p.lines) for p in out)} lines')
+    return [CellPlan([_renumber(ln, i) for ln in p.lines], p.cost, p.phi) for i, p in enumerate(out)]
+
+
+def depth_bands(survey: Survey, ratio: float) -> list[NDArray[np.bool_]]:
+    """The surveyed area split where the (smoothed) footprint radius crosses r_min·ratio^k, so a
+    line's shallowest row is never far shallower than the rest of its cell."""
+    if not math.isfinite(ratio):
+        return [survey.surveyed]
+    r = np.where(survey.surveyed, survey.radius, 0.0)
+    w = ndimage.gaussian_filter(survey.surveyed.astype(float), BAND_SMOOTH_CELLS)
+    smooth = ndimage.gaussian_filter(r, BAND_SMOOTH_CELLS) / np.maximum(w, 1e-12)
+    band = np.floor(np.log(np.maximum(smooth, survey.r_min) / survey.r_min) / math.log(ratio)).astype(np.intp)
+    return [survey.surveyed & (band == k) for k in np.unique(band[survey.surveyed])]
+
+
+def _best_direction(
+    survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float
+) -> tuple[float, list[CellPlan], float]:
+    """The direction (coarse grid, then halved steps around the best) with the cheapest lines over ``mask``."""
+    step = math.pi / DIRECTIONS
+    trials = {
+        phi: plan_region(survey, phi, overlap, turn_radius, mask) for phi in (step * i for i in range(DIRECTIONS))
+    }
+    best = min(trials, key=lambda p: trials[p][1])
+    for _ in range(REFINE_STEPS):
+        step /= 2
+        for phi in (best - step, best + step):
+            trials[phi] = plan_region(survey, phi % math.pi, overlap, turn_radius, mask)
+        best = min(trials, key=lambda p: trials[p][1])
+    return best, *trials[best]
+
+
+def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float) -> list[CellPlan]:
+    phi0, plans0, _ = _best_direction(survey, mask, overlap, turn_radius)
+    if len(plans0) <= 1:
+        return [p for p in plans0 if p.lines]
+    labels = _cell_labels(survey, phi0, mask)
+    out: list[CellPlan] = []
+    for cid in range(int(labels.max()) + 1):
+        cell = labels == cid
+        if cell.any():
+            _, plans, _ = _best_direction(survey, cell, overlap, turn_radius)
+            out.extend(p for p in plans if p.lines)
+    return out
+
+
+def _renumber(line: SurveyLine, cell: int) -> SurveyLine:
+    return SurveyLine(line.a, line.b, cell, line.phi, line.offset)
+
+
+def _cell_labels(survey: Survey, phi: float, mask: NDArray[np.bool_]) -> NDArray[np.intp]:
+    """Grid-shaped cell number of every cell of ``mask`` in the decomposition along φ (−1 elsewhere)."""
+    ras = raster(survey, phi, mask)
+    f = ras.frame
+    lab = np.full(f.shape, -1, dtype=np.intp)
+    for i, c in enumerate(decompose(ras.surveyed)):
+        for j, a, b in zip(c.rows, c.lo, c.hi, strict=True):
+            lab[j, a : b + 1] = i
+    rows, cols = np.nonzero(mask)
+    xy = survey.bathy.centres(rows, cols)
+    cs, sn = math.cos(phi), math.sin(phi)
+    u = xy[:, 0] * cs + xy[:, 1] * sn
+    v = -xy[:, 0] * sn + xy[:, 1] * cs
+    i = np.clip(np.rint((u - f.u0) / f.h).astype(np.intp), 0, f.shape[1] - 1)
+    j = np.clip(np.rint((v - f.v0) / f.h).astype(np.intp), 0, f.shape[0] - 1)
+    out = np.full(survey.surveyed.shape, -1, dtype=np.intp)
+    out[rows, cols] = lab[j, i]
+    # a cell whose rounded raster sample fell outside every run takes its nearest labelled neighbour's cell
+    _, (nr, nc) = ndimage.distance_transform_edt(out < 0, return_indices=True)
+    return np.where(mask, out[nr, nc], -1)

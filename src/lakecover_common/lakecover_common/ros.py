@@ -6,7 +6,8 @@ Imports rclpy, so only the ``node`` modules import this (never a core or a CLI).
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
 from typing import Any
 
 import rclpy
@@ -16,6 +17,7 @@ from rcl_interfaces.msg import (
     ParameterDescriptor,
     SetParametersResult,
 )
+from rclpy.exceptions import InvalidParameterTypeException, InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.qos import (
@@ -61,12 +63,18 @@ def _descriptor(spec: ParamSpec) -> ParameterDescriptor:
 def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """Declare every parameter with its descriptor; return the checked values.
 
+    A start-up value outside the descriptor's range or of the wrong type is a LakecoverError
+    (one line: :func:`spin` logs it and exits with 2).
+
     Also installs an on-set callback that rejects values the table does not allow, so
     ``ros2 param set`` gets the same one-line reason the CLI prints.
     """
     by_name = {s.name: s for s in specs}
     for spec in specs:
-        node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+        try:
+            node.declare_parameter(spec.name, spec.default, _descriptor(spec))
+        except (InvalidParameterValueException, InvalidParameterTypeException) as exc:
+            raise LakecoverError(f'parameter {spec.name}: {exc}') from None
 
     def on_set(params: list[Any]) -> SetParametersResult:
         for p in params:
@@ -88,16 +96,38 @@ def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: node.get_parameter(s.name).value for s in specs}
 
 
-def spin(make_node: Callable[[], Node], args: list[str] | None = None) -> None:
-    """Initialise rclpy, spin the node, shut down cleanly on Ctrl-C or external shutdown."""
+@contextmanager
+def unless_shut_down(node: Node) -> Iterator[None]:
+    """Wrap publishing from a device thread: once rclpy's SIGINT/SIGTERM handler has shut the
+    context down, a publish fails before the node gets to stop the thread; that failure is
+    dropped (the node is on its way out), any other error is raised as usual."""
+    try:
+        yield
+    except Exception:
+        if node.context.ok():
+            raise
+
+
+def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None) -> int:
+    """Initialise rclpy, spin the node, shut down cleanly; the process exit code.
+
+    0 after Ctrl-C, SIGTERM or an external shutdown; 2 with one logged line when the node
+    cannot start (an invalid parameter, a missing interface package). The node is destroyed,
+    and with it its threads stopped, before rclpy shuts down.
+    """
     rclpy.init(args=args)
     node = None
+    code = 0
     try:
         node = make_node()
         rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except LakecoverError as exc:
+        rclpy.logging.get_logger(name).fatal(str(exc))
+        code = 2
     finally:
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+    return code

@@ -14,6 +14,7 @@ from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.params import load_ros_params
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import PARAMS, make_plan
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_planner.export import write_outputs
@@ -81,6 +82,11 @@ def _main(argv: Sequence[str] | None) -> int:
     written = write_outputs(plan, args.out, plot=not args.no_plot)
     rep = plan.report()
     u = rep['units']
+    if isinstance(plan, LinesPlan):
+        print(plan.summary())
+        print(f'survey time {rep["survey_time_s"] / 3600:.2f} h, planned in {rep["planning_time_s"]:.1f} s')
+        print(*written, sep='\n')
+        return 0
     print(
         f'{rep["stations"]} stations ({rep["stations_per_n_star"]:.3f} N*), coverage {100 * rep["coverage"]:.2f} %, '
         f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'

@@ -20,7 +20,9 @@ from numpy.typing import NDArray
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.types import typestore
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
+from lakecover_planner.export_lines import lines_document, lines_geojson, lines_waypoints
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 PATH_TOPIC = '/lakecover/path'
@@ -32,8 +34,10 @@ MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
 FOOTPRINT_VERTICES = 24
 
 
-def plan_document(plan: Plan) -> dict[str, Any]:
+def plan_document(plan: Plan | LinesPlan) -> dict[str, Any]:
     """The content of plan.json."""
+    if isinstance(plan, LinesPlan):
+        return lines_document(plan)
     doc: dict[str, Any] = {
         'report': plan.report(),
         'datum': None
@@ -58,8 +62,10 @@ def station_radii(plan: Plan) -> NDArray[np.float64]:
     return np.maximum(depth, 0.0) * math.tan(math.radians(plan.survey.half_angle_deg))
 
 
-def geojson_document(plan: Plan) -> dict[str, Any]:
+def geojson_document(plan: Plan | LinesPlan) -> dict[str, Any]:
     """Stations, footprints and the tour as a GeoJSON FeatureCollection (lon/lat when georeferenced)."""
+    if isinstance(plan, LinesPlan):
+        return lines_geojson(plan)
     bathy = plan.survey.bathy
 
     def coords(xy: NDArray[np.float64]) -> list[list[float]]:
@@ -101,9 +107,11 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
     return {'type': 'FeatureCollection', 'features': features}
 
 
-def waypoints_text(plan: Plan) -> str:
+def waypoints_text(plan: Plan | LinesPlan) -> str:
     """QGroundControl WPL 110 mission: home (the start, else the first station), then every
     route point after it: stations hold for the dwell time, pass points around land do not."""
+    if isinstance(plan, LinesPlan):
+        return lines_waypoints(plan)
     assert plan.route_lonlat is not None
     lines = ['QGC WPL 110']
     points, is_station = plan.route_lonlat, plan.route.is_station
@@ -119,7 +127,7 @@ def waypoints_text(plan: Plan) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def write_bag(plan: Plan, path: Path, stamp: int) -> None:
+def write_bag(plan: Plan | LinesPlan, path: Path, stamp: int) -> None:
     """A rosbag2 MCAP bag with the path and datum (transient-local) and the diagnostics."""
     backend = RosbagsBackend(typestore())
     with BagWriter(path) as bag:
@@ -131,7 +139,9 @@ def write_bag(plan: Plan, path: Path, stamp: int) -> None:
         bag.write(DIAGNOSTICS_TOPIC, plan_diagnostics(backend, plan, stamp), stamp)
 
 
-def write_outputs(plan: Plan, out_dir: str | Path, *, stamp: int | None = None, plot: bool = True) -> list[Path]:
+def write_outputs(
+    plan: Plan | LinesPlan, out_dir: str | Path, *, stamp: int | None = None, plot: bool = True
+) -> list[Path]:
     """Write every output into ``out_dir`` (created if needed); return the written paths."""
     out = Path(out_dir)
     out.parent.mkdir(parents=True, exist_ok=True)

@@ -17,12 +17,13 @@ from lakecover_common.messages import (
     navsatfix_msg,
     path_msg,
 )
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
 
 DIAGNOSTIC_NAME = 'lakecover_planner: coverage plan'
 
 
-def plan_poses(plan: Plan) -> list[Pose2D]:
+def plan_poses(plan: Plan | LinesPlan) -> list[Pose2D]:
     """The route in the map frame: start (if any), stations in order with the pass points
     that keep it off land, back to the start if closed; each pose faces along the leg it
     starts, the last one keeps the heading of the leg that reached it."""
@@ -32,17 +33,17 @@ def plan_poses(plan: Plan) -> list[Pose2D]:
     return [Pose2D(x, y, yaw) for (x, y), yaw in zip(xy, yaws, strict=False)]
 
 
-def plan_path(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+def plan_path(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int) -> Any:
     """The tour as nav_msgs/Path in the plan's frame."""
     return path_msg(backend, stamp, plan.options['frame_id'], plan_poses(plan))
 
 
-def plan_navigable(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+def plan_navigable(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int) -> Any:
     """Where the boat may go (nav_msgs/OccupancyGrid in the plan's frame: 0 water, 100 not)."""
     return occupancy_grid_msg(backend, stamp, plan.options['frame_id'], plan.navigable)
 
 
-def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
+def plan_datum(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int) -> Any | None:
     """The geodetic origin of the map frame as sensor_msgs/NavSatFix (None if unreferenced)."""
     if plan.datum is None:
         return None
@@ -58,10 +59,16 @@ def plan_datum(backend: MessageBackend, plan: Plan, stamp: int) -> Any | None:
     )
 
 
-def plan_diagnostics(backend: MessageBackend, plan: Plan, stamp: int) -> Any:
+def plan_diagnostics(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int) -> Any:
     """The coverage report as a diagnostic_msgs/DiagnosticArray (WARN if any cell is unseen)."""
     rep = plan.report()
     level = DIAG_OK if plan.coverage.unseen_cells == 0 else DIAG_WARN
-    text = f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
+    if isinstance(plan, LinesPlan):
+        text = plan.summary()
+    else:
+        text = (
+            f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, '
+            f'overlap {100 * rep["overlap"]:.1f} %'
+        )
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
     return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

@@ -19,6 +19,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, diagnostic_array_msg
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import PARAMS, Plan, make_plan
 from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_navigable, plan_path
 
@@ -97,16 +98,20 @@ class PlannerNode(Node):
             with ros.unless_shut_down(self):
                 self._publish(plan, stamp)
 
-    def _publish(self, plan: Plan, stamp: int) -> None:
+    def _publish(self, plan: Plan | LinesPlan, stamp: int) -> None:
         self._path_pub.publish(plan_path(self._backend, plan, stamp))
         self._water_pub.publish(plan_navigable(self._backend, plan, stamp))
         datum = plan_datum(self._backend, plan, stamp)
         if datum is not None:
             self._datum_pub.publish(datum)
-        rep = plan.coverage
-        self.get_logger().info(
-            f'published {rep.stations} stations, coverage {100 * rep.coverage:.2f} %, overlap {100 * rep.overlap:.1f} %'
-        )
+        if isinstance(plan, LinesPlan):
+            self.get_logger().info(f'published {plan.summary()}')
+        else:
+            rep = plan.coverage
+            self.get_logger().info(
+                f'published {rep.stations} stations, coverage {100 * rep.coverage:.2f} %, '
+                f'overlap {100 * rep.overlap:.1f} %'
+            )
         with self._lock:
             self._diagnostics = plan_diagnostics(self._backend, plan, stamp)
 

@@ -6,12 +6,16 @@ from pathlib import Path
 
 import numpy as np
 
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.export import station_radii
+from lakecover_planner.plot_lines import plot_lines
 
 
-def plot_plan(plan: Plan, path: str | Path) -> None:
+def plot_plan(plan: Plan | LinesPlan, path: str | Path) -> None:
     """Render the plan to a PNG file."""
+    if isinstance(plan, LinesPlan):
+        return plot_lines(plan, path)
     import matplotlib
 
     matplotlib.use('Agg')

@@ -64,6 +64,19 @@ class LinesPlan:
     def survey_time_s(self) -> float:
         return self.length / self.options['speed']
 
+    @property
+    def lonlat(self) -> NDArray[np.float64] | None:
+        """WGS 84 lon/lat of the path samples (None without a CRS)."""
+        return self.route_lonlat
+
+    def summary(self) -> str:
+        """One line for logs and diagnostics."""
+        rep = self.report()
+        return (
+            f'{rep["lines"]} survey lines, coverage {100 * rep["coverage"]:.2f} %, path {rep["path_length"]:.1f} '
+            f'{rep["units"]} ({rep["path_per_l_star"]:.3f} L*), turning {100 * rep["turning_share"]:.1f} %'
+        )
+
     def min_turn_radius(self) -> float:
         """Smallest radius of the circle through three consecutive path samples (inf if straight)."""
         return min_turn_radius(self.path)

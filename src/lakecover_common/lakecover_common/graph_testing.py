@@ -295,4 +295,3 @@ class Probe:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
-

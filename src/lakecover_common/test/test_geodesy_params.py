@@ -64,4 +64,3 @@ def test_numeric_choices_such_as_a_sign():
     assert validate([spec], {'sign': -1})['sign'] == -1.0
     with pytest.raises(LakecoverError, match=r'sign must be one of 1.0, -1.0, got 0.5'):
         validate([spec], {'sign': 0.5})
-

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.plan import LinesPlan
 
 MAV_CMD_NAV_WAYPOINT = 16
@@ -27,7 +28,7 @@ def lines_document(plan: LinesPlan) -> dict[str, Any]:
         'crs': plan.survey.bathy.crs,
         'frame_id': plan.options['frame_id'],
         'start': None if plan.start is None else list(plan.start),
-        'lines': [[a.round(6).tolist(), b.round(6).tolist()] for a, b in plan.lines],
+        'lines': [poly.round(6).tolist() for poly in plan.lines],  # survey lines as driven (polylines)
         'path': plan.path.round(6).tolist(),  # the drivable path, every path_spacing
         'waypoints': np.flatnonzero(plan.waypoint).tolist(),  # indices into path
         'holidays_before_repair': [asdict(h) for h in plan.holidays_before_repair],
@@ -37,17 +38,18 @@ def lines_document(plan: LinesPlan) -> dict[str, Any]:
     return doc
 
 
-def swath_ring(plan: LinesPlan, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+def swath_ring(plan: LinesPlan, poly: NDArray[np.float64]) -> NDArray[np.float64]:
     """Closed outline (K×2) of the lakebed a line sees: its samples offset both ways by the
     footprint radius of the lakebed below them."""
     s = plan.survey
-    length = float(np.hypot(*(b - a)))
-    n = max(2, min(SWATH_SAMPLES, math.ceil(length / abs(s.bathy.dx)) + 1))
-    pts = a[None, :] + np.linspace(0.0, 1.0, n)[:, None] * (b - a)[None, :]
+    n = max(2, min(SWATH_SAMPLES, math.ceil(polyline.length(poly) / abs(s.bathy.dx)) + 1))
+    pts = polyline.at(poly, np.linspace(0.0, polyline.length(poly), n))
     rows, cols = s.bathy.cell_of(pts[:, 0], pts[:, 1])
     r = np.nan_to_num(s.radius[rows, cols], nan=s.r_min)
-    d = (b - a) / length if length > 0 else np.array([1.0, 0.0])
-    normal = np.array([-d[1], d[0]])
+    d = np.gradient(pts, axis=0)
+    norm = np.hypot(d[:, 0], d[:, 1])
+    d = np.where(norm[:, None] > 0, d / np.where(norm > 0, norm, 1.0)[:, None], np.array([1.0, 0.0]))
+    normal = np.column_stack([-d[:, 1], d[:, 0]])
     left, right = pts + r[:, None] * normal, pts - r[:, None] * normal
     return np.vstack([left, right[::-1], left[:1]])
 
@@ -63,18 +65,18 @@ def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
         return np.asarray(xy).round(6).tolist()
 
     features: list[dict[str, Any]] = []
-    for i, (a, b) in enumerate(plan.lines):
+    for i, poly in enumerate(plan.lines):
         features.append(
             {
                 'type': 'Feature',
-                'geometry': {'type': 'LineString', 'coordinates': coords(np.vstack([a, b]))},
-                'properties': {'kind': 'line', 'order': i, 'length': float(np.hypot(*(b - a)))},
+                'geometry': {'type': 'LineString', 'coordinates': coords(poly)},
+                'properties': {'kind': 'line', 'order': i, 'length': polyline.length(poly)},
             }
         )
         features.append(
             {
                 'type': 'Feature',
-                'geometry': {'type': 'Polygon', 'coordinates': [coords(swath_ring(plan, a, b))]},
+                'geometry': {'type': 'Polygon', 'coordinates': [coords(swath_ring(plan, poly))]},
                 'properties': {'kind': 'swath', 'order': i},
             }
         )

@@ -67,8 +67,7 @@ def plan_diagnostics(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int
         text = plan.summary()
     else:
         text = (
-            f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, '
-            f'overlap {100 * rep["overlap"]:.1f} %'
+            f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
         )
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}
     return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_planner', level, text, values)])

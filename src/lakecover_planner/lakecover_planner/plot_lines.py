@@ -25,7 +25,7 @@ def plot_lines(plan: LinesPlan, path: str | Path) -> None:
     fig, ax = plt.subplots(figsize=(9, 9 * (ymax - ymin) / max(xmax - xmin, 1e-9) + 0.8), dpi=110)
     img = ax.imshow(np.ma.masked_invalid(b.depth), extent=extent, origin='upper', cmap='Blues', interpolation='nearest')
     fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
-    rings = [swath_ring(plan, a, e) for a, e in plan.lines]
+    rings = [swath_ring(plan, poly) for poly in plan.lines]
     ax.add_collection(PolyCollection(rings, facecolor='gold', edgecolor='none', alpha=0.15))
     xy = plan.path
     segs = np.stack([xy[:-1], xy[1:]], axis=1)

@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
+from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.decomposition import Cell, Raster, _runs, decompose, raster
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.passage import leg_is_clear
@@ -31,7 +32,7 @@ BAND_SMOOTH_CELLS = 3.0  # the radius is smoothed this much (σ, cells) before b
 
 @dataclass(frozen=True)
 class SurveyLine:
-    """One straight survey line (grid units), in the cell it belongs to."""
+    """One survey line (grid units), straight from a to b unless it has points, in the cell it belongs to."""
 
     a: tuple[float, float]
     b: tuple[float, float]
@@ -39,9 +40,14 @@ class SurveyLine:
     phi: float  # line direction (rad)
     offset: float  # v of the line in its cell's frame
 
+    points: NDArray[np.float64] | None = None  # the whole polyline of a curved line (a shore ring), else None
+
+    def polyline(self) -> NDArray[np.float64]:
+        return np.array([self.a, self.b]) if self.points is None else self.points
+
     @property
     def length(self) -> float:
-        return math.hypot(self.b[0] - self.a[0], self.b[1] - self.a[1])
+        return polyline.length(self.polyline())
 
 
 @dataclass(frozen=True)
@@ -112,29 +118,31 @@ def plan_lines(
     turn_radius: float,
     say: Callable[[str], None] | None = None,
     band_ratio: float = BAND_RATIO,
+    within: NDArray[np.bool_] | None = None,
 ) -> list[CellPlan]:
     """Cells with their lines: the area whole or split into depth bands (whichever is cheaper),
     each part decomposed along its best direction, then each cell re-planned in its own best direction."""
     say = say or (lambda _t: None)
+    area = survey.surveyed if within is None else within
     out: list[CellPlan] = []
     for ratio in (math.inf, band_ratio):
-        plans = [p for mask in depth_bands(survey, ratio) for p in _plan_area(survey, mask, overlap, turn_radius)]
+        plans = [p for mask in depth_bands(survey, area, ratio) for p in _plan_area(survey, mask, overlap, turn_radius)]
         if not out or sum(p.cost for p in plans) < sum(p.cost for p in out):
             out = plans
     say(f'{len(out)} cells, {sum(len(p.lines) for p in out)} lines')
     return [CellPlan([_renumber(ln, i) for ln in p.lines], p.cost, p.phi) for i, p in enumerate(out)]
 
 
-def depth_bands(survey: Survey, ratio: float) -> list[NDArray[np.bool_]]:
+def depth_bands(survey: Survey, area: NDArray[np.bool_], ratio: float) -> list[NDArray[np.bool_]]:
     """The surveyed area split where the (smoothed) footprint radius crosses r_min·ratio^k, so a
     line's shallowest row is never far shallower than the rest of its cell."""
     if not math.isfinite(ratio):
-        return [survey.surveyed]
-    r = np.where(survey.surveyed, survey.radius, 0.0)
-    w = ndimage.gaussian_filter(survey.surveyed.astype(float), BAND_SMOOTH_CELLS)
+        return [area]
+    r = np.where(area, survey.radius, 0.0)
+    w = ndimage.gaussian_filter(area.astype(float), BAND_SMOOTH_CELLS)
     smooth = ndimage.gaussian_filter(r, BAND_SMOOTH_CELLS) / np.maximum(w, 1e-12)
     band = np.floor(np.log(np.maximum(smooth, survey.r_min) / survey.r_min) / math.log(ratio)).astype(np.intp)
-    return [survey.surveyed & (band == k) for k in np.unique(band[survey.surveyed])]
+    return [area & (band == k) for k in np.unique(band[area])]
 
 
 def _best_direction(
@@ -155,6 +163,8 @@ def _best_direction(
 
 
 def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float) -> list[CellPlan]:
+    if not mask.any():
+        return []
     phi0, plans0, _ = _best_direction(survey, mask, overlap, turn_radius)
     if len(plans0) <= 1:
         return [p for p in plans0 if p.lines]
@@ -169,7 +179,7 @@ def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_rad
 
 
 def _renumber(line: SurveyLine, cell: int) -> SurveyLine:
-    return SurveyLine(line.a, line.b, cell, line.phi, line.offset)
+    return SurveyLine(line.a, line.b, cell, line.phi, line.offset, line.points)
 
 
 def _cell_labels(survey: Survey, phi: float, mask: NDArray[np.bool_]) -> NDArray[np.intp]:

@@ -15,17 +15,22 @@ from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
+from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
-from lakecover_planner.core.lines.pattern import plan_lines
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
+from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
 from lakecover_planner.core.lines.tour import Driver, drive_lines
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
 REPAIR_ROUNDS = 2
+RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
+MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
 
@@ -39,7 +44,7 @@ class LinesPlan:
     path: NDArray[np.float64]  # N×2 grid units, every ``spacing``
     kind: NDArray[np.int8]  # 0 on a survey line, 1 turning or in transit
     waypoint: NDArray[np.bool_]  # line ends and points along the turns (for the WPL mission)
-    lines: list[tuple[NDArray[np.float64], NDArray[np.float64]]]  # survey lines as driven
+    lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
     coverage: SweepReport
     seen: NDArray[np.bool_]
     holidays_before_repair: list[Holiday]
@@ -58,7 +63,7 @@ class LinesPlan:
 
     @property
     def line_length(self) -> float:
-        return float(sum(np.hypot(*(b - a)) for a, b in self.lines))
+        return float(sum(polyline.length(p) for p in self.lines))
 
     @property
     def survey_time_s(self) -> float:
@@ -113,15 +118,8 @@ class LinesPlan:
 
 
 def min_turn_radius(path: NDArray[np.float64]) -> float:
-    """Smallest circumradius of consecutive sample triples of a polyline (inf on a straight path)."""
-    if len(path) < 3:
-        return math.inf
-    a, b, c = path[:-2], path[1:-1], path[2:]
-    ab, bc, ca = (np.hypot(*(q - p).T) for p, q in ((a, b), (b, c), (c, a)))
-    cross = np.abs((b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0]))
-    ok = (ab > 0) & (bc > 0)
-    with np.errstate(divide='ignore', invalid='ignore'):
-        r = np.where(cross[ok] > 1e-12 * (ab[ok] * bc[ok]), ab[ok] * bc[ok] * ca[ok] / (2.0 * cross[ok]), np.inf)
+    """Smallest radius of the circle through three consecutive path samples (inf on a straight path)."""
+    r = polyline.bend_radii(path)
     return float(r.min()) if len(r) else math.inf
 
 
@@ -145,6 +143,44 @@ def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64
     return xy[picks]
 
 
+def line_pattern(
+    survey: Survey, overlap: float, turn_radius: float, start: tuple[float, float] | None, say: Callable[[str], None]
+) -> list[CellPlan]:
+    """Shore rings (as many as pay off, of ``RING_COUNTS``) and straight lines over the rest, by cells."""
+    xmin, ymin, _, _ = survey.bathy.bounds()
+    anchor = start or (xmin, ymin)
+    small = max(MIN_REST_CELLS, (2.0 * survey.r_min / abs(survey.bathy.dx)) ** 2)
+    best: list[CellPlan] = []
+    best_cost = math.inf
+    for count in RING_COUNTS:
+        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor)
+        rest = _without_small_patches(survey.surveyed & ~seen, small)
+        cells = plan_lines(survey, overlap, turn_radius, within=rest) if rest.any() else []
+        if rings:
+            ring_lines = [
+                SurveyLine(tuple(p[0]), tuple(p[-1]), len(cells), math.nan, float(k), p) for k, p in enumerate(rings)
+            ]
+            ring_cost = sum(polyline.length(p) for p in rings) + math.pi * turn_radius * len(rings)
+            cells = [*cells, CellPlan(ring_lines, ring_cost, math.nan)]
+        cost = sum(c.cost for c in cells)
+        straight = sum(len(c.lines) for c in cells) - len(rings)
+        say(f'{len(rings)} shore ring pieces and {straight} straight lines: cost {cost:.4g}')
+        if cost < best_cost:
+            best, best_cost = cells, cost
+    return best
+
+
+def _without_small_patches(mask: NDArray[np.bool_], cells: float) -> NDArray[np.bool_]:
+    """``mask`` without its 8-connected patches of fewer than ``cells`` cells."""
+    labels, n = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+    if n == 0:
+        return mask
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)
+    keep = sizes >= cells
+    keep[0] = False
+    return keep[labels]
+
+
 def plan_lines_path(
     opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, say: Callable[[str], None]
 ) -> tuple[Driver, NDArray[np.bool_], list[Holiday], float]:
@@ -153,7 +189,7 @@ def plan_lines_path(
     rho = opts['turn_radius']
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
     step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
-    cells = plan_lines(survey, opts['overlap'], rho, say)
+    cells = line_pattern(survey, opts['overlap'], rho, start, say)
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
     seen = swept(survey, drv.drive.arrays()[0])

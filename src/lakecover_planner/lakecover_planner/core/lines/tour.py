@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.dubins import shortest_path
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.passage import leg_is_clear, water_leg
@@ -39,7 +40,7 @@ class Drive:
     waypoint: list[NDArray[np.bool_]] = field(default_factory=list)
     turning_length: float = 0.0  # on the turning circles
     sharp_corners: int = 0  # corners where no Dubins piece stayed on water
-    lines: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = field(default_factory=list)  # as driven
+    lines: list[NDArray[np.float64]] = field(default_factory=list)  # survey lines as driven (polylines)
 
     def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_]) -> None:
         if self.xy:
@@ -115,16 +116,18 @@ class Driver:
             else:
                 self.add_turn(*got)
 
-    def add_line(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> None:
-        poses = self.straight(np.array([*a, 0.0]), np.array([*b, 0.0]))
-        wp = np.zeros(len(poses), dtype=bool)
+    def add_line(self, poly: NDArray[np.float64]) -> None:
+        """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
+        pts = polyline.resample(poly, self.drive.step)
+        d = np.diff(pts, axis=0)
+        yaw = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
+        yaw = np.concatenate([yaw, yaw[-1:]]) if len(yaw) else np.zeros(len(pts))
+        wp = np.zeros(len(pts), dtype=bool)
+        if len(poly) > 2:
+            wp[:: max(1, round(0.5 * self.radius / self.drive.step))] = True
         wp[[0, -1]] = True
-        self.drive.add(poses, LINE, wp)
-        self.drive.lines.append((np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)))
-
-
-def _pose(xy: NDArray[np.float64], d: NDArray[np.float64]) -> NDArray[np.float64]:
-    return np.array([xy[0], xy[1], math.atan2(d[1], d[0])])
+        self.drive.add(np.column_stack([pts, yaw]), LINE, wp)
+        self.drive.lines.append(np.asarray(poly, dtype=np.float64))
 
 
 def drive_lines(
@@ -144,7 +147,7 @@ def drive_lines(
     drv.nav = nav
     remaining = {i: list(range(len(c.lines))) for i, c in enumerate(cells) if c.lines}
     here = None if start is None else np.asarray(start, dtype=np.float64)
-    pending: tuple[NDArray[np.float64], NDArray[np.float64]] | None = None  # current line: start, end
+    pending: NDArray[np.float64] | None = None  # the line being driven, not yet joined to the next
     cid: int | None = None
     while remaining:
         if here is None:
@@ -154,34 +157,47 @@ def drive_lines(
         remaining[cid].remove(li)
         if not remaining[cid]:
             del remaining[cid]
-        a, b = _ends(cells[cid].lines[li], fwd)
+        line = _ends(cells[cid].lines[li], fwd)
         if pending is None:
             if here is not None:
-                first = np.array([*here, math.atan2(a[1] - here[1], a[0] - here[0])])
+                first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
                 drv.drive.add(first[None, :], TURN, np.array([True]))
-                drv.go_to(_pose(a, b - a))
-            pending = (a, b)
+                drv.go_to(_start_pose(line))
+            pending = line
         else:
-            pending = _join(drv, pending, (a, b))
-        here = pending[1]
+            pending = _join(drv, pending, line)
+        here = pending[-1]
     assert pending is not None
-    drv.add_line(*pending)
+    drv.add_line(pending)
     if closed and start is not None:
         home = np.asarray(start, dtype=np.float64)
         drv.go_to(np.array([*home, drv.drive.pose()[2]]))
     return drv
 
 
-def _ends(line: SurveyLine, forward: bool) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-    a, b = np.asarray(line.a, dtype=np.float64), np.asarray(line.b, dtype=np.float64)
-    return (a, b) if forward else (b, a)
+def _ends(line: SurveyLine, forward: bool) -> NDArray[np.float64]:
+    """The line's polyline in the direction it is to be driven."""
+    poly = line.polyline()
+    return poly if forward else poly[::-1]
+
+
+def _start_pose(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([*poly[0], polyline.heading(poly, end=False) if _moves(poly) else 0.0])
+
+
+def _end_pose(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([*poly[-1], polyline.heading(poly, end=True) if _moves(poly) else 0.0])
+
+
+def _moves(poly: NDArray[np.float64]) -> bool:
+    return len(poly) > 1 and bool(np.any(poly[-1] != poly[0]) or len(poly) > 2)
 
 
 def _nearest_entry(
     cells: list[CellPlan],
     remaining: dict[int, list[int]],
     here: NDArray[np.float64],
-    pending: tuple[NDArray[np.float64], NDArray[np.float64]] | None,
+    pending: NDArray[np.float64] | None,
     current: int | None,
     drv: Driver,
 ) -> tuple[int, int, bool]:
@@ -195,41 +211,32 @@ def _nearest_entry(
     if not pool or pending is None:
         k, e = divmod(int(flat[0]), 2)
         return keys[k][0], keys[k][1], e == 0
-    d = pending[1] - pending[0]
-    p = _pose(pending[1], d if np.any(d) else np.array([1.0, 0.0]))
+    p = _end_pose(pending)
     best, choice = math.inf, (keys[0][0], keys[0][1], True)
     for f in flat:
         k, e = divmod(int(f), 2)
-        a, b = _ends(cells[keys[k][0]].lines[keys[k][1]], e == 0)
-        q = _pose(a, b - a if np.any(b != a) else np.array([1.0, 0.0]))
+        q = _start_pose(_ends(cells[keys[k][0]].lines[keys[k][1]], e == 0))
         length = shortest_path(tuple(p), tuple(q), drv.radius).length
         if length < best:
             best, choice = length, (keys[k][0], keys[k][1], e == 0)
     return choice
 
 
-def _join(
-    drv: Driver,
-    pending: tuple[NDArray[np.float64], NDArray[np.float64]],
-    nxt: tuple[NDArray[np.float64], NDArray[np.float64]],
-) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -> NDArray[np.float64]:
     """Drive the pending line and turn onto the next one, pulling both ends back if the turn
     needs it; returns the next line as it will be driven (its start possibly moved in)."""
-    (a0, b0), (a1, b1) = pending, nxt
-    d0, d1 = b0 - a0, b1 - a1
-    l0, l1 = float(np.hypot(*d0)), float(np.hypot(*d1))
-    u0 = d0 / l0 if l0 > 0 else np.array([1.0, 0.0])
-    u1 = d1 / l1 if l1 > 0 else np.array([1.0, 0.0])
+    l0, l1 = polyline.length(pending), polyline.length(nxt)
     for trim in TRIMS:
         t = trim * drv.radius
         if t > 0 and (2 * t > l0 or 2 * t > l1):
             break
-        end, begin = b0 - t * u0, a1 + t * u1
-        got = drv.dubins(_pose(end, u0), _pose(begin, u1))
+        end = polyline.cut(pending, 0.0, t) if t > 0 else pending
+        begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
+        got = drv.dubins(_end_pose(end), _start_pose(begin))
         if got is not None:
-            drv.add_line(a0, end)
+            drv.add_line(end)
             drv.add_turn(*got)
-            return begin, b1
-    drv.add_line(a0, b0)
-    drv.go_to(_pose(a1, u1))
-    return a1, b1
+            return begin
+    drv.add_line(pending)
+    drv.go_to(_start_pose(nxt))
+    return nxt

@@ -1,0 +1,97 @@
+"""Shore rings: survey lines that follow the edge of the area still to be seen.
+
+A straight line is spaced for the shallowest water it crosses, so straight lines running
+into a sloping shore bunch up there. Hydrographers run the first lines along the shore
+instead; so do we: ring k lies where the distance to the edge of the area not yet seen
+equals the (overlap-shrunk) footprint radius of the nearest edge cell, so its swath just
+reaches that edge, and the next ring starts from the edge of what this one leaves unseen:
+a spacing that follows the depth along the whole ring. Rings are smoothed over about a
+turning radius, cut where they bend tighter than the turning radius or leave navigable
+water, and opened next to the start so that neighbouring rings begin side by side.
+"""
+
+from __future__ import annotations
+
+import contourpy
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.sweep import swept
+from lakecover_planner.core.survey import Survey
+
+MIN_RING_CELLS = 20  # stop once fewer cells than this are left to see
+EDGE_MARGIN_CELLS = 0.5  # a ring keeps this much (cells) nearer to the edge than its swath reaches
+
+
+def shore_rings(
+    survey: Survey,
+    mask: NDArray[np.bool_],
+    overlap: float,
+    turn_radius: float,
+    count: int,
+    anchor: tuple[float, float],
+) -> tuple[list[NDArray[np.float64]], NDArray[np.bool_]]:
+    """Up to ``count`` rings inward from the edge of ``mask`` (pieces, as polylines) and the cells they see."""
+    b = survey.bathy
+    h = min(abs(b.dx), abs(b.dy))
+    seen = np.zeros_like(mask)
+    pieces: list[NDArray[np.float64]] = []
+    xs, ys = b.xs(), b.ys()
+    flip = b.dy < 0
+    for _ in range(count):
+        todo = mask & ~seen
+        if todo.sum() < MIN_RING_CELLS:
+            break
+        edge = todo & ~ndimage.binary_erosion(todo)
+        dist, (ir, ic) = ndimage.distance_transform_edt(~edge, sampling=(abs(b.dy), abs(b.dx)), return_indices=True)
+        reach = np.maximum((1.0 - overlap) * survey.radius[ir, ic] - EDGE_MARGIN_CELLS * h, 0.5 * h)
+        f = ndimage.gaussian_filter(np.where(todo, dist - reach, -h), 1.0)
+        gen = contourpy.contour_generator(
+            x=xs, y=ys[::-1] if flip else ys, z=f[::-1] if flip else f, line_type=contourpy.LineType.Separate
+        )
+        new = [p for line in gen.lines(0.0) for p in _pieces(survey, np.asarray(line), turn_radius, anchor)]
+        if not new:
+            break
+        for p in new:
+            seen |= swept(survey, p)
+        pieces.extend(new)
+    return pieces, seen
+
+
+def _pieces(
+    survey: Survey, line: NDArray[np.float64], turn_radius: float, anchor: tuple[float, float]
+) -> list[NDArray[np.float64]]:
+    """A contour smoothed, opened next to the anchor if closed, and cut where it bends too
+    tightly or leaves navigable water; pieces shorter than a turning radius are dropped."""
+    if len(line) < 3 or polyline.length(line) < 2 * turn_radius:
+        return []
+    closed = bool(np.allclose(line[0], line[-1]))
+    step = min(abs(survey.bathy.dx), turn_radius / 4)
+    pts = polyline.resample(line, step)
+    if closed:
+        pts = pts[:-1]
+        if _signed_area(pts) < 0:
+            pts = pts[::-1]
+        pts = np.roll(pts, -int(np.argmin(np.hypot(pts[:, 0] - anchor[0], pts[:, 1] - anchor[1]))), axis=0)
+    window = max(1, round(turn_radius / step))
+    pts = ndimage.uniform_filter1d(pts, window, axis=0, mode='wrap' if closed else 'nearest')
+    if closed:
+        pts = np.vstack([pts, pts[:1]])
+    spread = max(1, round(0.5 * turn_radius / step))  # bends are judged over half a turning radius
+    good = np.ones(len(pts), dtype=bool)
+    if len(pts) > 2 * spread:
+        idx = np.arange(spread, len(pts) - spread)
+        good[idx] = polyline.circumradii(pts[idx - spread], pts[idx], pts[idx + spread]) >= turn_radius
+    good &= survey.over_water(pts)
+    out = []
+    for run in np.split(np.arange(len(pts)), np.flatnonzero(np.diff(good.astype(np.int8)) != 0) + 1):
+        if good[run[0]] and len(run) >= 2 and polyline.length(pts[run]) >= turn_radius:
+            out.append(pts[run])
+    return out
+
+
+def _signed_area(pts: NDArray[np.float64]) -> float:
+    x, y = pts[:, 0], pts[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))

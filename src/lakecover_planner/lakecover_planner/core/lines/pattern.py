@@ -156,8 +156,8 @@ def _best_direction(
     best = min(trials, key=lambda p: trials[p][1])
     for _ in range(REFINE_STEPS):
         step /= 2
-        for phi in (best - step, best + step):
-            trials[phi] = plan_region(survey, phi % math.pi, overlap, turn_radius, mask)
+        for phi in ((best - step) % math.pi, (best + step) % math.pi):
+            trials[phi] = plan_region(survey, phi, overlap, turn_radius, mask)
         best = min(trials, key=lambda p: trials[p][1])
     return best, *trials[best]
 

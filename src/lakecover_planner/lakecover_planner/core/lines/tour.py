@@ -1,10 +1,10 @@
 """The drivable path: survey lines ordered into one route from the start, joined by Dubins
 turns that keep to navigable water, sampled at a set spacing.
 
-Cells are taken nearest first; inside a cell the next line is the one whose Dubins
-connection from the current pose is shortest (of the nearest few), entered from either end.
-A turn that would leave navigable water is first tried with both line ends pulled back
-(by up to ``TRIMS`` turning radii); failing that the boat follows the shortest water path
+The order and direction of the lines comes from :mod:`.order`. Each turn is tried with both
+line ends pulled back by each of ``TRIMS`` turning radii (a pulled-back end lets a sharp
+bend become a fillet, and a turn at a shore stay on water), keeping the shortest that stays
+on navigable water; failing all of them the boat follows the shortest water path
 (passage), with Dubins pieces between its pass points where they stay on water and straight
 legs, whose corners are counted as sharp, where not.
 """
@@ -20,12 +20,12 @@ from numpy.typing import NDArray
 
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.passage import leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
-TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii
-CANDIDATES = 8  # nearest remaining lines whose Dubins connection is computed
+TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
 LINE, TURN = 0, 1  # sample kinds
 
 
@@ -145,28 +145,21 @@ def drive_lines(
         r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))
         nav[r[0], c[0]] = True  # the dock's own cell
     drv.nav = nav
-    remaining = {i: list(range(len(c.lines))) for i, c in enumerate(cells) if c.lines}
-    here = None if start is None else np.asarray(start, dtype=np.float64)
+    lines = [ln for c in cells for ln in c.lines]
+    ends = np.array([[ln.a, ln.b] for ln in lines], dtype=np.float64).reshape(-1, 2, 2)
+    outward = np.array([[_unit(_end_pose(ln.polyline()[::-1])[2]), _unit(_end_pose(ln.polyline())[2])] for ln in lines])
     pending: NDArray[np.float64] | None = None  # the line being driven, not yet joined to the next
-    cid: int | None = None
-    while remaining:
-        if here is None:
-            cid, li, fwd = next(iter(remaining)), 0, True
-        else:
-            cid, li, fwd = _nearest_entry(cells, remaining, here, pending, cid, drv)
-        remaining[cid].remove(li)
-        if not remaining[cid]:
-            del remaining[cid]
-        line = _ends(cells[cid].lines[li], fwd)
+    for li, forward in order_lines(ends, outward.reshape(-1, 2, 2), start, turn_radius):
+        line = _ends(lines[li], forward)
         if pending is None:
-            if here is not None:
+            if start is not None:
+                here = np.asarray(start, dtype=np.float64)
                 first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
                 drv.drive.add(first[None, :], TURN, np.array([True]))
                 drv.go_to(_start_pose(line))
             pending = line
         else:
             pending = _join(drv, pending, line)
-        here = pending[-1]
     assert pending is not None
     drv.add_line(pending)
     if closed and start is not None:
@@ -189,43 +182,19 @@ def _end_pose(poly: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.array([*poly[-1], polyline.heading(poly, end=True) if _moves(poly) else 0.0])
 
 
+def _unit(yaw: float) -> NDArray[np.float64]:
+    return np.array([math.cos(yaw), math.sin(yaw)])
+
+
 def _moves(poly: NDArray[np.float64]) -> bool:
     return len(poly) > 1 and bool(np.any(poly[-1] != poly[0]) or len(poly) > 2)
-
-
-def _nearest_entry(
-    cells: list[CellPlan],
-    remaining: dict[int, list[int]],
-    here: NDArray[np.float64],
-    pending: NDArray[np.float64] | None,
-    current: int | None,
-    drv: Driver,
-) -> tuple[int, int, bool]:
-    """(cell, line, forward) to go to next: within the current cell the shortest Dubins
-    connection among the nearest lines, else the nearest line end of any cell."""
-    pool = remaining.get(current) if current is not None else None
-    keys = [(current, i) for i in pool] if pool else [(c, i) for c, lines in remaining.items() for i in lines]
-    ends = np.array([[*cells[c].lines[i].a, *cells[c].lines[i].b] for c, i in keys]).reshape(-1, 2, 2)
-    dist = np.hypot(*(ends - here[None, None, :]).transpose(2, 0, 1))  # K×2
-    flat = np.argsort(dist.ravel())[: 2 * CANDIDATES]
-    if not pool or pending is None:
-        k, e = divmod(int(flat[0]), 2)
-        return keys[k][0], keys[k][1], e == 0
-    p = _end_pose(pending)
-    best, choice = math.inf, (keys[0][0], keys[0][1], True)
-    for f in flat:
-        k, e = divmod(int(f), 2)
-        q = _start_pose(_ends(cells[keys[k][0]].lines[keys[k][1]], e == 0))
-        length = shortest_path(tuple(p), tuple(q), drv.radius).length
-        if length < best:
-            best, choice = length, (keys[k][0], keys[k][1], e == 0)
-    return choice
 
 
 def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -> NDArray[np.float64]:
     """Drive the pending line and turn onto the next one, pulling both ends back if the turn
     needs it; returns the next line as it will be driven (its start possibly moved in)."""
     l0, l1 = polyline.length(pending), polyline.length(nxt)
+    best: tuple[float, NDArray[np.float64], NDArray[np.float64], tuple[NDArray[np.float64], float]] | None = None
     for trim in TRIMS:
         t = trim * drv.radius
         if t > 0 and (2 * t > l0 or 2 * t > l1):
@@ -233,10 +202,13 @@ def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -
         end = polyline.cut(pending, 0.0, t) if t > 0 else pending
         begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
         got = drv.dubins(_end_pose(end), _start_pose(begin))
-        if got is not None:
-            drv.add_line(end)
-            drv.add_turn(*got)
-            return begin
+        if got is not None and (best is None or polyline.length(got[0][:, :2]) - 2 * t < best[0]):
+            best = (polyline.length(got[0][:, :2]) - 2 * t, end, begin, got)
+    if best is not None:
+        _, end, begin, got = best
+        drv.add_line(end)
+        drv.add_turn(*got)
+        return begin
     drv.add_line(pending)
     drv.go_to(_start_pose(nxt))
     return nxt

@@ -1,0 +1,171 @@
+"""Survey lines (core/lines): Dubins lengths, adaptive spacing, decomposition, the sweep
+evaluator and the whole lines plan against answers worked out by hand."""
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.decomposition import decompose, raster
+from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.pattern import plan_lines, plan_region
+from lakecover_planner.core.lines.spacing import line_offsets
+from lakecover_planner.core.lines.sweep import holidays, l_star, sweep_report, swept
+from lakecover_planner.core.passage import leg_is_clear
+from lakecover_planner.core.planner import make_plan
+from lakecover_planner.core.survey import make_survey
+
+RHO = 2.0
+
+
+@pytest.mark.parametrize(
+    ('goal', 'length', 'words'),
+    [
+        ((7.0, 0.0, 0.0), 7.0, None),  # straight ahead
+        ((RHO, RHO, math.pi / 2), math.pi * RHO / 2, None),  # a quarter circle to the left
+        ((RHO, RHO + 3.0, math.pi / 2), math.pi * RHO / 2 + 3.0, None),  # quarter circle, then 3 straight
+        ((0.0, 2 * RHO, math.pi), math.pi * RHO, None),  # half circle onto the neighbouring line
+        ((0.0, 4 * RHO, 0.0), 2 * math.pi * RHO, None),  # S-bend: two half circles
+        ((0.0, 0.0, math.pi), 7 * math.pi * RHO / 3, {'RLR', 'LRL'}),  # turn back on the spot: 7π/3, three arcs
+        ((0.0, -10.0, math.pi), math.pi * RHO + 10.0 - 2 * RHO, {'RSR'}),  # half circle right, 6 m back
+    ],
+)
+def test_dubins_lengths_between_known_poses(goal, length, words):
+    path = shortest_path((0.0, 0.0, 0.0), goal, RHO)
+    assert path.length == pytest.approx(length, rel=1e-9)
+    if words is not None:
+        assert path.word in words
+    end = path.poses_at(np.array([path.length]))[0]
+    assert end[:2] == pytest.approx(goal[:2], abs=1e-9)
+    assert math.cos(end[2] - goal[2]) == pytest.approx(1.0)
+
+
+def test_dubins_reaches_random_poses_and_never_bends_tighter_than_its_radius():
+    rng = np.random.default_rng(7)
+    for _ in range(300):
+        q0, q1 = tuple(rng.uniform(-10, 10, 3)), tuple(rng.uniform(-10, 10, 3))
+        path = shortest_path(q0, q1, RHO)
+        poses = path.sample(0.05)
+        assert poses[-1, :2] == pytest.approx(q1[:2], abs=1e-9)
+        assert math.cos(poses[-1, 2] - q1[2]) == pytest.approx(1.0)
+        assert np.all(polyline.bend_radii(poses[:, :2]) >= RHO * (1 - 1e-6))
+        # no shorter than the straight line, no longer than turning on the spot and driving
+        assert math.dist(q0[:2], q1[:2]) - 1e-9 <= path.length <= math.dist(q0[:2], q1[:2]) + 4 * math.pi * RHO
+
+
+def test_spacing_on_a_linear_slope_follows_the_hand_worked_sequence():
+    # ρ(v) = 2 + 0.1·v: line 0 at 0 + ρ(0) = 2; it sees up to e with e − 2 = 2 + 0.1e, e = 4/0.9;
+    # the next line sits at e + ρ(e) = 1.1e + 2 = 6.8889, then (v + 2)·1.1/0.9 + 2 = 12.8642, 20.1674, ...
+    v = np.arange(0.0, 60.0, 0.25)
+    got = line_offsets(v, 2.0 + 0.1 * v)
+    assert got[:4] == pytest.approx([2.0, 6.888889, 12.864198, 20.167353], abs=1e-6)
+    hand = [2.0]
+    while (hand[-1] + 2.0) / 0.9 < v[-1]:  # the last line's swath reaches the far edge
+        hand.append((hand[-1] + 2.0) * 1.1 / 0.9 + 2.0)
+    assert got == pytest.approx([*hand[:-1], min(hand[-1], v[-1])], abs=1e-9)
+
+
+def _pond(depth: np.ndarray, cell: float = 1.0) -> Bathymetry:
+    """Depths with row 0 at the top (north), land as NaN, cell centres from (cell/2, ...)."""
+    rows = depth.shape[0]
+    return Bathymetry(depth, cell / 2, cell * (rows - 0.5), cell, -cell, None, 'pond')
+
+
+def test_constant_depth_gives_parallel_lines_spaced_2r_times_one_minus_overlap():
+    depth = np.full((102, 202), 10.0)
+    depth[[0, -1], :] = np.nan
+    depth[:, [0, -1]] = np.nan
+    survey = make_survey(_pond(depth), half_angle_deg=30.0)
+    r = 10.0 * math.tan(math.radians(30.0))
+    cells = plan_lines(survey, overlap=0.1, turn_radius=3.0)
+    lines = [ln for c in cells for ln in c.lines]
+    assert len(cells) == 1 and len({ln.phi for ln in lines}) == 1  # one direction: parallel lines
+    offsets = np.array([ln.offset for ln in lines])
+    assert np.diff(offsets)[:-1] == pytest.approx(2 * r * 0.9, rel=1e-12)  # the last one stops at the edge
+    assert np.diff(offsets)[-1] <= 2 * r * 0.9
+    (along_x,) = plan_region(survey, 0.0, 0.1, 3.0)[0]
+    assert along_x.lines[0].offset == pytest.approx(1.5 + 0.9 * r)  # bottom row centre (y = 1.5) plus ρ
+    assert np.diff([ln.offset for ln in along_x.lines])[:-1] == pytest.approx(2 * r * 0.9, rel=1e-12)
+    seen = np.logical_or.reduce([swept(survey, ln.polyline()) for ln in along_x.lines])
+    assert sweep_report(survey, seen).coverage == 1.0  # the lines alone, without their turns, see every cell
+
+
+def test_slope_along_y_gives_the_hand_worked_offsets():
+    rows = 122
+    y = 1.0 * (rows - 0.5) - np.arange(rows)  # cell-centre y of every row (top row first)
+    depth = np.repeat((2.0 + 0.25 * y)[:, None], 62, axis=1)
+    depth[[0, -1], :] = np.nan
+    depth[:, [0, -1]] = np.nan
+    survey = make_survey(_pond(depth), half_angle_deg=45.0)  # r = depth
+    (cell,) = plan_region(survey, 0.0, overlap=0.0, turn_radius=1.0)[0]  # lines along the depth contours
+    a, b = 2.0, 0.25  # ρ(v) = a + b·v with v = y
+    hand = [1.5 + (a + b * 1.5)]  # bottom row centre y = 1.5, seen from the first line
+    while (hand[-1] + a) / (1 - b) < 120.5:
+        hand.append((hand[-1] + a) * (1 + b) / (1 - b) + a)
+    hand[-1] = min(hand[-1], 120.5)
+    assert [ln.offset for ln in cell.lines] == pytest.approx(hand, abs=1e-9)
+
+
+def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(tmp_path):
+    depth = np.full((90, 120), 6.0)
+    depth[[0, -1], :] = 0.0
+    depth[:, [0, -1]] = 0.0
+    depth[35:55, 50:70] = 0.0  # an island in the middle
+    depth[10:16, 15:25] = 1.0  # a shoal shallower than the navigation depth
+    np.save(tmp_path / 'pond.npy', depth)
+    plan = make_plan(
+        {
+            'bathymetry': str(tmp_path / 'pond.npy'),
+            'half_angle_deg': 30.0,
+            'min_depth': 2.0,
+            'mode': 'lines',
+            'turn_radius': 3.0,
+            'start_x': 3.0,
+            'start_y': 3.0,
+        }
+    )
+    survey = plan.survey
+    # along x the island splits the water into a part below it, one on each side and one above
+    assert len(decompose(raster(survey, 0.0).surveyed)) >= 4
+    assert plan.coverage.coverage == 1.0 and plan.coverage.unseen_cells == 0
+    assert plan.path[0] == pytest.approx([3.0, 3.0])
+    for a, b in itertools.pairwise(plan.path):
+        assert leg_is_clear(survey, survey.navigable, a, b)  # never over the island, the shoal or the shore
+    rows, cols = survey.bathy.cell_of(plan.path[:, 0], plan.path[:, 1])
+    assert np.all(survey.bathy.depth[rows, cols] >= 2.0)
+    rep = plan.report()
+    assert rep['path_length'] == pytest.approx(polyline.length(plan.path))
+    assert rep['survey_time_s'] == pytest.approx(rep['path_length'] / 1.5)
+    if rep['sharp_corners'] == 0:
+        assert rep['min_turn_radius'] >= 3.0 * (1 - 1e-6)
+
+
+def test_sweep_evaluator_agrees_with_a_hand_computed_sweep():
+    depth = np.full((11, 11), 1.5)
+    bathy = Bathymetry(depth, 0.0, 10.0, 1.0, -1.0, None, 'flat')  # centres at integer x, y in 0..10
+    survey = make_survey(bathy, half_angle_deg=45.0)  # r = 1.5 everywhere
+    seen = swept(survey, np.array([[2.5, 5.0], [7.5, 5.0]]))
+    # y = 5: distance to the segment is the distance past its ends, ≤ 1.5 for x = 1 … 9 (x = 1 on the rim);
+    # y = 4, 6: (2.5 − x)² + 1 ≤ 2.25 needs x ≥ 1.38, and x ≤ 8.62, so x = 2 … 8; no other row is within 1.5
+    hand = np.zeros_like(seen)
+    rows = {5: range(1, 10), 4: range(2, 9), 6: range(2, 9)}
+    for yy, xs in rows.items():
+        for xx in xs:
+            hand[10 - yy, xx] = True
+    assert np.array_equal(seen, hand)
+    rep = sweep_report(survey, seen)
+    assert rep.unseen_cells == 121 - 23 and rep.coverage == pytest.approx(23 / 121)
+    assert rep.l_star == pytest.approx(121 / 3.0) == l_star(survey)
+
+
+def test_holiday_check_flags_the_gap_between_two_lines_too_far_apart():
+    depth = np.full((11, 11), 1.5)
+    survey = make_survey(Bathymetry(depth, 0.0, 10.0, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0)
+    # lines along y = 2 and y = 8 see rows within 1.5 of them: y = 1…3 and 7…9; rows 4, 5, 6 are a gap
+    path = np.array([[0.0, 2.0], [10.0, 2.0], [10.0, 8.0], [0.0, 8.0]])
+    gaps = holidays(survey, swept(survey, np.array([path[0], path[1]])) | swept(survey, path[2:]))
+    assert [h.cells for h in gaps] == [33, 11, 11]  # y = 4…6 between the lines, y = 0 and y = 10 outside them
+    assert gaps[0].y == pytest.approx(5.0)

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.bathymetry import Bathymetry, load_bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.decomposition import decompose, raster
 from lakecover_planner.core.lines.dubins import shortest_path
@@ -169,3 +169,57 @@ def test_holiday_check_flags_the_gap_between_two_lines_too_far_apart():
     gaps = holidays(survey, swept(survey, np.array([path[0], path[1]])) | swept(survey, path[2:]))
     assert [h.cells for h in gaps] == [33, 11, 11]  # y = 4…6 between the lines, y = 0 and y = 10 outside them
     assert gaps[0].y == pytest.approx(5.0)
+
+
+def test_lines_mode_writes_every_output(tmp_path, capsys):
+    from lakecover_common.bag import read_bag
+    from lakecover_planner.cli import main
+    from lakecover_planner.core.bathymetry import write_depth_geotiff
+
+    d = np.full((40, 60), 4.0)
+    d[:, :3] = 1.0
+    d[0, :] = 0.0
+    tif = tmp_path / 'pond.tif'
+    write_depth_geotiff(tif, d, 'EPSG:32617', (481500.0, 3767680.0), 2.0, nodata=-1.0)
+    out = tmp_path / 'plan'
+    argv = [
+        tif,
+        '--mode',
+        'lines',
+        '--half-angle-deg',
+        30,
+        '--min-depth',
+        2,
+        '--turn-radius',
+        4,
+        '--start',
+        481510,
+        3767610,
+    ]
+    code = main([str(a) for a in [*argv, '--out', out, '--quiet']])
+    stdout = capsys.readouterr().out
+    assert code == 0 and 'coverage 100.00 %' in stdout
+    import json
+
+    doc = json.loads((out / 'plan.json').read_text())
+    rep = doc['report']
+    assert rep['mode'] == 'lines' and rep['coverage'] == 1.0 and rep['unseen_cells'] == 0
+    assert len(doc['path']) == len(doc['path_lonlat']) and doc['path'][0] == pytest.approx(doc['start'])
+    assert rep['survey_time_s'] == pytest.approx(rep['path_length'] / 1.5)
+    assert rep['path_length'] == pytest.approx(polyline.length(np.asarray(doc['path'])))
+    steps = np.hypot(*np.diff(np.asarray(doc['path']), axis=0).T)
+    assert steps.max() <= rep['path_spacing'] + 1e-5  # sampled at the set spacing (plan.json rounds to 1e-6)
+    survey = make_survey(load_bathymetry(tif), half_angle_deg=30.0, min_depth=2.0)
+    for a, b in itertools.pairwise(np.asarray(doc['path'])):
+        assert leg_is_clear(survey, survey.navigable, a, b)  # off the shelf shallower than 2 m and the shore
+    gj = json.loads((out / 'plan.geojson').read_text())
+    kinds = [f['properties']['kind'] for f in gj['features']]
+    assert kinds.count('line') == kinds.count('swath') == rep['lines'] > 0 and kinds.count('path') == 1
+    ring = next(f for f in gj['features'] if f['properties']['kind'] == 'swath')['geometry']['coordinates'][0]
+    assert ring[0] == ring[-1] and -82 < ring[0][0] < -81 and 34 < ring[0][1] < 34.1
+    mission = (out / 'mission.waypoints').read_text().splitlines()
+    assert mission[0] == 'QGC WPL 110' and len(mission) == 2 + sum(doc_wp > 0 for doc_wp in doc['waypoints'])
+    msgs = {m.topic: m.msg for m in read_bag(out / 'plan_bag')}
+    assert len(msgs['/lakecover/path'].poses) == len(doc['path'])
+    assert msgs['/diagnostics'].status[0].message.startswith(f'{rep["lines"]} survey lines')
+    assert (out / 'plan.png').stat().st_size > 10_000

@@ -25,7 +25,7 @@ from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.survey import Survey
 
 DIRECTIONS = 12  # line directions tried, evenly over 180°, then refined around the best
-REFINE_STEPS = 3  # halvings of the direction step around the best (to 1.9°)
+REFINE_STEPS = 3  # halvings of the direction step around the best (to 1.9°), for a whole area
 BAND_RATIO = 1.6  # footprint radius ratio between depth bands
 BAND_SMOOTH_CELLS = 3.0  # the radius is smoothed this much (σ, cells) before banding
 
@@ -60,9 +60,10 @@ class CellPlan:
 
 
 def lines_of_cell(
-    survey: Survey, ras: Raster, cell: Cell, overlap: float, turn_radius: float, cell_id: int = 0
+    survey: Survey, ras: Raster, cell: Cell, overlap: float, turn_radius: float, check: bool = True
 ) -> CellPlan:
-    """Lines across one boustrophedon cell, spaced so neighbouring swath edges meet."""
+    """Lines across one boustrophedon cell, spaced so neighbouring swath edges meet; with
+    ``check``, each is shortened until it stays on navigable water (skipped for costing)."""
     f = ras.frame
     v = f.v0 + f.h * cell.rows
     rho = np.array([np.nanmin(ras.radius[j, a : b + 1]) for j, a, b in zip(cell.rows, cell.lo, cell.hi, strict=True)])
@@ -79,10 +80,10 @@ def lines_of_cell(
         if len(run):
             lo, hi = max(lo, int(starts[run[0]])), min(hi, int(ends[run[0]]))
         ends_xy = f.to_xy(np.array([f.u0 + f.h * lo, f.u0 + f.h * hi]), np.array([vk, vk]))
-        seg = _clear_segment(survey, ends_xy[0], ends_xy[1], f.h)
+        seg = _clear_segment(survey, ends_xy[0], ends_xy[1], f.h) if check else (ends_xy[0], ends_xy[1])
         if seg is not None:
             a, b = seg
-            lines.append(SurveyLine((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), cell_id, f.phi, float(vk)))
+            lines.append(SurveyLine((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 0, f.phi, float(vk)))
     spacing = np.diff(offsets).mean() if len(offsets) > 1 else 0.0
     turn = max(math.pi * turn_radius, float(spacing))
     return CellPlan(lines, sum(ln.length for ln in lines) + turn * len(lines), f.phi)
@@ -104,11 +105,16 @@ def _clear_segment(
 
 
 def plan_region(
-    survey: Survey, phi: float, overlap: float, turn_radius: float, within: NDArray[np.bool_] | None = None
+    survey: Survey,
+    phi: float,
+    overlap: float,
+    turn_radius: float,
+    within: NDArray[np.bool_] | None = None,
+    check: bool = True,
 ) -> tuple[list[CellPlan], float]:
     """Every cell's lines for one direction over the surveyed cells (of ``within``), and the total cost."""
     ras = raster(survey, phi, within)
-    plans = [lines_of_cell(survey, ras, c, overlap, turn_radius) for c in decompose(ras.surveyed)]
+    plans = [lines_of_cell(survey, ras, c, overlap, turn_radius, check) for c in decompose(ras.surveyed)]
     return plans, sum(p.cost for p in plans)
 
 
@@ -146,26 +152,25 @@ def depth_bands(survey: Survey, area: NDArray[np.bool_], ratio: float) -> list[N
 
 
 def _best_direction(
-    survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float
-) -> tuple[float, list[CellPlan], float]:
-    """The direction (coarse grid, then halved steps around the best) with the cheapest lines over ``mask``."""
+    survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float, refine: int
+) -> tuple[float, list[CellPlan]]:
+    """The direction (coarse grid, then ``refine`` halved steps around the best) with the cheapest
+    lines over ``mask``, and those lines (checked against navigable water)."""
     step = math.pi / DIRECTIONS
-    trials = {
-        phi: plan_region(survey, phi, overlap, turn_radius, mask) for phi in (step * i for i in range(DIRECTIONS))
-    }
-    best = min(trials, key=lambda p: trials[p][1])
-    for _ in range(REFINE_STEPS):
+    cost = {phi: plan_region(survey, phi, overlap, turn_radius, mask, False)[1] for phi in np.arange(DIRECTIONS) * step}
+    best = min(cost, key=cost.__getitem__)
+    for _ in range(refine):
         step /= 2
         for phi in ((best - step) % math.pi, (best + step) % math.pi):
-            trials[phi] = plan_region(survey, phi, overlap, turn_radius, mask)
-        best = min(trials, key=lambda p: trials[p][1])
-    return best, *trials[best]
+            cost[phi] = plan_region(survey, phi, overlap, turn_radius, mask, False)[1]
+        best = min(cost, key=cost.__getitem__)
+    return float(best), plan_region(survey, float(best), overlap, turn_radius, mask)[0]
 
 
 def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float) -> list[CellPlan]:
     if not mask.any():
         return []
-    phi0, plans0, _ = _best_direction(survey, mask, overlap, turn_radius)
+    phi0, plans0 = _best_direction(survey, mask, overlap, turn_radius, REFINE_STEPS)
     if len(plans0) <= 1:
         return [p for p in plans0 if p.lines]
     labels = _cell_labels(survey, phi0, mask)
@@ -173,7 +178,7 @@ def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_rad
     for cid in range(int(labels.max()) + 1):
         cell = labels == cid
         if cell.any():
-            _, plans, _ = _best_direction(survey, cell, overlap, turn_radius)
+            _, plans = _best_direction(survey, cell, overlap, turn_radius, 0)
             out.extend(p for p in plans if p.lines)
     return out
 

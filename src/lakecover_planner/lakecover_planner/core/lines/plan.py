@@ -143,15 +143,15 @@ def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64
     return xy[picks]
 
 
-def line_pattern(
+def line_patterns(
     survey: Survey, overlap: float, turn_radius: float, start: tuple[float, float] | None, say: Callable[[str], None]
-) -> list[CellPlan]:
-    """Shore rings (as many as pay off, of ``RING_COUNTS``) and straight lines over the rest, by cells."""
+) -> list[list[CellPlan]]:
+    """Candidate line patterns, by cells: for each of ``RING_COUNTS``, that many shore rings and
+    straight lines over the rest."""
     xmin, ymin, _, _ = survey.bathy.bounds()
     anchor = start or (xmin, ymin)
     small = max(MIN_REST_CELLS, (2.0 * survey.r_min / abs(survey.bathy.dx)) ** 2)
-    best: list[CellPlan] = []
-    best_cost = math.inf
+    out = []
     for count in RING_COUNTS:
         rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor)
         rest = _without_small_patches(survey.surveyed & ~seen, small)
@@ -162,12 +162,9 @@ def line_pattern(
             ]
             ring_cost = sum(polyline.length(p) for p in rings) + math.pi * turn_radius * len(rings)
             cells = [*cells, CellPlan(ring_lines, ring_cost, math.nan)]
-        cost = sum(c.cost for c in cells)
-        straight = sum(len(c.lines) for c in cells) - len(rings)
-        say(f'{len(rings)} shore ring pieces and {straight} straight lines: cost {cost:.4g}')
-        if cost < best_cost:
-            best, best_cost = cells, cost
-    return best
+        say(f'{len(rings)} shore ring pieces and {sum(len(c.lines) for c in cells) - len(rings)} straight lines')
+        out.append(cells)
+    return out
 
 
 def _without_small_patches(mask: NDArray[np.bool_], cells: float) -> NDArray[np.bool_]:
@@ -181,15 +178,15 @@ def _without_small_patches(mask: NDArray[np.bool_], cells: float) -> NDArray[np.
     return keep[labels]
 
 
-def plan_lines_path(
-    opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, say: Callable[[str], None]
-) -> tuple[Driver, NDArray[np.bool_], list[Holiday], float]:
-    """Lines, the drivable path through them and its repair runs; the seen mask and the
-    holidays the sweep left before repair."""
-    rho = opts['turn_radius']
-    cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
-    step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
-    cells = line_pattern(survey, opts['overlap'], rho, start, say)
+def _drive_and_repair(
+    survey: Survey,
+    cells: list[CellPlan],
+    start: tuple[float, float] | None,
+    rho: float,
+    step: float,
+    say: Callable[[str], None],
+) -> tuple[Driver, NDArray[np.bool_], list[Holiday]]:
+    """The drivable path through the lines, with repair runs to any holiday it leaves."""
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
     seen = swept(survey, drv.drive.arrays()[0])
@@ -198,13 +195,32 @@ def plan_lines_path(
         pts = repair_points(survey, seen)
         if len(pts) == 0:
             break
-        say(f'{len(before)} holidays: {len(pts)} repair points')
+        say(f'{len(holidays(survey, seen))} holidays: {len(pts)} repair points')
         here = drv.drive.pose()
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
             drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]))
         seen = swept(survey, drv.drive.arrays()[0])
+    return drv, seen, before
+
+
+def plan_lines_path(
+    opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, say: Callable[[str], None]
+) -> tuple[Driver, NDArray[np.bool_], list[Holiday], float]:
+    """Lines, the drivable path through them and its repair runs (the shortest of the candidate
+    patterns, each driven in full); the seen mask and the holidays the sweep left before repair."""
+    rho = opts['turn_radius']
+    cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
+    best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None
+    for cells in line_patterns(survey, opts['overlap'], rho, start, say):
+        got = _drive_and_repair(survey, cells, start, rho, step, say)
+        if best is None or got[0].drive.length() < best[0].drive.length():
+            best = got
+    assert best is not None
+    drv, seen, before = best
+    say(f'kept the pattern with {len(drv.drive.lines)} lines: path {drv.drive.length():.6g}')
     if opts['closed'] and start is not None:
         drv.go_to(np.array([start[0], start[1], drv.drive.pose()[2]]))
     return drv, seen, before, step

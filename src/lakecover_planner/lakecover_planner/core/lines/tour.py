@@ -51,6 +51,12 @@ class Drive:
             self.kind.append(np.full(len(poses), kind, dtype=np.int8))
             self.waypoint.append(waypoints)
 
+    def length(self) -> float:
+        """Length of the path so far (grid units)."""
+        return float(sum(polyline.length(xy) for xy in self.xy)) + sum(
+            float(np.hypot(*(b[0] - a[-1]))) for a, b in itertools.pairwise(self.xy)
+        )
+
     def pose(self) -> NDArray[np.float64]:
         return np.array([*self.xy[-1][-1], self.yaw[-1][-1]])
 

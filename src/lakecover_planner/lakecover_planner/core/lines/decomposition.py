@@ -58,12 +58,18 @@ class Cell:
         return int(np.sum(self.hi - self.lo + 1))
 
 
-def raster(survey: Survey, phi: float, within: NDArray[np.bool_] | None = None) -> Raster:
-    """The survey masks on a raster turned to φ, over the surveyed cells (of ``within`` if given)."""
+Cells = NDArray[np.bool_] | tuple[NDArray[np.intp], NDArray[np.intp]]  # a grid mask, or (rows, cols)
+
+
+def raster(survey: Survey, phi: float, within: Cells | None = None) -> Raster:
+    """The survey masks on a raster turned to φ, over the surveyed cells (of ``within`` if given:
+    a grid mask, or the rows and columns of the cells, which is quicker for a small part)."""
     b = survey.bathy
     h = min(abs(b.dx), abs(b.dy))
-    mask = survey.surveyed if within is None else within
-    rows, cols = np.nonzero(mask)
+    rows, cols = np.nonzero(survey.surveyed if within is None else within) if not isinstance(within, tuple) else within
+    r0, c0 = int(rows.min()), int(cols.min())
+    local = np.zeros((int(rows.max()) - r0 + 1, int(cols.max()) - c0 + 1), dtype=bool)
+    local[rows - r0, cols - c0] = True
     xy = b.centres(rows, cols)
     c, s = math.cos(phi), math.sin(phi)
     u = xy[:, 0] * c + xy[:, 1] * s
@@ -79,9 +85,11 @@ def raster(survey: Survey, phi: float, within: NDArray[np.bool_] | None = None) 
     xmin, ymin, xmax, ymax = b.bounds()
     inside = (px >= xmin) & (px <= xmax) & (py >= ymin) & (py <= ymax)
     r, cc = b.cell_of(px, py)
-    return Raster(
-        frame, inside & mask[r, cc], inside & survey.navigable[r, cc], np.where(inside, survey.radius[r, cc], np.nan)
-    )
+    lr, lc = r - r0, cc - c0
+    ok = inside & (lr >= 0) & (lr < local.shape[0]) & (lc >= 0) & (lc < local.shape[1])
+    member = np.zeros_like(ok)
+    member[ok] = local[lr[ok], lc[ok]]
+    return Raster(frame, member, inside & survey.navigable[r, cc], np.where(inside, survey.radius[r, cc], np.nan))
 
 
 def _runs(row: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
@@ -95,8 +103,12 @@ def decompose(mask: NDArray[np.bool_]) -> list[Cell]:
     cells: list[list[tuple[int, int, int]]] = []
     prev_lo = prev_hi = np.zeros(0, dtype=np.intp)
     prev_cell: list[int] = []
+    d = np.diff(np.pad(mask, ((0, 0), (1, 1))).view(np.int8), axis=1)
+    sr, sc = np.nonzero(d == 1)  # row-major: runs in row order, left to right
+    _, ec = np.nonzero(d == -1)
+    bounds = np.searchsorted(sr, np.arange(mask.shape[0] + 1))
     for j in range(mask.shape[0]):
-        lo, hi = _runs(mask[j])
+        lo, hi = sc[bounds[j] : bounds[j + 1]], ec[bounds[j] : bounds[j + 1]] - 1
         # run i of this row overlaps run k of the previous row when lo_i <= hi_k and lo_k <= hi_i
         ov = (lo[:, None] <= prev_hi[None, :]) & (prev_lo[None, :] <= hi[:, None])
         up = ov.sum(axis=1)

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.decomposition import Cell, Raster, _runs, decompose, raster
+from lakecover_planner.core.lines.decomposition import Cell, Cells, Raster, _runs, decompose, raster
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.survey import Survey
@@ -109,7 +109,7 @@ def plan_region(
     phi: float,
     overlap: float,
     turn_radius: float,
-    within: NDArray[np.bool_] | None = None,
+    within: Cells | None = None,
     check: bool = True,
 ) -> tuple[list[CellPlan], float]:
     """Every cell's lines for one direction over the surveyed cells (of ``within``), and the total cost."""
@@ -152,7 +152,7 @@ def depth_bands(survey: Survey, area: NDArray[np.bool_], ratio: float) -> list[N
 
 
 def _best_direction(
-    survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_radius: float, refine: int
+    survey: Survey, mask: Cells, overlap: float, turn_radius: float, refine: int
 ) -> tuple[float, list[CellPlan]]:
     """The direction (coarse grid, then ``refine`` halved steps around the best) with the cheapest
     lines over ``mask``, and those lines (checked against navigable water)."""
@@ -174,11 +174,14 @@ def _plan_area(survey: Survey, mask: NDArray[np.bool_], overlap: float, turn_rad
     if len(plans0) <= 1:
         return [p for p in plans0 if p.lines]
     labels = _cell_labels(survey, phi0, mask)
+    flat = np.flatnonzero(labels >= 0)
+    flat = flat[np.argsort(labels.ravel()[flat], kind='stable')]
+    counts = np.bincount(labels.ravel()[flat])
     out: list[CellPlan] = []
-    for cid in range(int(labels.max()) + 1):
-        cell = labels == cid
-        if cell.any():
-            _, plans = _best_direction(survey, cell, overlap, turn_radius, 0)
+    for cell in np.split(flat, np.cumsum(counts)[:-1]):
+        if len(cell):
+            rc = np.unravel_index(cell, labels.shape)
+            _, plans = _best_direction(survey, (rc[0], rc[1]), overlap, turn_radius, 0)
             out.extend(p for p in plans if p.lines)
     return out
 

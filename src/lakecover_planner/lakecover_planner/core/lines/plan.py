@@ -30,6 +30,7 @@ from lakecover_planner.core.survey import Survey
 
 REPAIR_ROUNDS = 2
 RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
+LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
@@ -147,12 +148,13 @@ def line_patterns(
     survey: Survey, overlap: float, turn_radius: float, start: tuple[float, float] | None, say: Callable[[str], None]
 ) -> list[list[CellPlan]]:
     """Candidate line patterns, by cells: for each of ``RING_COUNTS``, that many shore rings and
-    straight lines over the rest."""
+    straight lines over the rest (large plans only try the last)."""
     xmin, ymin, _, _ = survey.bathy.bounds()
     anchor = start or (xmin, ymin)
     small = max(MIN_REST_CELLS, (2.0 * survey.r_min / abs(survey.bathy.dx)) ** 2)
     out = []
-    for count in RING_COUNTS:
+    counts = RING_COUNTS if survey.surveyed.sum() <= LARGE_PLAN_CELLS else RING_COUNTS[-1:]
+    for count in counts:
         rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor)
         rest = _without_small_patches(survey.surveyed & ~seen, small)
         cells = plan_lines(survey, overlap, turn_radius, within=rest) if rest.any() else []

@@ -54,8 +54,9 @@ def shore_rings(
         new = [p for line in gen.lines(0.0) for p in _pieces(survey, np.asarray(line), turn_radius, anchor)]
         if not new:
             break
+        near = todo & (dist <= float(reach[todo].max()) + survey.r_max + 2 * h)  # all a ring can see
         for p in new:
-            seen |= swept(survey, p)
+            seen |= swept(survey, p, near)
         pieces.extend(new)
     return pieces, seen
 

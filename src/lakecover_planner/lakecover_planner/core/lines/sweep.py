@@ -2,71 +2,54 @@
 footprint radius, ``distance(cell centre, path) ≤ (depth − draft)·tanθ`` (the swath of a
 moving downward-looking sensor is the union of its footprints along the path).
 
-The path is a polyline (the drivable path as sampled); each piece of it is compared with the
-grid cells in a window around it. A holiday is a connected patch of surveyed cells left
+The path is a polyline (the drivable path as sampled). A holiday is a connected patch of surveyed cells left
 unseen, between neighbouring lines or at a line's end.
 """
 
 from __future__ import annotations
 
-import itertools
-import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
-from lakecover_planner.core.coverage import window_slices
 from lakecover_planner.core.survey import Survey
 
-SEGMENTS_PER_BATCH = 64  # polyline segments compared with one window at a time
+SAMPLES_PER_CELL = 4  # the path is sampled this many times per cell step for the distance query
 
 
-def swept(survey: Survey, path: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """Grid-shaped mask of the surveyed cells seen from the polyline ``path`` (N×2, grid units)."""
+def swept(survey: Survey, path: NDArray[np.float64], candidates: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
+    """Grid-shaped mask of the surveyed cells (of ``candidates`` if given) seen from the polyline
+    ``path`` (N×2, grid units).
+
+    The path is sampled every δ = cell/4 (its vertices kept) and each cell's distance is taken to
+    the nearest sample: never less than the distance to the path itself, so a cell counted as
+    seen is seen (a cell on the very rim may be missed, by at most δ²/(8r)).
+    """
     pts = np.asarray(path, dtype=np.float64).reshape(-1, 2)
     seen = np.zeros(survey.surveyed.shape, dtype=bool)
     if len(pts) == 0:
         return seen
-    if len(pts) == 1:
-        pts = np.vstack([pts, pts])
-    pts = _split_long(pts, max(4.0 * survey.r_max, 8.0 * abs(survey.bathy.dx)))
-    b = survey.bathy
-    r2 = np.where(np.isnan(survey.radius), -1.0, survey.radius**2 * (1.0 + 1e-9))  # the rim counts
-    for i0 in range(0, len(pts) - 1, SEGMENTS_PER_BATCH):
-        seg = pts[i0 : i0 + SEGMENTS_PER_BATCH + 1]
-        lo, hi = seg.min(axis=0), seg.max(axis=0)
-        centre = 0.5 * (lo + hi)
-        reach = 0.5 * float(np.hypot(*(hi - lo))) + survey.r_max
-        rs, cs = window_slices(survey, float(centre[0]), float(centre[1]), reach)
-        ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
-        xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
-        d2 = _distance2(xs, ys, seg)
-        seen[rs, cs] |= d2 <= r2[rs, cs]
-    return seen & survey.surveyed
+    delta = min(abs(survey.bathy.dx), abs(survey.bathy.dy)) / SAMPLES_PER_CELL
+    pts = _densify(pts, delta)
+    mask = survey.surveyed if candidates is None else survey.surveyed & candidates
+    rows, cols = np.nonzero(mask)
+    d, _ = cKDTree(pts).query(survey.bathy.centres(rows, cols), distance_upper_bound=survey.r_max * (1 + 1e-9))
+    r = survey.radius[rows, cols]
+    hit = d <= r * (1.0 + 1e-9)  # the rim counts
+    seen[rows[hit], cols[hit]] = True
+    return seen
 
 
-def _split_long(pts: NDArray[np.float64], piece: float) -> NDArray[np.float64]:
-    """The polyline with long segments cut into pieces of at most ``piece`` (so windows stay small)."""
-    out = [pts[:1]]
-    for a, b in itertools.pairwise(pts):
-        n = max(1, math.ceil(float(np.hypot(*(b - a))) / piece))
-        t = np.linspace(0.0, 1.0, n + 1)[1:, None]
-        out.append(a[None, :] + t * (b - a)[None, :])
-    return np.vstack(out)
-
-
-def _distance2(xs: NDArray[np.float64], ys: NDArray[np.float64], seg: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Squared distance from every grid point (ys × xs) to the polyline ``seg``."""
-    best = np.full((len(ys), len(xs)), np.inf)
-    px, py = xs[None, :], ys[:, None]
-    for a, b in itertools.pairwise(seg):
-        d = b - a
-        ll = float(d @ d)
-        t = 0.0 if ll == 0.0 else np.clip(((px - a[0]) * d[0] + (py - a[1]) * d[1]) / ll, 0.0, 1.0)
-        np.minimum(best, (px - a[0] - t * d[0]) ** 2 + (py - a[1] - t * d[1]) ** 2, out=best)
-    return best
+def _densify(pts: NDArray[np.float64], delta: float) -> NDArray[np.float64]:
+    """The polyline's vertices with points every ``delta`` or less added along each segment."""
+    seg = np.diff(pts, axis=0)
+    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / delta).astype(np.intp))
+    owner = np.repeat(np.arange(len(seg)), n)
+    t = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / n[owner]
+    return np.vstack([pts[owner] + t[:, None] * seg[owner], pts[-1:]])
 
 
 @dataclass(frozen=True)

@@ -1,7 +1,8 @@
 """Survey lines: a continuous, depth-adaptive covering path for a sensor that logs while the boat moves.
 
 ``decomposition`` (boustrophedon cells on a raster turned to the line direction), ``spacing``
-(line offsets whose swath edges meet), ``pattern`` (cells, direction per cell, lines),
-``dubins`` (turning-radius-limited connections), ``tour`` (lines ordered and joined into the
-drivable path), ``sweep`` (coverage of the continuous sweep, holidays), ``plan`` (the pipeline).
+(line offsets whose swath edges meet), ``pattern`` (cells, a direction per cell, straight
+lines), ``rings`` (shore-following lines), ``dubins`` (turning-radius-limited connections),
+``order`` (the driving order), ``tour`` (lines joined into the drivable path), ``sweep``
+(coverage of the continuous sweep, holidays), ``polyline`` (helpers), ``plan`` (the pipeline).
 """

@@ -36,7 +36,7 @@ SAMPLES: dict[str, Sample] = {
     'thesis': Sample(
         'thesis',
         'f(x,y) = 1/2 sin(5x+8y) - 1 on the unit square (thesis 2.2)',
-        {'half_angle_deg': 2.3, 'min_depth': 0.0},
+        {'half_angle_deg': 2.3, 'min_depth': 0.0, 'turn_radius': 0.01},  # the unit square: ρ = 1 % of its side
     ),
     'lake': Sample(
         'lake',

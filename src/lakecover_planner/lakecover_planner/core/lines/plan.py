@@ -202,7 +202,7 @@ def _drive_and_repair(
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]))
+            drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]), free_heading=True)
         seen = swept(survey, drv.drive.arrays()[0])
     return drv, seen, before
 

@@ -27,6 +27,7 @@ from lakecover_planner.core.survey import Survey
 
 TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
 LINE, TURN = 0, 1  # sample kinds
+HEADINGS = 8  # directions tried where the heading at a point is free
 
 
 @dataclass
@@ -100,27 +101,39 @@ class Driver:
         self.drive.add(poses, TURN, wp)
         self.drive.turning_length += turning
 
-    def go_to(self, q: NDArray[np.float64]) -> None:
-        """From the current pose to pose Q: a Dubins curve if it stays on water, else the water path."""
-        p = self.drive.pose()
-        got = self.dubins(p, q)
+    def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
+        """From the current pose to pose Q: a Dubins curve if it stays on water, else along the
+        water path, with Dubins pieces between its pass points (each passed in whichever of
+        ``HEADINGS`` directions gives the shortest piece on water) and straight legs where none
+        stays on water. With ``free_heading`` Q's heading is free too."""
+        got = self._reach(q, free_heading)
         if got is not None:
             self.add_turn(*got)
             return
-        a, b = p[:2], q[:2]
+        a, b = self.drive.pose()[:2], q[:2]
         pts = [a] if leg_is_clear(self.survey, self.nav, a, b) else [a, *water_leg(self.survey, self.nav, a, b)]
         pts.append(b)
-        yaws = [p[2]]
-        yaws += [math.atan2(n[1] - m[1], n[0] - m[0]) for m, n in itertools.pairwise(pts[1:])]
-        yaws.append(q[2])
-        poses = [np.array([*pt, y]) for pt, y in zip(pts, yaws, strict=True)]
-        for u, w in itertools.pairwise(poses):
-            got = self.dubins(u, w)
+        for i in range(1, len(pts)):
+            last = i == len(pts) - 1
+            m, n = pts[i - 1], pts[i] if last else pts[i + 1]
+            yaw = q[2] if last else math.atan2(n[1] - pts[i][1], n[0] - pts[i][0])
+            target = np.array([*pts[i], yaw])
+            got = self._reach(target, free_heading or not last)
             if got is None:
                 self.drive.sharp_corners += 1
-                self.add_turn(self.straight(u, w), 0.0)
+                self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0)
             else:
                 self.add_turn(*got)
+
+    def _reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
+        """The shortest Dubins piece on water from the current pose to Q (any of ``HEADINGS`` if ``free``)."""
+        p = self.drive.pose()
+        best = None
+        for k in range(HEADINGS if free else 1):
+            got = self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))
+            if got is not None and (best is None or polyline.length(got[0][:, :2]) < polyline.length(best[0][:, :2])):
+                best = got
+        return best
 
     def add_line(self, poly: NDArray[np.float64]) -> None:
         """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""

@@ -5,7 +5,8 @@ water it crosses, so lines should not run from deep water into the shallows), ea
 decomposed into boustrophedon cells along the direction whose lines come out shortest, and
 each cell is planned again in every direction (split further where it is not monotone in
 it), keeping the shortest. Cost = line
-length plus one turn per line (π·turn radius, or the spacing where that is wider).
+length plus the turns of a boustrophedon over them (each the gap between the line ends it
+joins, at least π·turn radius).
 """
 
 from __future__ import annotations
@@ -84,9 +85,20 @@ def lines_of_cell(
         if seg is not None:
             a, b = seg
             lines.append(SurveyLine((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 0, f.phi, float(vk)))
-    spacing = np.diff(offsets).mean() if len(offsets) > 1 else 0.0
-    turn = max(math.pi * turn_radius, float(spacing))
-    return CellPlan(lines, sum(ln.length for ln in lines) + turn * len(lines), f.phi)
+    return CellPlan(lines, sum(ln.length for ln in lines) + _turns_cost(lines, turn_radius), f.phi)
+
+
+def _turns_cost(lines: list[SurveyLine], turn_radius: float) -> float:
+    """Estimated length of the turns of a boustrophedon over ``lines`` (in offset order): each
+    joins the ends on one side, at least a half turn, πρ; plus one more for leaving the cell."""
+    if not lines:
+        return 0.0
+    a = np.array([ln.a for ln in lines])
+    b = np.array([ln.b for ln in lines])
+    side = np.where((np.arange(len(lines) - 1) % 2 == 0)[:, None], b[:-1], a[:-1])
+    nxt = np.where((np.arange(len(lines) - 1) % 2 == 0)[:, None], b[1:], a[1:])
+    gaps = np.hypot(*(nxt - side).T)
+    return float(np.maximum(gaps, math.pi * turn_radius).sum()) + math.pi * turn_radius
 
 
 def _clear_segment(

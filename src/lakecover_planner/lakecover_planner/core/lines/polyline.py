@@ -45,6 +45,18 @@ def heading(poly: NDArray[np.float64], end: bool) -> float:
     return math.atan2(d[1], d[0])
 
 
+def densify(pts: NDArray[np.float64], delta: float) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """The polyline's vertices with points every ``delta`` or less added along each segment, and
+    for each point the segment it lies on (the last vertex belongs to the last segment)."""
+    seg = np.diff(pts, axis=0)
+    if len(seg) == 0:
+        return pts.copy(), np.zeros(len(pts), dtype=np.intp)
+    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / delta).astype(np.intp))
+    owner = np.repeat(np.arange(len(seg)), n)
+    t = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / n[owner]
+    return np.vstack([pts[owner] + t[:, None] * seg[owner], pts[-1:]]), np.append(owner, len(seg) - 1)
+
+
 def circumradii(a: NDArray[np.float64], b: NDArray[np.float64], c: NDArray[np.float64]) -> NDArray[np.float64]:
     """Radius of the circle through each triple of points (K×2 each; inf where they are in line)."""
     ab, bc, ca = (np.hypot(*(q - p).T) for p, q in ((a, b), (b, c), (c, a)))

@@ -19,10 +19,12 @@ from scipy import ndimage
 
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.sweep import swept
+from lakecover_planner.core.lines.tour import chords_on_water
 from lakecover_planner.core.survey import Survey
 
 MIN_RING_CELLS = 20  # stop once fewer cells than this are left to see
 EDGE_MARGIN_CELLS = 0.5  # a ring keeps this much (cells) nearer to the edge than its swath reaches
+SLACK = 0.05  # … and this fraction of the footprint, for the lakebed between it and the edge that is shallower
 
 
 def shore_rings(
@@ -46,7 +48,7 @@ def shore_rings(
             break
         edge = todo & ~ndimage.binary_erosion(todo)
         dist, (ir, ic) = ndimage.distance_transform_edt(~edge, sampling=(abs(b.dy), abs(b.dx)), return_indices=True)
-        reach = np.maximum((1.0 - overlap) * survey.radius[ir, ic] - EDGE_MARGIN_CELLS * h, 0.5 * h)
+        reach = np.maximum((1.0 - overlap) * (1.0 - SLACK) * survey.radius[ir, ic] - EDGE_MARGIN_CELLS * h, 0.5 * h)
         f = ndimage.gaussian_filter(np.where(todo, dist - reach, -h), 1.0)
         gen = contourpy.contour_generator(
             x=xs, y=ys[::-1] if flip else ys, z=f[::-1] if flip else f, line_type=contourpy.LineType.Separate
@@ -85,10 +87,10 @@ def _pieces(
     if len(pts) > 2 * spread:
         idx = np.arange(spread, len(pts) - spread)
         good[idx] = polyline.circumradii(pts[idx - spread], pts[idx], pts[idx + spread]) >= turn_radius
-    good &= survey.over_water(pts)
+    link = good[:-1] & good[1:] & chords_on_water(survey, survey.navigable, pts)  # keep the segment i → i+1
     out = []
-    for run in np.split(np.arange(len(pts)), np.flatnonzero(np.diff(good.astype(np.int8)) != 0) + 1):
-        if good[run[0]] and len(run) >= 2 and polyline.length(pts[run]) >= turn_radius:
+    for run in np.split(np.arange(len(pts)), np.flatnonzero(~link) + 1):
+        if len(run) >= 2 and polyline.length(pts[run]) >= turn_radius:
             out.append(pts[run])
     return out
 

@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.survey import Survey
 
 SAMPLES_PER_CELL = 4  # the path is sampled this many times per cell step for the distance query
@@ -33,7 +34,7 @@ def swept(survey: Survey, path: NDArray[np.float64], candidates: NDArray[np.bool
     if len(pts) == 0:
         return seen
     delta = min(abs(survey.bathy.dx), abs(survey.bathy.dy)) / SAMPLES_PER_CELL
-    pts = _densify(pts, delta)
+    pts = polyline.densify(pts, delta)[0]
     mask = survey.surveyed if candidates is None else survey.surveyed & candidates
     rows, cols = np.nonzero(mask)
     d, _ = cKDTree(pts).query(survey.bathy.centres(rows, cols), distance_upper_bound=survey.r_max * (1 + 1e-9))
@@ -41,15 +42,6 @@ def swept(survey: Survey, path: NDArray[np.float64], candidates: NDArray[np.bool
     hit = d <= r * (1.0 + 1e-9)  # the rim counts
     seen[rows[hit], cols[hit]] = True
     return seen
-
-
-def _densify(pts: NDArray[np.float64], delta: float) -> NDArray[np.float64]:
-    """The polyline's vertices with points every ``delta`` or less added along each segment."""
-    seg = np.diff(pts, axis=0)
-    n = np.maximum(1, np.ceil(np.hypot(seg[:, 0], seg[:, 1]) / delta).astype(np.intp))
-    owner = np.repeat(np.arange(len(seg)), n)
-    t = (np.arange(int(n.sum())) - np.repeat(np.cumsum(n) - n, n)) / n[owner]
-    return np.vstack([pts[owner] + t[:, None] * seg[owner], pts[-1:]])
 
 
 @dataclass(frozen=True)

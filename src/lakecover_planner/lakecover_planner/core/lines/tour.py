@@ -22,7 +22,7 @@ from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.dubins import shortest_path
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
-from lakecover_planner.core.passage import leg_is_clear, water_leg
+from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
 TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
@@ -72,18 +72,19 @@ class Driver:
         self.survey = survey
         self.radius = turn_radius
         self.nav = survey.navigable if navigable is None else navigable
-        self.check = min(step, 0.5 * min(abs(survey.bathy.dx), abs(survey.bathy.dy)))
         self.drive = Drive(step)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
-        return bool(self.survey.over_water(poses[:, :2], self.nav).all())
+        """Whether the polyline through the poses (as published) stays on navigable water."""
+        return bool(chords_on_water(self.survey, self.nav, poses[:, :2]).all())
 
     def dubins(self, p: NDArray[np.float64], q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
         """Sampled Dubins poses P→Q and their turning length, or None if they leave the water."""
         path = shortest_path(tuple(p), tuple(q), self.radius)
-        if not self.clear(path.sample(self.check)):
+        poses = path.sample(self.drive.step)
+        if not self.clear(poses):
             return None
-        return path.sample(self.drive.step), path.turning_length
+        return poses, path.turning_length
 
     def straight(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
         """Poses along A→B every step, facing along it."""
@@ -137,7 +138,7 @@ class Driver:
 
     def add_line(self, poly: NDArray[np.float64]) -> None:
         """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
-        pts = polyline.resample(poly, self.drive.step)
+        pts = polyline.resample(poly, self.drive.step) if len(poly) == 2 else poly  # a bend keeps its checked vertices
         d = np.diff(pts, axis=0)
         yaw = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
         yaw = np.concatenate([yaw, yaw[-1:]]) if len(yaw) else np.zeros(len(pts))
@@ -147,6 +148,20 @@ class Driver:
         wp[[0, -1]] = True
         self.drive.add(np.column_stack([pts, yaw]), LINE, wp)
         self.drive.lines.append(np.asarray(poly, dtype=np.float64))
+
+
+def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """For each segment of the polyline ``pts``, whether it stays over ``nav`` cells (checked
+    SAMPLES_PER_CELL times per cell, as passage checks a leg)."""
+    if len(pts) < 2:
+        return np.ones(0, dtype=bool)
+    dense, owner = polyline.densify(pts, min(abs(survey.bathy.dx), abs(survey.bathy.dy)) / SAMPLES_PER_CELL)
+    wet = survey.over_water(dense, nav)
+    ok = np.ones(len(pts) - 1, dtype=bool)
+    np.logical_and.at(ok, owner, wet)
+    starts = np.flatnonzero(np.diff(np.append(-1, owner)))  # a segment's first point is its start vertex ...
+    ok[owner[starts[1:]] - 1] &= wet[starts[1:]]  # ... and the previous segment's end
+    return ok
 
 
 def drive_lines(

@@ -73,6 +73,7 @@ def run_lines(case: str, overlap: float) -> dict:
         'per_l_star': length / l_star(survey),
         'turning_share': drv.drive.turning_length / length,
         'min_turn_radius': min_turn_radius(xy),
+        'min_r_dubins': min_turn_radius(xy, drv.drive.arrays()[2]),
         'sharp_corners': drv.drive.sharp_corners,
         'time_s': elapsed,
     }
@@ -181,7 +182,7 @@ def main() -> None:
         return
     print('== survey lines side by side (targets: coverage 100 %, path <= 1.10 L*, every turn radius >= --turn-radius)')
     head = (
-        f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"turn%":>6} {"min R":>7} '
+        f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"turn%":>6} {"min R":>7} {"R Dub.":>7} '
         f'{"sharp":>5} {"holid.":>6} {"mower/L*":>8} {"(lines)":>7} {"lines h":>8} {"stations h":>10} {"ratio":>6} '
         f'{"time s":>6}'
     )
@@ -198,7 +199,8 @@ def main() -> None:
             st_hours = stations['time_s'] / 3600
             print(
                 f'{case:8} {overlap:7.1f} {100 * r["coverage"]:7.2f} {r["lines"]:5d} {r["per_l_star"]:7.3f} '
-                f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["sharp_corners"]:5d} '
+                f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["min_r_dubins"]:7.3g} '
+                f'{r["sharp_corners"]:5d} '
                 f'{r["holidays_before_repair"]:6d} {m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
                 f'{hours:8.3f} {st_hours:10.3f} {hours / st_hours:6.3f} {r["time_s"]:6.1f}'
             )
@@ -206,6 +208,7 @@ def main() -> None:
                 'coverage': r['coverage'] == 1.0,
                 'length': r['per_l_star'] <= 1.10,
                 'turns': r['min_turn_radius'] >= o['turn_radius'] * (1 - 1e-6),
+                'turns away from sharp corners': r['min_r_dubins'] >= o['turn_radius'] * (1 - 1e-6),
             }
             verdicts.append(
                 f'{case} overlap {overlap}: ' + ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in met.items())
@@ -215,7 +218,8 @@ def main() -> None:
         'columns: path/L* ours; mower/L*: constant spacing 2 r_min (1 - overlap) driven with Dubins turns, '
         '(lines): its straight lines alone; lines h / stations h: boat time at 1.5 units/s '
         '(stations: adaptive tour + 10 s dwell each); ratio = lines / stations; min R: smallest radius through three '
-        'consecutive path samples; sharp: corners where no Dubins piece stayed on water'
+        'consecutive path samples, R Dub.: the same away from the sharp corners; sharp: corners where no Dubins piece '
+        'stayed on water'
     )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells): < 60 s')

@@ -24,7 +24,7 @@ from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import Driver, drive_lines
+from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
@@ -43,7 +43,7 @@ class LinesPlan:
     survey: Survey
     start: tuple[float, float] | None
     path: NDArray[np.float64]  # N×2 grid units, every ``spacing``
-    kind: NDArray[np.int8]  # 0 on a survey line, 1 turning or in transit
+    kind: NDArray[np.int8]  # tour.LINE on a survey line, TURN on a Dubins connection, SHARP on a straight leg
     waypoint: NDArray[np.bool_]  # line ends and points along the turns (for the WPL mission)
     lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
     coverage: SweepReport
@@ -83,9 +83,9 @@ class LinesPlan:
             f'{rep["units"]} ({rep["path_per_l_star"]:.3f} L*), turning {100 * rep["turning_share"]:.1f} %'
         )
 
-    def min_turn_radius(self) -> float:
+    def min_turn_radius(self, away_from_sharp_corners: bool = False) -> float:
         """Smallest radius of the circle through three consecutive path samples (inf if straight)."""
-        return min_turn_radius(self.path)
+        return min_turn_radius(self.path, self.kind if away_from_sharp_corners else None)
 
     def report(self) -> dict[str, Any]:
         o = self.options
@@ -108,6 +108,7 @@ class LinesPlan:
             'path_per_l_star': length / self.coverage.l_star,
             'turning_share': self.turning_length / length if length else 0.0,
             'min_turn_radius': self.min_turn_radius(),
+            'min_turn_radius_away_from_sharp_corners': self.min_turn_radius(away_from_sharp_corners=True),
             'sharp_corners': self.sharp_corners,
             'path_spacing': self.spacing,
             'closed': bool(o['closed']),
@@ -118,9 +119,14 @@ class LinesPlan:
         }
 
 
-def min_turn_radius(path: NDArray[np.float64]) -> float:
-    """Smallest radius of the circle through three consecutive path samples (inf on a straight path)."""
+def min_turn_radius(path: NDArray[np.float64], kind: NDArray[np.int8] | None = None) -> float:
+    """Smallest radius of the circle through three consecutive path samples (inf on a straight
+    path); with ``kind``, leaving out the straight legs with sharp corners and their corners."""
     r = polyline.bend_radii(path)
+    if kind is not None and len(r):
+        sharp = kind == SHARP
+        sharp[:-1] |= sharp[1:]  # the corner where a sharp leg begins
+        r = r[~(sharp[:-2] | sharp[1:-1] | sharp[2:])]
     return float(r.min()) if len(r) else math.inf
 
 

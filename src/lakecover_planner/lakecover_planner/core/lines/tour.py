@@ -26,7 +26,7 @@ from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water
 from lakecover_planner.core.survey import Survey
 
 TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
-LINE, TURN = 0, 1  # sample kinds
+LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
 HEADINGS = 8  # directions tried where the heading at a point is free
 
 
@@ -94,12 +94,12 @@ class Driver:
         xy = a[None, :2] + t * (b[:2] - a[:2])[None, :]
         return np.column_stack([xy, np.full(n + 1, yaw)])
 
-    def add_turn(self, poses: NDArray[np.float64], turning: float) -> None:
+    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN) -> None:
         every = max(1, round(0.5 * self.radius / self.drive.step))
         wp = np.zeros(len(poses), dtype=bool)
         wp[::every] = True
         wp[-1] = True
-        self.drive.add(poses, TURN, wp)
+        self.drive.add(poses, kind, wp)
         self.drive.turning_length += turning
 
     def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
@@ -122,7 +122,7 @@ class Driver:
             got = self._reach(target, free_heading or not last)
             if got is None:
                 self.drive.sharp_corners += 1
-                self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0)
+                self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0, SHARP)
             else:
                 self.add_turn(*got)
 

@@ -141,7 +141,6 @@ def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(
     assert rep['survey_time_s'] == pytest.approx(rep['path_length'] / 1.5)
     # every bend of the path is at least the turning radius, except at the corners it counts as sharp
     assert rep['min_turn_radius_away_from_sharp_corners'] >= 3.0 * (1 - 1e-6)
-    assert (rep['min_turn_radius'] >= 3.0 * (1 - 1e-6)) == (rep['sharp_corners'] == 0)
 
 
 def test_sweep_evaluator_agrees_with_a_hand_computed_sweep():

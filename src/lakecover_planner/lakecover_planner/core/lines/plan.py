@@ -151,7 +151,12 @@ def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64
 
 
 def line_patterns(
-    survey: Survey, overlap: float, turn_radius: float, start: tuple[float, float] | None, say: Callable[[str], None]
+    survey: Survey,
+    overlap: float,
+    turn_radius: float,
+    start: tuple[float, float] | None,
+    step: float,
+    say: Callable[[str], None],
 ) -> list[list[CellPlan]]:
     """Candidate line patterns, by cells: for each of ``RING_COUNTS``, that many shore rings and
     straight lines over the rest (large plans only try the last)."""
@@ -161,7 +166,7 @@ def line_patterns(
     out = []
     counts = RING_COUNTS if survey.surveyed.sum() <= LARGE_PLAN_CELLS else RING_COUNTS[-1:]
     for count in counts:
-        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor)
+        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor, step)
         rest = _without_small_patches(survey.surveyed & ~seen, small)
         cells = plan_lines(survey, overlap, turn_radius, within=rest) if rest.any() else []
         if rings:
@@ -222,7 +227,7 @@ def plan_lines_path(
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
     step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
     best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None
-    for cells in line_patterns(survey, opts['overlap'], rho, start, say):
+    for cells in line_patterns(survey, opts['overlap'], rho, start, step, say):
         got = _drive_and_repair(survey, cells, start, rho, step, say)
         if best is None or got[0].drive.length() < best[0].drive.length():
             best = got

@@ -5,9 +5,10 @@ into a sloping shore bunch up there. Hydrographers run the first lines along the
 instead; so do we: ring k lies where the distance to the edge of the area not yet seen
 equals the (overlap-shrunk) footprint radius of the nearest edge cell, so its swath just
 reaches that edge, and the next ring starts from the edge of what this one leaves unseen:
-a spacing that follows the depth along the whole ring. Rings are smoothed over about a
-turning radius, cut where they bend tighter than the turning radius or leave navigable
-water, and opened next to the start so that neighbouring rings begin side by side.
+a spacing that follows the depth along the whole ring. Rings are smoothed over two turning
+radii, sampled at the path spacing, cut where the circle through a vertex and its neighbours
+is tighter than the turning radius or a segment leaves navigable water, and opened next to
+the start so that neighbouring rings begin side by side.
 """
 
 from __future__ import annotations
@@ -24,6 +25,7 @@ from lakecover_planner.core.survey import Survey
 
 MIN_RING_CELLS = 20  # stop once fewer cells than this are left to see
 EDGE_MARGIN_CELLS = 0.5  # a ring keeps this much (cells) nearer to the edge than its swath reaches
+SMOOTH_TURN_RADII = 2.0  # a ring is smoothed over this many turning radii
 SLACK = 0.05  # … and this fraction of the footprint, for the lakebed between it and the edge that is shallower
 
 
@@ -34,8 +36,10 @@ def shore_rings(
     turn_radius: float,
     count: int,
     anchor: tuple[float, float],
+    step: float,
 ) -> tuple[list[NDArray[np.float64]], NDArray[np.bool_]]:
-    """Up to ``count`` rings inward from the edge of ``mask`` (pieces, as polylines) and the cells they see."""
+    """Up to ``count`` rings inward from the edge of ``mask`` (pieces, as polylines with a vertex
+    every ``step``, the path spacing) and the cells they see."""
     b = survey.bathy
     h = min(abs(b.dx), abs(b.dy))
     seen = np.zeros_like(mask)
@@ -53,7 +57,7 @@ def shore_rings(
         gen = contourpy.contour_generator(
             x=xs, y=ys[::-1] if flip else ys, z=f[::-1] if flip else f, line_type=contourpy.LineType.Separate
         )
-        new = [p for line in gen.lines(0.0) for p in _pieces(survey, np.asarray(line), turn_radius, anchor)]
+        new = [p for line in gen.lines(0.0) for p in _pieces(survey, np.asarray(line), turn_radius, step, anchor)]
         if not new:
             break
         near = todo & (dist <= float(reach[todo].max()) + survey.r_max + 2 * h)  # all a ring can see
@@ -64,29 +68,25 @@ def shore_rings(
 
 
 def _pieces(
-    survey: Survey, line: NDArray[np.float64], turn_radius: float, anchor: tuple[float, float]
+    survey: Survey, line: NDArray[np.float64], turn_radius: float, step: float, anchor: tuple[float, float]
 ) -> list[NDArray[np.float64]]:
     """A contour smoothed, opened next to the anchor if closed, and cut where it bends too
     tightly or leaves navigable water; pieces shorter than a turning radius are dropped."""
     if len(line) < 3 or polyline.length(line) < 2 * turn_radius:
         return []
     closed = bool(np.allclose(line[0], line[-1]))
-    step = min(abs(survey.bathy.dx), turn_radius / 4)
     pts = polyline.resample(line, step)
     if closed:
         pts = pts[:-1]
         if _signed_area(pts) < 0:
             pts = pts[::-1]
         pts = np.roll(pts, -int(np.argmin(np.hypot(pts[:, 0] - anchor[0], pts[:, 1] - anchor[1]))), axis=0)
-    window = max(1, round(turn_radius / step))
+    window = max(1, round(SMOOTH_TURN_RADII * turn_radius / step))
     pts = ndimage.uniform_filter1d(pts, window, axis=0, mode='wrap' if closed else 'nearest')
     if closed:
         pts = np.vstack([pts, pts[:1]])
-    spread = max(1, round(0.5 * turn_radius / step))  # bends are judged over half a turning radius
-    good = np.ones(len(pts), dtype=bool)
-    if len(pts) > 2 * spread:
-        idx = np.arange(spread, len(pts) - spread)
-        good[idx] = polyline.circumradii(pts[idx - spread], pts[idx], pts[idx + spread]) >= turn_radius
+    good = np.ones(len(pts), dtype=bool)  # judged as published: the circle through each vertex and its neighbours
+    good[1:-1] = polyline.bend_radii(pts) >= turn_radius
     link = good[:-1] & good[1:] & chords_on_water(survey, survey.navigable, pts)  # keep the segment i → i+1
     out = []
     for run in np.split(np.arange(len(pts)), np.flatnonzero(~link) + 1):

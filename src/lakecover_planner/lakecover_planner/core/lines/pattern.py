@@ -82,7 +82,7 @@ def lines_of_cell(
             lo, hi = max(lo, int(starts[run[0]])), min(hi, int(ends[run[0]]))
         ends_xy = f.to_xy(np.array([f.u0 + f.h * lo, f.u0 + f.h * hi]), np.array([vk, vk]))
         seg = _clear_segment(survey, ends_xy[0], ends_xy[1], f.h) if check else (ends_xy[0], ends_xy[1])
-        if seg is not None:
+        if seg is not None and float(np.hypot(*(seg[1] - seg[0]))) >= f.h:  # shorter ones are left to repair
             a, b = seg
             lines.append(SurveyLine((float(a[0]), float(a[1])), (float(b[0]), float(b[1])), 0, f.phi, float(vk)))
     return CellPlan(lines, sum(ln.length for ln in lines) + _turns_cost(lines, turn_radius), f.phi)

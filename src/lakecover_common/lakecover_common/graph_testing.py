@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import Any
 
 from lakecover_common.errors import LakecoverError
+from lakecover_common.testing import status_levels
 
 WORKSPACE_MARKER = Path('src') / 'lakecover_common' / 'package.xml'
 FAILURE_SIGNS = ('Traceback (most recent call last)', 'Fatal Python error', 'Segmentation fault')
@@ -64,22 +65,25 @@ def install_space() -> Path:
         sys.executable, '-m', 'colcon', '--log-base', str(base / 'log'), 'build',
         '--base-paths', str(ws / 'src'), '--build-base', str(base / 'build'), '--install-base', str(base / 'install'),
     ]  # fmt: skip
-    done = subprocess.run(cmd, cwd=base, capture_output=True, text=True, check=False)
+    # built by the interpreter's own packages: a PYTHONPATH overlay (e.g. other numpy versions to
+    # test with) is for the nodes, not for colcon and setuptools
+    env = {k: v for k, v in os.environ.items() if k != 'PYTHONPATH'}
+    done = subprocess.run(cmd, cwd=base, env=env, capture_output=True, text=True, check=False)
     if done.returncode != 0:
         raise LakecoverError(f'colcon build failed:\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}')
     return base / 'install'
 
 
 def node_environment(install: Path, extra: Mapping[str, str] | None = None) -> dict[str, str]:
-    """This process's environment with the install's packages first on the Python and ament paths."""
-    env = dict(os.environ)
+    """This process's environment, updated with ``extra``, with the install's packages first on
+    the Python and ament paths."""
+    env = {**os.environ, **(extra or {})}
     site = f'python{sys.version_info.major}.{sys.version_info.minor}'
     pkgs = sorted(p for p in install.iterdir() if (p / 'share').is_dir())
     paths = [str(p / 'lib' / site / 'site-packages') for p in pkgs]
     env['PYTHONPATH'] = os.pathsep.join([*paths, *filter(None, [env.get('PYTHONPATH')])])
     env['AMENT_PREFIX_PATH'] = os.pathsep.join([*map(str, pkgs), *filter(None, [env.get('AMENT_PREFIX_PATH')])])
     env['PYTHONUNBUFFERED'] = '1'
-    env.update(extra or {})
     return env
 
 
@@ -295,3 +299,19 @@ class Probe:
 
     def __exit__(self, *exc: object) -> None:
         self.close()
+
+
+def check_unplug_and_replug(
+    probe: Probe, node: NodeProcess, device: Any, received: list[Any], diagnostics: list[Any], name: str
+) -> None:
+    """A driver's device (with ``plug()``/``unplug()``) vanishes: its diagnostics (status names
+    starting with ``name``) turn ERROR and the node stays up; it comes back at the same path and
+    ``received`` grows again."""
+    device.unplug()
+    diagnostics.clear()
+    error = b'\x02'
+    assert probe.spin_until(lambda: error in status_levels(diagnostics, name)), f'loss not reported:\n{node.output}'
+    assert node.running, node.output
+    device.plug()
+    n = len(received)
+    assert probe.spin_until(lambda: len(received) >= n + 5), f'data did not resume:\n{node.output}'

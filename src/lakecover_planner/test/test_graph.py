@@ -90,3 +90,20 @@ def test_an_invalid_start_parameter_is_one_line_and_exit_2():
     assert node.wait(timeout=30) == 2, node.output
     node.check_clean_exit(code=2)
     assert 'half_angle_deg' in node.output
+
+
+def test_nav_depth_is_a_parameter_that_keeps_the_path_in_reach(tmp_path):
+    depth = np.full((30, 40), 6.0)
+    depth[:, 25:27] = 1.0  # a 1 m sill: the east basin (cols 27-39) is out of reach at nav depth 2
+    depth[0, :] = 0.0
+    grid = tmp_path / 'sill.npy'
+    np.save(grid, depth)
+    params = {'bathymetry': str(grid), 'half_angle_deg': 30.0, 'min_depth': 2.0, 'nav_depth': 2.0}
+    with NodeProcess('lakecover_planner', 'plan', params=params) as node, Probe() as probe:
+        paths = probe.subscribe('lakecover/path', Path, ros.LATCHED_QOS)
+        assert probe.spin_until(lambda: paths, timeout=60), node.output
+        xs = [p.pose.position.x for p in paths[-1].poses]  # no CRS: the map frame is the grid's
+        assert len(xs) > 10 and max(xs) < 25.0  # every pose in the west basin
+        assert 'not reachable' in node.output  # the warning about the east basin
+        (bad,) = probe.set_parameters('lakecover_planner', {'nav_depth': -1.0})
+        assert not bad.successful and 'nav_depth' in bad.reason

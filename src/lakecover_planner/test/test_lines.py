@@ -121,6 +121,7 @@ def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(
             'bathymetry': str(tmp_path / 'pond.npy'),
             'half_angle_deg': 30.0,
             'min_depth': 2.0,
+            'nav_depth': 2.0,
             'mode': 'lines',
             'turn_radius': 3.0,
             'start_x': 3.0,
@@ -133,7 +134,7 @@ def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(
     assert plan.coverage.coverage == 1.0 and plan.coverage.unseen_cells == 0
     assert plan.path[0] == pytest.approx([3.0, 3.0])
     for a, b in itertools.pairwise(plan.path):
-        assert leg_is_clear(survey, survey.navigable, a, b)  # never over the island, the shoal or the shore
+        assert leg_is_clear(survey, survey.station_water, a, b)  # never over the island, the shoal or the shore
     rows, cols = survey.bathy.cell_of(plan.path[:, 0], plan.path[:, 1])
     assert np.all(survey.bathy.depth[rows, cols] >= 2.0)
     rep = plan.report()

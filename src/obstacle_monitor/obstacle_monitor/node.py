@@ -2,7 +2,8 @@
 
 Subscribes lakecover/path and lakecover/datum (transient-local), radar/scan, gps/fix, imu/data
 and gps/vel (sensor-data QoS); publishes lakecover/path_safe (transient-local) whenever it
-changes, obstacle_monitor/stop (std_msgs/Bool), obstacle_monitor/markers and /diagnostics.
+changes, obstacle_monitor/stop (std_msgs/Bool), obstacle_monitor/markers, /diagnostics, the
+boat in the map frame on /tf (each scan with a pose) and the radar mount on /tf_static.
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.gridmap import water_grid
-from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg, path_poses, stamp_ns
+from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_poses, stamp_ns
 from obstacle_monitor import messages as om
 from obstacle_monitor.core.monitor import PARAMS, Monitor, Update
 
@@ -29,7 +30,7 @@ class MonitorNode(Node):
         super().__init__(NODE_NAME)
         self._b = RclpyBackend()
         self._monitor = Monitor.from_params(ros.declare(self, PARAMS))
-        self._frame = 'map'
+        self._plan: Any = None  # the lakecover/path message the safe path is made from
         self._update: Update | None = None
         cls = self._b.msg_class
 
@@ -57,12 +58,20 @@ class MonitorNode(Node):
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
+        tf = 'tf2_msgs/msg/TFMessage'
+        self._tf_pub = ros.optional_publisher(self, self._b, tf, om.TF_TOPIC, ros.TF_QOS)
+        static = ros.optional_publisher(self, self._b, tf, om.TF_STATIC_TOPIC, ros.LATCHED_QOS)
+        if static is not None:
+            static.publish(om.mount_tf_msg(self._b, self._monitor, self.get_clock().now().nanoseconds))
         self.create_timer(1.0, self._publish_diagnostics)
 
     def _on_path(self, msg: Any) -> None:
-        self._frame = msg.header.frame_id or self._frame
-        safe = self._monitor.on_path(path_poses(msg))
-        self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
+        self._plan = msg
+        self._monitor.on_path(path_poses(msg))
+        self._publish_safe(stamp_ns(msg.header.stamp))
+
+    def _publish_safe(self, stamp: int) -> None:
+        self._safe_pub.publish(om.safe_path_msg(self._b, self._monitor, self._plan, stamp))
 
     def _on_water(self, msg: Any) -> None:
         try:
@@ -71,7 +80,7 @@ class MonitorNode(Node):
             self.get_logger().error(f'navigable grid ignored: {exc}')
             return
         if safe is not None:
-            self._safe_pub.publish(path_msg(self._b, stamp_ns(msg.header.stamp), self._frame, safe))
+            self._publish_safe(stamp_ns(msg.header.stamp))
 
     def _on_input(self, topic: str, msg: Any) -> None:
         try:
@@ -83,11 +92,15 @@ class MonitorNode(Node):
             return
         stamp = stamp_ns(msg.header.stamp)
         self._update = up
+        if up.pose is not None and self._tf_pub is not None:
+            self._tf_pub.publish(om.boat_tf_msg(self._b, self._monitor, stamp, om.map_frame(self._plan), up.pose))
         if up.path_safe is not None:
-            self._safe_pub.publish(path_msg(self._b, stamp, self._frame, up.path_safe))
+            self._publish_safe(stamp)
             skipped = [self._monitor.path[i] for i in up.skipped]
             self._markers_pub.publish(
-                om.markers_msg(self._b, stamp, self._frame, up.obstacles, self._monitor.options['clearance'], skipped)
+                om.markers_msg(
+                    self._b, stamp, om.map_frame(self._plan), up.obstacles, self._monitor.options['clearance'], skipped
+                )
             )
         self._stop_pub.publish(om.bool_msg(self._b, up.stop))
 

@@ -89,7 +89,7 @@ def raster(survey: Survey, phi: float, within: Cells | None = None) -> Raster:
     ok = inside & (lr >= 0) & (lr < local.shape[0]) & (lc >= 0) & (lc < local.shape[1])
     member = np.zeros_like(ok)
     member[ok] = local[lr[ok], lc[ok]]
-    return Raster(frame, member, inside & survey.navigable[r, cc], np.where(inside, survey.radius[r, cc], np.nan))
+    return Raster(frame, member, inside & survey.station_water[r, cc], np.where(inside, survey.radius[r, cc], np.nan))
 
 
 def _runs(row: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:

@@ -108,7 +108,7 @@ def _clear_segment(
     length = float(np.hypot(*(b - a)))
     d = (b - a) / length if length > 0 else np.zeros(2)
     for _ in range(int(length / (2 * h)) + 2):
-        if survey.over_water(np.vstack([a, b])).all() and leg_is_clear(survey, survey.navigable, a, b):
+        if survey.over_water(np.vstack([a, b])).all() and leg_is_clear(survey, survey.station_water, a, b):
             return a, b
         if float(np.hypot(*(b - a))) < 2 * h:
             return None

@@ -57,6 +57,7 @@ class LinesPlan:
     map_route: NDArray[np.float64]
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid
+    warnings: tuple[str, ...] = ()  # what a surveyor must know before trusting the plan (planner.warnings)
 
     @property
     def length(self) -> float:
@@ -98,6 +99,8 @@ class LinesPlan:
             'overlap': o['overlap'],
             'turn_radius': o['turn_radius'],
             'excluded_shallow_area': self.survey.excluded_area,
+            'nav_depth': self.survey.nav_depth,
+            'unreachable_area': self.survey.unreachable_area,
             'cell_size': abs(self.survey.bathy.dx),
             'smallest_footprint_radius': self.survey.r_min,
             **self.coverage.as_dict(),
@@ -116,6 +119,7 @@ class LinesPlan:
             'survey_time_s': self.survey_time_s,
             'planning_time_s': self.planning_time_s,
             'units': self.survey.bathy.units,
+            'warnings': list(self.warnings),
         }
 
 
@@ -131,11 +135,14 @@ def min_turn_radius(path: NDArray[np.float64], kind: NDArray[np.int8] | None = N
 
 
 def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """Cell centres on the unseen cells such that passing over each sees them all (greedy)."""
+    """Points on the water the boat may use, passing over each of which sees the unseen cells
+    (greedy): an unseen cell's own centre, or for a cell shallower than the navigation depth
+    the nearest centre of reachable water, if that is within its footprint."""
     rows, cols = np.nonzero(survey.surveyed & ~seen)
     if len(rows) == 0:
         return np.zeros((0, 2))
     xy = survey.bathy.centres(rows, cols)
+    spots = survey.snap_to_navigable(xy)
     r = survey.radius[rows, cols]
     tree = cKDTree(xy)
     left = np.ones(len(xy), dtype=bool)
@@ -143,11 +150,13 @@ def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64
     for i in range(len(xy)):
         if not left[i]:
             continue
-        picks.append(i)
-        near = np.asarray(tree.query_ball_point(xy[i], float(r.max())), dtype=np.intp)
-        near = near[np.hypot(*(xy[near] - xy[i]).T) <= r[near]]
-        left[near] = False
-    return xy[picks]
+        near = np.asarray(tree.query_ball_point(spots[i], float(r.max())), dtype=np.intp)
+        near = near[np.hypot(*(xy[near] - spots[i]).T) <= r[near]]
+        left[i] = False
+        if len(near):
+            picks.append(i)
+            left[near] = False
+    return spots[picks]
 
 
 def line_patterns(

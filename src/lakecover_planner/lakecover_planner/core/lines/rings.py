@@ -87,7 +87,7 @@ def _pieces(
         pts = np.vstack([pts, pts[:1]])
     good = np.ones(len(pts), dtype=bool)  # judged as published: the circle through each vertex and its neighbours
     good[1:-1] = polyline.bend_radii(pts) >= turn_radius
-    link = good[:-1] & good[1:] & chords_on_water(survey, survey.navigable, pts)  # keep the segment i → i+1
+    link = good[:-1] & good[1:] & chords_on_water(survey, survey.station_water, pts)  # keep the segment i → i+1
     out = []
     for run in np.split(np.arange(len(pts)), np.flatnonzero(~link) + 1):
         if len(run) >= 2 and polyline.length(pts[run]) >= turn_radius:

@@ -71,7 +71,7 @@ class Driver:
     def __init__(self, survey: Survey, turn_radius: float, step: float, navigable: NDArray[np.bool_] | None = None):
         self.survey = survey
         self.radius = turn_radius
-        self.nav = survey.navigable if navigable is None else navigable
+        self.nav = survey.station_water if navigable is None else navigable
         self.drive = Drive(step)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
@@ -174,7 +174,7 @@ def drive_lines(
 ) -> Driver:
     """Order every cell's lines into one route from ``start`` and join them (see the module text)."""
     drv = Driver(survey, turn_radius, step)
-    nav = survey.navigable.copy()
+    nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
         r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))
         nav[r[0], c[0]] = True  # the dock's own cell

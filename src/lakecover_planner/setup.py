@@ -27,6 +27,7 @@ setup(
         'rasterio',
         'pyproj',
         'matplotlib',
+        'contourpy',  # shore rings (core/lines/rings.py); matplotlib needs it too
         'python-tsp',
         'fast-tsp>=0.2',
     ],

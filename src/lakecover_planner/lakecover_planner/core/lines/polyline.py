@@ -32,10 +32,17 @@ def resample(poly: NDArray[np.float64], step: float) -> NDArray[np.float64]:
 
 
 def cut(poly: NDArray[np.float64], head: float, tail: float) -> NDArray[np.float64]:
-    """The polyline without its first ``head`` and last ``tail`` of length."""
+    """The polyline without its first ``head`` and last ``tail`` of length. A cut that falls
+    within half a segment of a vertex of a bent polyline moves onto it, so no new, short
+    segment sharpens the bend there (and every segment left is one of the polyline's)."""
     cum = arc_lengths(poly)
     s0, s1 = head, cum[-1] - tail
-    inner = poly[(cum > s0) & (cum < s1)]
+    if len(poly) > 2:
+        half = 0.5 * float(np.median(np.diff(cum)))
+        snapped = [float(cum[np.argmin(np.abs(cum - s))]) if np.min(np.abs(cum - s)) < half else s for s in (s0, s1)]
+        if snapped[0] < snapped[1]:
+            s0, s1 = snapped
+    inner = poly[(cum > s0 + 1e-12) & (cum < s1 - 1e-12)]
     return np.vstack([at(poly, np.array([s0])), inner, at(poly, np.array([s1]))])
 
 

@@ -19,6 +19,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, diagnostic_array_msg
+from lakecover_common.progress import Reporter
 from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import PARAMS, Plan, make_plan
 from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnostics, plan_navigable, plan_path
@@ -81,7 +82,9 @@ class PlannerNode(Node):
     def _plan(self, values: dict[str, Any], generation: int) -> None:
         stamp = self.get_clock().now().nanoseconds
         try:
-            plan = make_plan(values, lambda text: self._say(generation, text))
+            # progress lines (every few s in long steps) are where an outdated plan stops; warnings as WARN
+            reporter = Reporter(lambda text: self._say(generation, text), self.get_logger().warning)
+            plan = make_plan(values, reporter)
         except _Abandoned:
             if not self._stopping.is_set():
                 self.get_logger().info('parameters changed while planning: planning again')

@@ -14,6 +14,11 @@ joined to the start (a dock in shallow water joins the basins next to its cell) 
 start, the basin holding the most surveyed area. Surveyed cells it cannot reach, or cannot
 see from a reachable station (a cell shallower than ``nav_depth`` farther than its footprint
 radius from reachable water), are left out of the plan and reported as unreachable.
+
+Coverage is judged at cell centres, so the grid cannot resolve a footprint smaller than the
+disc circumscribing one cell (radius ``RESOLVED_CELLS``·cell): such footprints are planned
+at that radius, which bounds the station count by the cell count (time and memory grow with
+the lake, not with 1/r²), and the survey records how many cells it raised.
 """
 
 from __future__ import annotations
@@ -29,6 +34,8 @@ from scipy.spatial import cKDTree
 
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
+
+RESOLVED_CELLS = math.sqrt(0.5)  # smallest footprint radius the grid resolves, in cells (half the diagonal)
 
 
 @dataclass(frozen=True)
@@ -58,6 +65,19 @@ class Survey:
         """Area (grid units²) of the water deep enough to survey that the boat cannot reach."""
         cells = 0 if self.unreachable_surveyed is None else int(self.unreachable_surveyed.sum())
         return float(cells * self.bathy.cell_area)
+
+    true_r_min: float = math.nan  # smallest footprint radius before the resolution floor (grid units)
+    raised: NDArray[np.bool_] | None = None  # surveyed cells whose footprint was raised to the floor
+
+    @property
+    def resolved_radius(self) -> float:
+        """The smallest footprint radius the grid resolves (grid units)."""
+        return RESOLVED_CELLS * max(abs(self.bathy.dx), abs(self.bathy.dy))
+
+    @property
+    def raised_cells(self) -> int:
+        """How many surveyed cells were planned with the resolved radius instead of their own."""
+        return 0 if self.raised is None else int(self.raised.sum())
 
     @cached_property
     def r_max(self) -> float:
@@ -179,9 +199,14 @@ def make_survey(
             + ('of the start' if start is not None else 'the boat can reach')
             + f' at nav depth {nav_depth} m'
         )
-    margin = margin_cells * max(abs(bathy.dx), abs(bathy.dy))
+    radius = np.where(seeable, (depth - draft) * tan, np.nan)
+    true_r_min = float(np.nanmin(radius))
+    cell = max(abs(bathy.dx), abs(bathy.dy))
+    floor = RESOLVED_CELLS * cell
+    raised = seeable & (radius < floor)
+    margin = margin_cells * cell
     tiny = 1e-6 * min(abs(bathy.dx), abs(bathy.dy))
-    radius = np.where(seeable, np.maximum((depth - draft) * tan - margin, tiny), np.nan)
+    radius = np.where(raised, floor, np.maximum(radius - margin, tiny))
     return Survey(
         bathy,
         float(half_angle_deg),
@@ -195,6 +220,8 @@ def make_survey(
         reachable,
         wanted & ~seeable,
         float(margin),
+        true_r_min,
+        raised,
     )
 
 

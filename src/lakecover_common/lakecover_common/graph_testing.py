@@ -301,7 +301,6 @@ class Probe:
         self.close()
 
 
-
 def check_unplug_and_replug(
     probe: Probe, node: NodeProcess, device: Any, received: list[Any], diagnostics: list[Any], name: str
 ) -> None:

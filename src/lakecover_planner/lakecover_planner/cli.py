@@ -85,6 +85,7 @@ def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _main(argv: Sequence[str] | None) -> int:
+    from lakecover_planner.core.lines.plan import LinesPlan
     from lakecover_planner.core.planner import make_plan
     from lakecover_planner.export import check_out_dir, write_outputs
     from lakecover_planner.layers import length_text
@@ -96,14 +97,18 @@ def _main(argv: Sequence[str] | None) -> int:
     say('writing outputs')
     written = write_outputs(plan, args.out, plot=not args.no_plot)
     rep = plan.report()
-    print(
-        f'{rep["stations"]} stations ({_against_bound(rep)}), coverage {100 * rep["coverage"]:.2f} %, '
-        f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'
-    )
-    print(
-        f'tour {length_text(rep["tour_length"], rep["units"])}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
-        f'planned in {rep["planning_time_s"]:.1f} s'
-    )
+    if isinstance(plan, LinesPlan):
+        print(plan.summary())
+        print(f'survey time {rep["survey_time_s"] / 3600:.2f} h, planned in {rep["planning_time_s"]:.1f} s')
+    else:
+        print(
+            f'{rep["stations"]} stations ({_against_bound(rep)}), coverage {100 * rep["coverage"]:.2f} %, '
+            f'overlap {100 * rep["overlap"]:.1f} %, redundancy {100 * rep["redundancy"]:.1f} %'
+        )
+        print(
+            f'tour {length_text(rep["tour_length"], rep["units"])}, survey time {rep["survey_time_s"] / 3600:.2f} h, '
+            f'planned in {rep["planning_time_s"]:.1f} s'
+        )
     for path in written:
         print(path)
     if plan.warnings:

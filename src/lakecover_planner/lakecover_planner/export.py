@@ -29,7 +29,9 @@ from lakecover_common.bag import BagWriter
 from lakecover_common.errors import LakecoverError
 from lakecover_common.types import typestore
 from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
+from lakecover_planner.export_lines import lines_document, lines_geojson, lines_waypoints
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 PATH_TOPIC = '/lakecover/path'
@@ -41,8 +43,10 @@ MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
 FOOTPRINT_VERTICES = 24
 
 
-def plan_document(plan: Plan) -> dict[str, Any]:
+def plan_document(plan: Plan | LinesPlan) -> dict[str, Any]:
     """The content of plan.json."""
+    if isinstance(plan, LinesPlan):
+        return lines_document(plan)
     doc: dict[str, Any] = {
         'report': plan.report(),
         'datum': None
@@ -82,11 +86,13 @@ def mask_rectangles(bathy: Bathymetry, mask: NDArray[np.bool_]) -> list[NDArray[
     return rings
 
 
-def geojson_document(plan: Plan) -> dict[str, Any]:
+def geojson_document(plan: Plan | LinesPlan) -> dict[str, Any]:
     """Stations, footprints and the tour as a GeoJSON FeatureCollection in WGS 84 lon/lat.
 
     The plan needs a CRS: RFC 7946 GeoJSON has no other coordinates.
     """
+    if isinstance(plan, LinesPlan):
+        return lines_geojson(plan)
     bathy = plan.survey.bathy
     if bathy.crs is None:
         raise LakecoverError(f'{bathy.name} has no CRS, so the plan has no GeoJSON (WGS 84 only)')
@@ -144,9 +150,11 @@ def geojson_document(plan: Plan) -> dict[str, Any]:
     return {'type': 'FeatureCollection', 'features': features}
 
 
-def waypoints_text(plan: Plan) -> str:
+def waypoints_text(plan: Plan | LinesPlan) -> str:
     """QGroundControl WPL 110 mission: home (the start, else the first station), then every
     route point after it: stations hold for the dwell time, pass points around land do not."""
+    if isinstance(plan, LinesPlan):
+        return lines_waypoints(plan)
     assert plan.route_lonlat is not None
     lines = ['QGC WPL 110']
     points, is_station = plan.route_lonlat, plan.route.is_station
@@ -162,7 +170,7 @@ def waypoints_text(plan: Plan) -> str:
     return '\n'.join(lines) + '\n'
 
 
-def write_bag(plan: Plan, path: Path, stamp: int) -> None:
+def write_bag(plan: Plan | LinesPlan, path: Path, stamp: int) -> None:
     """A rosbag2 MCAP bag with the path and datum (transient-local) and the diagnostics."""
     backend = RosbagsBackend(typestore())
     with BagWriter(path) as bag:
@@ -191,7 +199,7 @@ def check_out_dir(out_dir: str | Path) -> Path:
 
 
 def write_outputs(
-    plan: Plan,
+    plan: Plan | LinesPlan,
     out_dir: str | Path,
     *,
     stamp: int | None = None,
@@ -210,7 +218,11 @@ def write_outputs(
             (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan)) + '\n')
             (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
         write_bag(plan, scratch / 'plan_bag', stamp)
-        if plot:
+        if plot and isinstance(plan, LinesPlan):
+            from lakecover_planner.plot_lines import plot_lines
+
+            plot_lines(plan, scratch / 'plan.png')
+        elif plot:
             from lakecover_planner.layers import plan_layers
             from lakecover_planner.plot import plot_map
             from lakecover_planner.webmap import write_html_map

@@ -12,8 +12,10 @@ from pathlib import Path
 
 import numpy as np
 
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.layers import MapLayers, plan_layers
+from lakecover_planner.plot_lines import plot_lines
 
 LAND = '#e8e3d3'
 SHALLOWS = '#f2c14e'
@@ -29,8 +31,10 @@ WIDTH_IN, DPI = 10.0, 150
 PT_PER_PX = 72.0 / DPI
 
 
-def plot_plan(plan: Plan, path: str | Path) -> None:
+def plot_plan(plan: Plan | LinesPlan, path: str | Path) -> None:
     """Render ``plan`` (no unreachable water) to a PNG file."""
+    if isinstance(plan, LinesPlan):
+        return plot_lines(plan, path)
     plot_map(plan_layers(plan), path)
 
 

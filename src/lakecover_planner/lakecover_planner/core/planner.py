@@ -1,4 +1,5 @@
-"""The planning pipeline: options → bathymetry → survey → stations → tour → :class:`Plan`."""
+"""The planning pipeline: options → bathymetry → survey → stations → tour → :class:`Plan`
+(or, with ``mode: lines``, survey lines → drivable path → :class:`~.lines.plan.LinesPlan`)."""
 
 from __future__ import annotations
 
@@ -18,6 +19,8 @@ from lakecover_common.params import ParamSpec, validate
 from lakecover_common.progress import Say, warn
 from lakecover_planner.core.bathymetry import Bathymetry, boundary_mask, load_bathymetry, seen_mask
 from lakecover_planner.core.coverage import CoverageReport, coarse_cells, report, seen_counts
+from lakecover_planner.core.lines.plan import LinesPlan, plan_lines_path
+from lakecover_planner.core.lines.sweep import sweep_report
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.passage import Route, water_route
 from lakecover_planner.core.route import SOLVERS, order_stations
@@ -28,6 +31,7 @@ from lakecover_planner.core.survey import Survey, make_survey
 from lakecover_planner.core.waterdist import MAX_WATER_STATIONS, water_distances
 
 METHODS = ('adaptive', 'uniform', 'sigma1d', 'sigma2d', 'sigma2d-sqrt')
+MODES = ('stations', 'lines')
 NAN = float('nan')
 
 PARAMS: tuple[ParamSpec, ...] = (
@@ -80,6 +84,14 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('route_solver', 'fast-tsp', 'tour solver', choices=SOLVERS),
     ParamSpec('route_budget', 0.0, 'tour solver time budget (s); 0 = automatic', low=0.0),
     ParamSpec('frame_id', 'map', 'frame of the published path (ENU at the datum)'),
+    ParamSpec(
+        'mode', 'stations', 'stations: stop-and-look stations; lines: survey lines logged on the move', choices=MODES
+    ),
+    ParamSpec(
+        'overlap', 0.1, 'lines: fraction by which neighbouring swaths overlap', low=0.0, high=1.0, open_high=True
+    ),
+    ParamSpec('turn_radius', 5.0, 'lines: smallest turning radius of the boat (grid units)', low=0.0, open_low=True),
+    ParamSpec('path_spacing', 0.0, 'lines: spacing of the published path samples; 0 = turn radius / 4', low=0.0),
 )
 
 
@@ -214,7 +226,7 @@ def make_plan(
     say: Say | None = None,
     seen: NDArray[np.bool_] | None = None,
     reuse: NDArray[np.float64] | None = None,
-) -> Plan:
+) -> Plan | LinesPlan:
     """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines and
     warnings (a :class:`~lakecover_common.progress.Reporter` also shows counted progress).
 
@@ -248,13 +260,16 @@ def make_plan(
         start=start,
         margin_cells=opts['coverage_margin'],
     )
-    say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, method {opts["method"]}')
+    what = 'survey lines' if opts['mode'] == 'lines' else f'method {opts["method"]}'
+    say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, {what}')
     for text in survey_warnings(survey, start):
         caution(text)
     if bathy.crs is None:
         caution('no CRS: the plan is in grid units, with no datum, lon/lat, plan.geojson or mission.waypoints')
     if survey.raised_cells:
         caution(_raised_text(survey))
+    if opts['mode'] == 'lines':
+        return _lines_plan(opts, survey, start, t0, say, warnings)
     if reuse is not None:
         stations = reuse_stations(survey, reuse)
         say(f'{len(stations)} stations from the {len(reuse)} of the earlier plan, holes filled')
@@ -306,6 +321,30 @@ def _raised_text(survey: Survey) -> str:
         f'they are planned with footprint radius {survey.resolved_radius:.3g} {b.units}, so there a station sees '
         'the cell centre, not all of the lakebed in the cell; use a finer grid or a larger --min-depth'
     )
+
+
+def _lines_plan(
+    opts: dict[str, Any],
+    survey: Survey,
+    start: tuple[float, float] | None,
+    t0: float,
+    say: Say,
+    warnings: list[str],
+) -> LinesPlan:
+    """The lines mode (core/lines): the drivable covering path, georeferenced like the station tour."""
+    drv, seen, before, step = plan_lines_path(opts, survey, start, say)
+    coverage = sweep_report(survey, seen)
+    if coverage.unseen_cells:
+        warnings.append(f'{coverage.unseen_cells} surveyed cells are seen by no part of the path')
+        warn(say, warnings[-1])
+    xy, _, kind, waypoint = drv.drive.arrays()
+    datum, map_route, route_lonlat = _georeference(survey.bathy, xy)
+    d = drv.drive
+    return LinesPlan(
+        opts, survey, start, xy, kind, waypoint, d.lines, coverage, seen, before,
+        d.turning_length, d.sharp_corners, step, time.perf_counter() - t0, datum, map_route, route_lonlat,
+        navigable_grid(survey, datum), tuple(warnings),
+    )  # fmt: skip
 
 
 def order_on_water(

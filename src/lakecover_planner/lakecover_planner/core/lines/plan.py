@@ -1,0 +1,248 @@
+"""The lines pipeline: survey → lines per cell → drivable path → sweep coverage → :class:`LinesPlan`.
+
+After the sweep, any holiday left (at line ends pulled back for a turn, or where a line had to
+stop short of the shore) is visited by a short repair run: points on the unseen cells, chosen
+so that each sees its neighbours, ordered from the end of the sweep and driven like any
+other connection, so the plan that is returned sees every surveyed cell.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy import ndimage
+from scipy.spatial import cKDTree
+
+from lakecover_common.geodesy import Datum
+from lakecover_common.gridmap import WaterGrid
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
+from lakecover_planner.core.lines.rings import shore_rings
+from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
+from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines
+from lakecover_planner.core.route import order_stations
+from lakecover_planner.core.survey import Survey
+
+REPAIR_ROUNDS = 2
+RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
+LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried
+MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
+SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
+
+
+@dataclass(frozen=True)
+class LinesPlan:
+    """A covering path of survey lines and turns, as the boat drives it."""
+
+    options: dict[str, Any]
+    survey: Survey
+    start: tuple[float, float] | None
+    path: NDArray[np.float64]  # N×2 grid units, every ``spacing``
+    kind: NDArray[np.int8]  # tour.LINE on a survey line, TURN on a Dubins connection, SHARP on a straight leg
+    waypoint: NDArray[np.bool_]  # line ends and points along the turns (for the WPL mission)
+    lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
+    coverage: SweepReport
+    seen: NDArray[np.bool_]
+    holidays_before_repair: list[Holiday]
+    turning_length: float
+    sharp_corners: int
+    spacing: float
+    planning_time_s: float
+    datum: Datum | None
+    map_route: NDArray[np.float64]
+    route_lonlat: NDArray[np.float64] | None
+    navigable: WaterGrid
+    warnings: tuple[str, ...] = ()  # what a surveyor must know before trusting the plan (planner.warnings)
+
+    @property
+    def length(self) -> float:
+        return float(np.sum(np.hypot(*np.diff(self.path, axis=0).T))) if len(self.path) > 1 else 0.0
+
+    @property
+    def line_length(self) -> float:
+        return float(sum(polyline.length(p) for p in self.lines))
+
+    @property
+    def survey_time_s(self) -> float:
+        return self.length / self.options['speed']
+
+    @property
+    def lonlat(self) -> NDArray[np.float64] | None:
+        """WGS 84 lon/lat of the path samples (None without a CRS)."""
+        return self.route_lonlat
+
+    def summary(self) -> str:
+        """One line for logs and diagnostics."""
+        rep = self.report()
+        return (
+            f'{rep["lines"]} survey lines, coverage {100 * rep["coverage"]:.2f} %, path {rep["path_length"]:.1f} '
+            f'{rep["units"]} ({rep["path_per_l_star"]:.3f} L*), turning {100 * rep["turning_share"]:.1f} %'
+        )
+
+    def min_turn_radius(self, away_from_sharp_corners: bool = False) -> float:
+        """Smallest radius of the circle through three consecutive path samples (inf if straight)."""
+        return min_turn_radius(self.path, self.kind if away_from_sharp_corners else None)
+
+    def report(self) -> dict[str, Any]:
+        o = self.options
+        length = self.length
+        return {
+            'mode': 'lines',
+            'half_angle_deg': o['half_angle_deg'],
+            'draft': o['draft'],
+            'min_depth': o['min_depth'],
+            'overlap': o['overlap'],
+            'turn_radius': o['turn_radius'],
+            'excluded_shallow_area': self.survey.excluded_area,
+            'nav_depth': self.survey.nav_depth,
+            'unreachable_area': self.survey.unreachable_area,
+            'cell_size': abs(self.survey.bathy.dx),
+            'smallest_footprint_radius': self.survey.r_min,
+            **self.coverage.as_dict(),
+            'holidays_before_repair': len(self.holidays_before_repair),
+            'lines': len(self.lines),
+            'path_length': length,
+            'line_length': self.line_length,
+            'path_per_l_star': length / self.coverage.l_star,
+            'turning_share': self.turning_length / length if length else 0.0,
+            'min_turn_radius': self.min_turn_radius(),
+            'min_turn_radius_away_from_sharp_corners': self.min_turn_radius(away_from_sharp_corners=True),
+            'sharp_corners': self.sharp_corners,
+            'path_spacing': self.spacing,
+            'closed': bool(o['closed']),
+            'speed': o['speed'],
+            'survey_time_s': self.survey_time_s,
+            'planning_time_s': self.planning_time_s,
+            'units': self.survey.bathy.units,
+            'warnings': list(self.warnings),
+        }
+
+
+def min_turn_radius(path: NDArray[np.float64], kind: NDArray[np.int8] | None = None) -> float:
+    """Smallest radius of the circle through three consecutive path samples (inf on a straight
+    path); with ``kind``, leaving out the straight legs with sharp corners and their corners."""
+    r = polyline.bend_radii(path)
+    if kind is not None and len(r):
+        sharp = kind == SHARP
+        sharp[:-1] |= sharp[1:]  # the corner where a sharp leg begins
+        r = r[~(sharp[:-2] | sharp[1:-1] | sharp[2:])]
+    return float(r.min()) if len(r) else math.inf
+
+
+def repair_points(survey: Survey, seen: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """Points on the water the boat may use, passing over each of which sees the unseen cells
+    (greedy): an unseen cell's own centre, or for a cell shallower than the navigation depth
+    the nearest centre of reachable water, if that is within its footprint."""
+    rows, cols = np.nonzero(survey.surveyed & ~seen)
+    if len(rows) == 0:
+        return np.zeros((0, 2))
+    xy = survey.bathy.centres(rows, cols)
+    spots = survey.snap_to_navigable(xy)
+    r = survey.radius[rows, cols]
+    tree = cKDTree(xy)
+    left = np.ones(len(xy), dtype=bool)
+    picks = []
+    for i in range(len(xy)):
+        if not left[i]:
+            continue
+        near = np.asarray(tree.query_ball_point(spots[i], float(r.max())), dtype=np.intp)
+        near = near[np.hypot(*(xy[near] - spots[i]).T) <= r[near]]
+        left[i] = False
+        if len(near):
+            picks.append(i)
+            left[near] = False
+    return spots[picks]
+
+
+def line_patterns(
+    survey: Survey,
+    overlap: float,
+    turn_radius: float,
+    start: tuple[float, float] | None,
+    step: float,
+    say: Callable[[str], None],
+) -> list[list[CellPlan]]:
+    """Candidate line patterns, by cells: for each of ``RING_COUNTS``, that many shore rings and
+    straight lines over the rest (large plans only try the last)."""
+    xmin, ymin, _, _ = survey.bathy.bounds()
+    anchor = start or (xmin, ymin)
+    small = max(MIN_REST_CELLS, (2.0 * survey.r_min / abs(survey.bathy.dx)) ** 2)
+    out = []
+    counts = RING_COUNTS if survey.surveyed.sum() <= LARGE_PLAN_CELLS else RING_COUNTS[-1:]
+    for count in counts:
+        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor, step)
+        rest = _without_small_patches(survey.surveyed & ~seen, small)
+        cells = plan_lines(survey, overlap, turn_radius, within=rest) if rest.any() else []
+        if rings:
+            ring_lines = [
+                SurveyLine(tuple(p[0]), tuple(p[-1]), len(cells), math.nan, float(k), p) for k, p in enumerate(rings)
+            ]
+            ring_cost = sum(polyline.length(p) for p in rings) + math.pi * turn_radius * len(rings)
+            cells = [*cells, CellPlan(ring_lines, ring_cost, math.nan)]
+        say(f'{len(rings)} shore ring pieces and {sum(len(c.lines) for c in cells) - len(rings)} straight lines')
+        out.append(cells)
+    return out
+
+
+def _without_small_patches(mask: NDArray[np.bool_], cells: float) -> NDArray[np.bool_]:
+    """``mask`` without its 8-connected patches of fewer than ``cells`` cells."""
+    labels, n = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
+    if n == 0:
+        return mask
+    sizes = np.bincount(labels.ravel(), minlength=n + 1)
+    keep = sizes >= cells
+    keep[0] = False
+    return keep[labels]
+
+
+def _drive_and_repair(
+    survey: Survey,
+    cells: list[CellPlan],
+    start: tuple[float, float] | None,
+    rho: float,
+    step: float,
+    say: Callable[[str], None],
+) -> tuple[Driver, NDArray[np.bool_], list[Holiday]]:
+    """The drivable path through the lines, with repair runs to any holiday it leaves."""
+    say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
+    drv = drive_lines(survey, cells, start, rho, step, closed=False)
+    seen = swept(survey, drv.drive.arrays()[0])
+    before = holidays(survey, seen)
+    for _ in range(REPAIR_ROUNDS):
+        pts = repair_points(survey, seen)
+        if len(pts) == 0:
+            break
+        say(f'{len(holidays(survey, seen))} holidays: {len(pts)} repair points')
+        here = drv.drive.pose()
+        pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
+        for i, p in enumerate(pts):
+            nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
+            drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]), free_heading=True)
+        seen = swept(survey, drv.drive.arrays()[0])
+    return drv, seen, before
+
+
+def plan_lines_path(
+    opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, say: Callable[[str], None]
+) -> tuple[Driver, NDArray[np.bool_], list[Holiday], float]:
+    """Lines, the drivable path through them and its repair runs (the shortest of the candidate
+    patterns, each driven in full); the seen mask and the holidays the sweep left before repair."""
+    rho = opts['turn_radius']
+    cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
+    best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None
+    for cells in line_patterns(survey, opts['overlap'], rho, start, step, say):
+        got = _drive_and_repair(survey, cells, start, rho, step, say)
+        if best is None or got[0].drive.length() < best[0].drive.length():
+            best = got
+    assert best is not None
+    drv, seen, before = best
+    say(f'kept the pattern with {len(drv.drive.lines)} lines: path {drv.drive.length():.6g}')
+    if opts['closed'] and start is not None:
+        drv.go_to(np.array([start[0], start[1], drv.drive.pose()[2]]))
+    return drv, seen, before, step

@@ -1,0 +1,248 @@
+"""The drivable path: survey lines ordered into one route from the start, joined by Dubins
+turns that keep to navigable water, sampled at a set spacing.
+
+The order and direction of the lines comes from :mod:`.order`. Each turn is tried with both
+line ends pulled back by each of ``TRIMS`` turning radii (a pulled-back end lets a sharp
+bend become a fillet, and a turn at a shore stay on water), keeping the shortest that stays
+on navigable water; failing all of them the boat follows the shortest water path
+(passage), with Dubins pieces between its pass points where they stay on water and straight
+legs, whose corners are counted as sharp, where not.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.order import order_lines
+from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
+from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
+from lakecover_planner.core.survey import Survey
+
+TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
+LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
+HEADINGS = 8  # directions tried where the heading at a point is free
+
+
+@dataclass
+class Drive:
+    """The path as the boat drives it (grid units), sampled every ``step``."""
+
+    step: float
+    xy: list[NDArray[np.float64]] = field(default_factory=list)
+    yaw: list[NDArray[np.float64]] = field(default_factory=list)
+    kind: list[NDArray[np.int8]] = field(default_factory=list)
+    waypoint: list[NDArray[np.bool_]] = field(default_factory=list)
+    turning_length: float = 0.0  # on the turning circles
+    sharp_corners: int = 0  # corners where no Dubins piece stayed on water
+    lines: list[NDArray[np.float64]] = field(default_factory=list)  # survey lines as driven (polylines)
+
+    def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_]) -> None:
+        if self.xy:
+            poses, waypoints = poses[1:], waypoints[1:]  # the first pose repeats the last one added
+        if len(poses):
+            self.xy.append(poses[:, :2])
+            self.yaw.append(poses[:, 2])
+            self.kind.append(np.full(len(poses), kind, dtype=np.int8))
+            self.waypoint.append(waypoints)
+
+    def length(self) -> float:
+        """Length of the path so far (grid units)."""
+        return float(sum(polyline.length(xy) for xy in self.xy)) + sum(
+            float(np.hypot(*(b[0] - a[-1]))) for a, b in itertools.pairwise(self.xy)
+        )
+
+    def pose(self) -> NDArray[np.float64]:
+        return np.array([*self.xy[-1][-1], self.yaw[-1][-1]])
+
+    def arrays(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int8], NDArray[np.bool_]]:
+        return np.vstack(self.xy), np.concatenate(self.yaw), np.concatenate(self.kind), np.concatenate(self.waypoint)
+
+
+class Driver:
+    """Builds a :class:`Drive` over a survey's navigable water."""
+
+    def __init__(self, survey: Survey, turn_radius: float, step: float, navigable: NDArray[np.bool_] | None = None):
+        self.survey = survey
+        self.radius = turn_radius
+        self.nav = survey.station_water if navigable is None else navigable
+        self.drive = Drive(step)
+
+    def clear(self, poses: NDArray[np.float64]) -> bool:
+        """Whether the polyline through the poses (as published) stays on navigable water."""
+        return bool(chords_on_water(self.survey, self.nav, poses[:, :2]).all())
+
+    def dubins(self, p: NDArray[np.float64], q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
+        """Sampled Dubins poses P→Q and their turning length, or None if they leave the water."""
+        path = shortest_path(tuple(p), tuple(q), self.radius)
+        poses = path.sample(self.drive.step)
+        if not self.clear(poses):
+            return None
+        return poses, path.turning_length
+
+    def straight(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
+        """Poses along A→B every step, facing along it."""
+        n = max(1, math.ceil(float(np.hypot(*(b[:2] - a[:2]))) / self.drive.step))
+        t = np.linspace(0.0, 1.0, n + 1)[:, None]
+        yaw = math.atan2(b[1] - a[1], b[0] - a[0]) if np.any(b[:2] != a[:2]) else a[2]
+        xy = a[None, :2] + t * (b[:2] - a[:2])[None, :]
+        return np.column_stack([xy, np.full(n + 1, yaw)])
+
+    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN) -> None:
+        every = max(1, round(0.5 * self.radius / self.drive.step))
+        wp = np.zeros(len(poses), dtype=bool)
+        wp[::every] = True
+        wp[-1] = True
+        self.drive.add(poses, kind, wp)
+        self.drive.turning_length += turning
+
+    def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
+        """From the current pose to pose Q: a Dubins curve if it stays on water, else along the
+        water path, with Dubins pieces between its pass points (each passed in whichever of
+        ``HEADINGS`` directions gives the shortest piece on water) and straight legs where none
+        stays on water. With ``free_heading`` Q's heading is free too."""
+        got = self._reach(q, free_heading)
+        if got is not None:
+            self.add_turn(*got)
+            return
+        a, b = self.drive.pose()[:2], q[:2]
+        pts = [a] if leg_is_clear(self.survey, self.nav, a, b) else [a, *water_leg(self.survey, self.nav, a, b)]
+        pts.append(b)
+        for i in range(1, len(pts)):
+            last = i == len(pts) - 1
+            m, n = pts[i - 1], pts[i] if last else pts[i + 1]
+            yaw = q[2] if last else math.atan2(n[1] - pts[i][1], n[0] - pts[i][0])
+            target = np.array([*pts[i], yaw])
+            got = self._reach(target, free_heading or not last)
+            if got is None:
+                self.drive.sharp_corners += 1
+                self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0, SHARP)
+            else:
+                self.add_turn(*got)
+
+    def _reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
+        """The shortest Dubins piece on water from the current pose to Q (any of ``HEADINGS`` if ``free``)."""
+        p = self.drive.pose()
+        best = None
+        for k in range(HEADINGS if free else 1):
+            got = self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))
+            if got is not None and (best is None or polyline.length(got[0][:, :2]) < polyline.length(best[0][:, :2])):
+                best = got
+        return best
+
+    def add_line(self, poly: NDArray[np.float64]) -> None:
+        """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
+        pts = polyline.resample(poly, self.drive.step) if len(poly) == 2 else poly  # a bend keeps its checked vertices
+        d = np.diff(pts, axis=0)
+        yaw = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
+        yaw = np.concatenate([yaw, yaw[-1:]]) if len(yaw) else np.zeros(len(pts))
+        wp = np.zeros(len(pts), dtype=bool)
+        if len(poly) > 2:
+            wp[:: max(1, round(0.5 * self.radius / self.drive.step))] = True
+        wp[[0, -1]] = True
+        self.drive.add(np.column_stack([pts, yaw]), LINE, wp)
+        self.drive.lines.append(np.asarray(poly, dtype=np.float64))
+
+
+def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+    """For each segment of the polyline ``pts``, whether it stays over ``nav`` cells (checked
+    SAMPLES_PER_CELL times per cell, as passage checks a leg)."""
+    if len(pts) < 2:
+        return np.ones(0, dtype=bool)
+    dense, owner = polyline.densify(pts, min(abs(survey.bathy.dx), abs(survey.bathy.dy)) / SAMPLES_PER_CELL)
+    wet = survey.over_water(dense, nav)
+    ok = np.ones(len(pts) - 1, dtype=bool)
+    np.logical_and.at(ok, owner, wet)
+    starts = np.flatnonzero(np.diff(np.append(-1, owner)))  # a segment's first point is its start vertex ...
+    ok[owner[starts[1:]] - 1] &= wet[starts[1:]]  # ... and the previous segment's end
+    return ok
+
+
+def drive_lines(
+    survey: Survey,
+    cells: list[CellPlan],
+    start: tuple[float, float] | None,
+    turn_radius: float,
+    step: float,
+    closed: bool = False,
+) -> Driver:
+    """Order every cell's lines into one route from ``start`` and join them (see the module text)."""
+    drv = Driver(survey, turn_radius, step)
+    nav = survey.station_water.copy()
+    if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
+        r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))
+        nav[r[0], c[0]] = True  # the dock's own cell
+    drv.nav = nav
+    lines = [ln for c in cells for ln in c.lines]
+    ends = np.array([[ln.a, ln.b] for ln in lines], dtype=np.float64).reshape(-1, 2, 2)
+    outward = np.array([[_unit(_end_pose(ln.polyline()[::-1])[2]), _unit(_end_pose(ln.polyline())[2])] for ln in lines])
+    pending: NDArray[np.float64] | None = None  # the line being driven, not yet joined to the next
+    for li, forward in order_lines(ends, outward.reshape(-1, 2, 2), start, turn_radius):
+        line = _ends(lines[li], forward)
+        if pending is None:
+            if start is not None:
+                here = np.asarray(start, dtype=np.float64)
+                first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
+                drv.drive.add(first[None, :], TURN, np.array([True]))
+                drv.go_to(_start_pose(line))
+            pending = line
+        else:
+            pending = _join(drv, pending, line)
+    assert pending is not None
+    drv.add_line(pending)
+    if closed and start is not None:
+        home = np.asarray(start, dtype=np.float64)
+        drv.go_to(np.array([*home, drv.drive.pose()[2]]))
+    return drv
+
+
+def _ends(line: SurveyLine, forward: bool) -> NDArray[np.float64]:
+    """The line's polyline in the direction it is to be driven."""
+    poly = line.polyline()
+    return poly if forward else poly[::-1]
+
+
+def _start_pose(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([*poly[0], polyline.heading(poly, end=False) if _moves(poly) else 0.0])
+
+
+def _end_pose(poly: NDArray[np.float64]) -> NDArray[np.float64]:
+    return np.array([*poly[-1], polyline.heading(poly, end=True) if _moves(poly) else 0.0])
+
+
+def _unit(yaw: float) -> NDArray[np.float64]:
+    return np.array([math.cos(yaw), math.sin(yaw)])
+
+
+def _moves(poly: NDArray[np.float64]) -> bool:
+    return len(poly) > 1 and bool(np.any(poly[-1] != poly[0]) or len(poly) > 2)
+
+
+def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Drive the pending line and turn onto the next one, pulling both ends back if the turn
+    needs it; returns the next line as it will be driven (its start possibly moved in)."""
+    l0, l1 = polyline.length(pending), polyline.length(nxt)
+    best: tuple[float, NDArray[np.float64], NDArray[np.float64], tuple[NDArray[np.float64], float]] | None = None
+    for trim in TRIMS:
+        t = trim * drv.radius
+        if t > 0 and (2 * t > l0 or 2 * t > l1):
+            break
+        end = polyline.cut(pending, 0.0, t) if t > 0 else pending
+        begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
+        got = drv.dubins(_end_pose(end), _start_pose(begin))
+        if got is not None and (best is None or polyline.length(got[0][:, :2]) - 2 * t < best[0]):
+            best = (polyline.length(got[0][:, :2]) - 2 * t, end, begin, got)
+    if best is not None:
+        _, end, begin, got = best
+        drv.add_line(end)
+        drv.add_turn(*got)
+        return begin
+    drv.add_line(pending)
+    drv.go_to(_start_pose(nxt))
+    return nxt

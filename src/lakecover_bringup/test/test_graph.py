@@ -91,7 +91,7 @@ def test_recorder_stops_at_the_disk_floor_and_stays_up(tmp_path):
         assert message.startswith('recording stopped: ') and message.endswith('below the 1000000000 MB floor')
         assert values['messages'] == '0' and int(values['dropped']) >= 1
         assert node.running
-        assert 'recording stopped' in node.output  # logged as an error once
+        assert node.wait_for_output('recording stopped', timeout=5.0)  # logged as an error once
     assert list(folder.iterdir()) == []
 
 

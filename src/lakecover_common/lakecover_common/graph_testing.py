@@ -84,6 +84,7 @@ def node_environment(install: Path, extra: Mapping[str, str] | None = None) -> d
     env['PYTHONPATH'] = os.pathsep.join([*paths, *filter(None, [env.get('PYTHONPATH')])])
     env['AMENT_PREFIX_PATH'] = os.pathsep.join([*map(str, pkgs), *filter(None, [env.get('AMENT_PREFIX_PATH')])])
     env['PYTHONUNBUFFERED'] = '1'
+    env['RCUTILS_LOGGING_BUFFERED_STREAM'] = '0'  # log lines reach the test as they are written
     return env
 
 

@@ -53,7 +53,6 @@ PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec(
         'dwell_tolerance', 2.0, 'a station counts while the boat is within this of it (m)', low=0.0, open_low=True
     ),
-    ParamSpec('mode', 'stations', 'stations: seen while dwelling; lines: seen along the whole track', choices=MODES),
     ParamSpec(
         'replan_method',
         REUSE,

@@ -12,12 +12,8 @@ import json
 import math
 import os
 import shutil
-import signal
 import tempfile
-import threading
 import time
-from collections.abc import Iterator
-from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -27,6 +23,7 @@ from numpy.typing import NDArray
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.errors import LakecoverError
+from lakecover_common.interrupts import sigint_deferred
 from lakecover_common.types import typestore
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines.plan import LinesPlan
@@ -242,7 +239,7 @@ def _swap_in(scratch: Path, out: Path) -> None:
     A Ctrl-C during the swap is too late to matter and is dropped (the plan is complete), so
     ``out`` is always one whole plan; before it, it cancels the write (nothing written)."""
     old = out.with_name(f'.{out.name}.old-{os.getpid()}') if out.exists() else None
-    with _sigint_deferred() as caught:
+    with sigint_deferred() as caught:
         if caught:
             raise KeyboardInterrupt
         if old is not None:
@@ -250,22 +247,3 @@ def _swap_in(scratch: Path, out: Path) -> None:
         scratch.rename(out)
         if old is not None:
             shutil.rmtree(old, ignore_errors=True)
-
-
-@contextmanager
-def _sigint_deferred() -> Iterator[list[int]]:
-    """SIGINT only recorded (in the yielded list) for the duration, in the main thread.
-
-    A handler, not a signal mask: a process-directed signal reaches whichever thread does
-    not block it (numerical libraries start their own), and Python then raises in the main
-    thread regardless of the main thread's mask.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield []
-        return
-    caught: list[int] = []
-    previous = signal.signal(signal.SIGINT, lambda signum, _frame: caught.append(signum))
-    try:
-        yield caught
-    finally:
-        signal.signal(signal.SIGINT, previous)

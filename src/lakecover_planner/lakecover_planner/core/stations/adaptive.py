@@ -29,6 +29,7 @@ from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
 
+from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.stations.lattice import warped_hex
@@ -163,6 +164,14 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
+def nearest(stations: NDArray[np.float64], pts: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Distance to and index of each point's nearest station: scipy's query on every core,
+    run to its end before a Ctrl-C is let through (its worker threads must not outlive it)."""
+    tree = cKDTree(stations)
+    with finish_then_interrupt():
+        return tree.query(pts, workers=-1)
+
+
 def relax(
     survey: Survey,
     stations: NDArray[np.float64],
@@ -183,7 +192,7 @@ def relax(
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
-            d, label = cKDTree(stations).query(pts)
+            d, label = nearest(stations, pts)
             weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
             mass = np.bincount(label, weight, minlength=count)
             alive = mass > 0
@@ -222,7 +231,7 @@ def refine(
             advance(1)
         if it % REFINE_FULL_EVERY == 0:
             watch = np.arange(len(pts))
-        d, lab = cKDTree(stations).query(pts[watch])
+        d, lab = nearest(stations, pts[watch])
         e = d / r[watch]
         if it % REFINE_FULL_EVERY == 0:
             # Cells well inside a footprint cannot fall out of it in a few small steps.

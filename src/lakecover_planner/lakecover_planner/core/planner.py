@@ -221,6 +221,26 @@ def place_stations(survey: Survey, method: str, points: int, say: Callable[[str]
     return sigma.plan_sigma2d_sqrt(survey, points=points)
 
 
+def start_of(opts: Mapping[str, Any]) -> tuple[float, float] | None:
+    """The start (dock) of resolved options, grid units; None without one."""
+    return None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
+
+
+def survey_for(opts: Mapping[str, Any], bathy: Bathymetry, boundary: NDArray[np.bool_] | None) -> Survey:
+    """The survey (sensor model, masks) that resolved options describe on ``bathy``; cells
+    outside ``boundary`` (if given) need not be seen."""
+    return make_survey(
+        bathy,
+        half_angle_deg=opts['half_angle_deg'],
+        draft=opts['draft'],
+        min_depth=opts['min_depth'],
+        boundary=boundary,
+        nav_depth=opts['nav_depth'],
+        start=start_of(opts),
+        margin_cells=opts['coverage_margin'],
+    )
+
+
 def make_plan(
     values: Mapping[str, Any],
     say: Say | None = None,
@@ -249,17 +269,8 @@ def make_plan(
         seen = seen_mask(bathy, opts['seen']) | (False if seen is None else seen)
     if seen is not None:
         mask = ~seen if mask is None else mask & ~seen
-    start = None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
-    survey = make_survey(
-        bathy,
-        half_angle_deg=opts['half_angle_deg'],
-        draft=opts['draft'],
-        min_depth=opts['min_depth'],
-        boundary=mask,
-        nav_depth=opts['nav_depth'],
-        start=start,
-        margin_cells=opts['coverage_margin'],
-    )
+    start = start_of(opts)
+    survey = survey_for(opts, bathy, mask)
     what = 'survey lines' if opts['mode'] == 'lines' else f'method {opts["method"]}'
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, {what}')
     for text in survey_warnings(survey, start):

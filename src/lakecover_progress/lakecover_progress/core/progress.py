@@ -37,9 +37,9 @@ from lakecover_common.messages import Pose2D
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import boundary_mask
 from lakecover_planner.core.coverage import seen_by
-from lakecover_planner.core.planner import METHODS, Plan, load_input, make_plan, resolve_options
+from lakecover_planner.core.planner import METHODS, Plan, load_input, make_plan, resolve_options, survey_for
 from lakecover_planner.core.planner import PARAMS as PLAN_PARAMS
-from lakecover_planner.core.survey import Survey, make_survey
+from lakecover_planner.core.survey import Survey
 from lakecover_progress.core.frames import GridFrames
 
 MODES = ('stations', 'lines')
@@ -325,17 +325,6 @@ def replan_rest(
 
 def survey_of(plan_options: Mapping[str, Any]) -> Survey:
     """The planner's survey (sensor model, masks) for the options, as make_plan builds it."""
-    o = plan_options
-    bathy = load_input(o)
-    mask = boundary_mask(bathy, o['boundary']) if o['boundary'] else None
-    start = None if math.isnan(o['start_x']) else (o['start_x'], o['start_y'])
-    return make_survey(
-        bathy,
-        half_angle_deg=o['half_angle_deg'],
-        draft=o['draft'],
-        min_depth=o['min_depth'],
-        boundary=mask,
-        nav_depth=o['nav_depth'],
-        start=start,
-        margin_cells=o['coverage_margin'],
-    )
+    bathy = load_input(plan_options)
+    mask = boundary_mask(bathy, plan_options['boundary']) if plan_options['boundary'] else None
+    return survey_for(plan_options, bathy, mask)

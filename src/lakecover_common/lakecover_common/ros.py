@@ -6,6 +6,7 @@ Imports rclpy, so only the ``node`` modules import this (never a core or a CLI).
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from typing import Any
@@ -120,6 +121,18 @@ def unless_shut_down(node: Node) -> Iterator[None]:
             raise
 
 
+def _shutting_down(within: float = 1.0) -> bool:
+    """Whether rclpy's context goes down within ``within`` s: its SIGINT/SIGTERM handler wakes
+    the executor first and shuts the context down just after, so an error raised in between
+    is a shutdown, not a fault."""
+    end = time.monotonic() + within
+    while rclpy.ok():
+        if time.monotonic() > end:
+            return False
+        time.sleep(0.01)
+    return True
+
+
 def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None, *, threads: int = 1) -> int:
     """Initialise rclpy, spin the node, shut down cleanly; the process exit code.
 
@@ -142,8 +155,8 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
             rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
-    except RuntimeError:  # rclpy's RCLError: a signal shut the context down mid-iteration
-        if rclpy.ok():
+    except RuntimeError:  # rclpy's RCLError and taking a message fail while a signal shuts it down
+        if not _shutting_down():
             raise
     except LakecoverError as exc:
         rclpy.logging.get_logger(name).fatal(str(exc))

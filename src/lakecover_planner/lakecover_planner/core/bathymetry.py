@@ -155,9 +155,8 @@ def load_bathymetry(
             if suffix == '.h5':  # S-102 depths below the datum: as elevations, the surface at water_level
                 values = -values
         else:
-            if suffix == '.asc':
-                _check_ascii_grid(path, marker)
-            values, bathy, _ = _read_raster(path, marker)
+            body = _check_ascii_grid(path, marker) if suffix == '.asc' else None
+            values, bathy, _ = _read_raster(path, marker, body=body)
     elif suffix in POINT_SUFFIXES:
         values, bathy = _read_soundings(path, cell_size, marker)
     elif suffix in ARRAY_SUFFIXES:
@@ -217,16 +216,17 @@ def _mask_nodata(values: NDArray[np.float64], nodata: float) -> NDArray[np.float
 
 
 def _read_raster(
-    path: Path, marker: float | None = None, driver: str | None = None
+    path: Path, marker: float | None = None, driver: str | None = None, body: NDArray[np.float64] | None = None
 ) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64] | None]:
     """Band 1 (NaN where nodata, or where ``marker`` for a file that declares no nodata), the
-    grid, and (with a BAG/S-102 ``driver``) band 2 as σ."""
+    grid, and (with a BAG/S-102 ``driver``) band 2 as σ. ``body``: band 1's values as already
+    read (an ESRI ASCII grid's, checked token by token), so GDAL reads only the georeferencing."""
     import rasterio
     from rasterio.errors import RasterioIOError
 
     try:
         with rasterio.open(path, driver=driver) if driver else rasterio.open(path) as ds:
-            band = ds.read(1, masked=True)
+            band = np.ma.masked_invalid(body) if body is not None else ds.read(1, masked=True)
             sigma = ds.read(2, masked=True).astype(np.float64).filled(np.nan) if driver and ds.count >= 2 else None
             t = ds.transform
             crs = (_horizontal_wkt(ds.crs) if driver else ds.crs.to_wkt()) if ds.crs else None
@@ -241,16 +241,18 @@ def _read_raster(
         if nodata is not None:
             raise LakecoverError(f'{path.name} already declares nodata {nodata}; drop --nodata')
         values, nodata = _mask_nodata(values, marker), marker
-    if np.isnan(raw).any() and not (nodata is not None and np.isnan(nodata)):
+    nan_ok = body is not None or (nodata is not None and np.isnan(nodata))  # a checked body: NaN is nodata
+    if np.isnan(raw).any() and not nan_ok:
         raise LakecoverError(f'{path.name}: holds NaN values but declares no NaN nodata (give --nodata nan)')
     grid = Bathymetry(values, t.c + t.a / 2, t.f + t.e / 2, t.a, t.e, crs)
     return values, grid, sigma
 
 
-def _check_ascii_grid(path: Path, marker: float | None = None) -> None:
+def _check_ascii_grid(path: Path, marker: float | None = None) -> NDArray[np.float64]:
     """An ESRI ASCII grid checked before GDAL reads it (GDAL fills a short body or a bad token
     with 0, which the planner would take for shore): ncols × nrows values, each numeric or the
-    nodata token; NaN only where the nodata value (or the ``marker`` given for it) is NaN."""
+    nodata token; NaN only where the nodata value (or the ``marker`` given for it) is NaN.
+    Returns the body (nrows × ncols, NaN where nodata), so no GDAL version's parser decides it."""
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as exc:
@@ -281,8 +283,10 @@ def _check_ascii_grid(path: Path, marker: float | None = None) -> None:
     nan_nodata = (nodata is not None and nodata.lower() in ('nan', '-nan')) or (
         nodata is None and marker is not None and np.isnan(marker)
     )
+    values = np.empty(len(tokens), dtype=np.float64)
     for k, token in enumerate(tokens):
         if token == nodata:
+            values[k] = np.nan
             continue
         try:
             value = float(token)
@@ -293,6 +297,8 @@ def _check_ascii_grid(path: Path, marker: float | None = None) -> None:
                 f'{path.name}: row {k // ncols + 1}, column {k % ncols + 1}: {token!r} is not a number '
                 + ('' if nodata is None else f'or the nodata value {nodata}')
             )
+        values[k] = value
+    return values.reshape(nrows, ncols)
 
 
 def _read_hydrographic(path: Path) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64]]:

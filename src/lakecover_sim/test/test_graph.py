@@ -118,9 +118,12 @@ def test_live_nodes_decode_the_drive_as_lakecover_replay_does(tmp_path):
         msgtype = cls.__module__.split('.')[0] + '/msg/' + cls.__name__
         live = [plain(m, msgtype) for m in got[topic]]
         offline = [plain(m, msgtype) for m in want[topic]]
-        assert len(live) == len(offline) > 0, topic
-        diffs = [(i, k) for i, (a, b) in enumerate(zip(live, offline, strict=True)) for k in a if a[k] != b[k]]
-        assert not diffs, (topic, diffs[:5], [(live[i][k], offline[i][k]) for i, k in diffs[:2]])
+        # sensor-data QoS is best effort: under load a message may be lost on the way, but every
+        # one that arrives is the offline one, in the same order
+        assert len(offline) > 0 and len(live) >= len(offline) - max(1, len(offline) // 100), (topic, len(live))
+        rest = iter(offline)
+        unmatched = [i for i, a in enumerate(live) if not any(a == b for b in rest)]
+        assert not unmatched, (topic, unmatched[:5], live[unmatched[0]], offline[min(unmatched[0], len(offline) - 1)])
     # the monitor: the plan's own message first (nothing rerouted yet), then reroutes as the scans come
     assert plain(safe[0], 'nav_msgs/msg/Path') == plain(want['/lakecover/path_safe'][0], 'nav_msgs/msg/Path')
     assert len(safe) > 1 and len(want['/lakecover/path_safe']) > 1

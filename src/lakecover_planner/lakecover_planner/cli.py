@@ -11,11 +11,11 @@ from __future__ import annotations
 
 import argparse
 import sys
-from collections.abc import Sequence
+from collections.abc import Collection, Sequence
 from typing import Any
 
 from lakecover_common import cli
-from lakecover_common.params import load_ros_params
+from lakecover_common.params import ParamSpec, load_ros_params
 from lakecover_common.progress import Reporter
 
 # numpy, scipy and the planner are imported inside the functions, so that a Ctrl-C while they
@@ -46,8 +46,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--no-plot', action='store_true', help='skip plan.png and plan.html')
     p.add_argument('--quiet', action='store_true', help='no progress (warnings are still shown)')
     p.add_argument('--strict', action='store_true', help=f'exit {EXIT_UNSEEN} if any surveyed cell is left unseen')
-    for spec in PARAMS:
-        if spec.name in _SPECIAL:
+    add_param_flags(p, PARAMS, _SPECIAL)
+    return p
+
+
+def add_param_flags(p: argparse.ArgumentParser, params: Sequence[ParamSpec], special: Collection[str]) -> None:
+    """A ``--flag`` for every parameter but the ``special`` ones (given their own arguments)."""
+    for spec in params:
+        if spec.name in special:
             continue
         flag = '--' + spec.name.replace('_', '-')
         shown = spec.default != '' and not isinstance(spec.default, bool) and spec.default == spec.default  # not NaN
@@ -58,11 +64,16 @@ def build_parser() -> argparse.ArgumentParser:
             p.add_argument(flag, choices=spec.choices, help=text)
         else:
             p.add_argument(flag, type=type(spec.default), help=text)
-    return p
 
 
-def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Planner options: sample defaults < parameters file < command line."""
+def options_from_args(
+    args: argparse.Namespace,
+    params: Sequence[ParamSpec] | None = None,
+    node_name: str = NODE_NAME,
+    special: Collection[str] = _SPECIAL,
+) -> dict[str, Any]:
+    """Options of ``params`` (default: the planner's): sample defaults < the parameters file's
+    section for ``node_name`` < command line (``--start`` where the parser has it)."""
     from lakecover_planner.core.planner import PARAMS
     from lakecover_planner.core.samples import SAMPLES
 
@@ -70,16 +81,16 @@ def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
     if args.sample:
         values.update(SAMPLES[args.sample].defaults)
     if args.params_file:
-        values.update(load_ros_params(args.params_file, NODE_NAME))
-    for spec in PARAMS:
+        values.update(load_ros_params(args.params_file, node_name))
+    for spec in PARAMS if params is None else params:
         given = getattr(args, spec.name, None)
-        if spec.name not in _SPECIAL and given is not None:
+        if spec.name not in special and given is not None:
             values[spec.name] = given
     if args.bathymetry:
         values['bathymetry'] = args.bathymetry
     if args.sample:
         values['sample'] = args.sample
-    if args.start:
+    if getattr(args, 'start', None):
         values['start_x'], values['start_y'] = args.start
     return values
 

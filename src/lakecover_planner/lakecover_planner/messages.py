@@ -65,12 +65,7 @@ def plan_diagnostics(backend: MessageBackend, plan: Plan | LinesPlan, stamp: int
     rep = plan.report()
     warnings = rep.pop('warnings')
     level = DIAG_OK if plan.coverage.unseen_cells == 0 and not warnings else DIAG_WARN
-    if isinstance(plan, LinesPlan):
-        text = plan.summary()
-    else:
-        text = (
-            f'{rep["stations"]} stations, coverage {100 * rep["coverage"]:.2f} %, overlap {100 * rep["overlap"]:.1f} %'
-        )
+    text = plan.summary()
     if warnings:
         text += f'; {len(warnings)} warning(s): {warnings[0]}'
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in rep.items()}

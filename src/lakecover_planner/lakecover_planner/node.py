@@ -107,14 +107,7 @@ class PlannerNode(Node):
         datum = plan_datum(self._backend, plan, stamp)
         if datum is not None:
             self._datum_pub.publish(datum)
-        if isinstance(plan, LinesPlan):
-            self.get_logger().info(f'published {plan.summary()}')
-        else:
-            rep = plan.coverage
-            self.get_logger().info(
-                f'published {rep.stations} stations, coverage {100 * rep.coverage:.2f} %, '
-                f'overlap {100 * rep.overlap:.1f} %'
-            )
+        self.get_logger().info(f'published {plan.summary()}')
         with self._lock:
             self._diagnostics = plan_diagnostics(self._backend, plan, stamp)
 

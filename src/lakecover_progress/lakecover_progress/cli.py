@@ -16,11 +16,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.errors import LakecoverError
-from lakecover_common.params import load_ros_params
+from lakecover_planner.cli import add_param_flags, options_from_args
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply, drive_messages
 from lakecover_progress.core.progress import PARAMS, Progress
@@ -39,41 +38,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--out', type=Path, required=True, metavar='DIR', help='output directory')
     p.add_argument('--params-file', type=Path, metavar='YAML', help=f'ROS 2 parameters file (node {NODE_NAME})')
     p.add_argument('--no-plot', action='store_true', help='skip seen.png')
-    for spec in PARAMS:
-        if spec.name in _SPECIAL:
-            continue
-        flag = '--' + spec.name.replace('_', '-')
-        if isinstance(spec.default, bool):
-            p.add_argument(flag, action='store_true', default=None, help=spec.description)
-        elif spec.choices:
-            p.add_argument(flag, choices=spec.choices, help=spec.description)
-        else:
-            p.add_argument(flag, type=type(spec.default), help=f'{spec.description} (default {spec.default!r})')
+    add_param_flags(p, PARAMS, _SPECIAL)
     return p
-
-
-def options_from_args(args: argparse.Namespace) -> dict[str, Any]:
-    """Progress options: sample defaults < parameters file < command line."""
-    values: dict[str, Any] = {}
-    if args.sample:
-        values.update(SAMPLES[args.sample].defaults)
-        values['sample'] = args.sample
-    if args.params_file:
-        values.update(load_ros_params(args.params_file, NODE_NAME))
-    for spec in PARAMS:
-        given = getattr(args, spec.name, None)
-        if spec.name not in _SPECIAL and given is not None:
-            values[spec.name] = given
-    if args.bathymetry:
-        values['bathymetry'] = args.bathymetry
-    return values
 
 
 def _main(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
-    progress = Progress(options_from_args(args))
+    progress = Progress(options_from_args(args, PARAMS, NODE_NAME, _SPECIAL))
     estimate = None
     replay = node_params(args.params_file) if args.params_file else None
     for m in drive_messages(args.bag, replay):

@@ -161,3 +161,59 @@ def test_a_few_scattered_unseen_cells_are_replanned():
     plan = p.replan()
     assert plan.coverage.surveyed_cells == 3 and plan.coverage.coverage == 1.0
     assert (p.seen() | (seen_counts(p.survey, plan.stations) > 0))[p.survey.surveyed].all()
+
+
+def test_a_replan_keeps_out_of_where_the_monitor_skipped_a_station(flat_lake):
+    path, datum, _ = flat_lake
+    a, b, c = (5.5, 20.5), (20.5, 20.5), (35.5, 20.5)
+    p, feed = start(path, datum, [a, b, c], keep_out=7.7)
+    p.on_safe_path([p.poses[0], p.poses[2]])  # an obstacle at b
+    feed.at(*a, 4.5)
+    feed.line(a, (20.5, 10.5), speed=4.0)  # round b, 10 m off it
+    feed.line((20.5, 10.5), c, speed=4.0)
+    feed.at(*c, 4.5)
+    assert p.reasons == {1: 'dropped by the obstacle monitor'}
+    # boat at c, 15 m from b: the whole 7.7 m disc round b's cell centre is kept out
+    keep = p.keep_out()
+    assert {(int(r), int(col)) for r, col in zip(*np.nonzero(keep), strict=True)} == disc(*b, r=7.7)
+    plan = p.replan()
+    grid_b = np.array([ORIGIN[0] + b[0], ORIGIN[1] + b[1]])
+    assert np.hypot(*(plan.grid_route - grid_b).T).min() > 7.7 - 0.5  # no station or leg in the disc
+    planned = seen_counts(p.survey, plan.stations) > 0
+    # what is under the disc beyond a footprint (2.5 m) from its edge cannot be seen: left, and only that
+    left = p.survey.surveyed & ~(p.seen() | planned)
+    assert {(int(r), int(col)) for r, col in zip(*np.nonzero(left), strict=True)} <= disc(*b, r=7.7 - 2.5 + 1.0)
+    assert left.sum() >= len(disc(*b, r=7.7 - 2.5 - 1.0))
+
+
+def test_a_keep_out_stops_short_of_the_boat(flat_lake):
+    path, datum, _ = flat_lake
+    p, _ = start(path, datum, [(20.5, 20.5)], keep_out=8.0)
+    p.obstacles = [(ORIGIN[0] + 20.5, ORIGIN[1] + 20.5)]
+    p.position = (ORIGIN[0] + 25.5, ORIGIN[1] + 20.5)  # 5 m off: the disc shrinks to 5 m − 1 cell
+    keep = p.keep_out()
+    assert {(int(r), int(col)) for r, col in zip(*np.nonzero(keep), strict=True)} == disc(20.5, 20.5, r=4.0)
+
+
+def test_a_rest_only_an_obstacle_hides_is_a_clear_error(flat_lake):
+    from lakecover_progress.core.progress import ObstructedRest
+
+    path, datum, _ = flat_lake
+    p, _ = start(path, datum, [(20.5, 20.5)], keep_out=8.0)
+    p.counts[:] = 1
+    p.counts[19:22, 19:22] = 0  # 9 cells under the obstacle, more than 2.5 m inside its 8 m disc
+    p.obstacles = [(ORIGIN[0] + 20.5, ORIGIN[1] + 19.5)]
+    p.position = (ORIGIN[0] + 5.5, ORIGIN[1] + 5.5)
+    with pytest.raises(ObstructedRest, match=r'the 9 unseen cells lie within 8\.0 m of obstacles') as err:
+        p.replan()
+    assert err.value.cells == 9
+
+
+def test_lines_mode_replans_the_rest_as_lines(flat_lake):
+    path, datum, _ = flat_lake
+    p, feed = start(path, datum, [(2.5, 2.5), (37.5, 2.5)], mode='lines', turn_radius=2.0)
+    feed.line((2.5, 2.5), (37.5, 2.5), speed=1.5)
+    plan = p.replan()
+    assert plan.report()['mode'] == 'lines' and plan.coverage.unseen_cells == 0
+    assert plan.grid_route[0] == pytest.approx(p.position)
+    assert not plan.dwells.any()

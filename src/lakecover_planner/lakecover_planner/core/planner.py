@@ -121,6 +121,16 @@ class Plan:
         return None if self.route_lonlat is None else self.route_lonlat[self.route.is_station]
 
     @property
+    def grid_route(self) -> NDArray[np.float64]:
+        """The route as the boat drives it (start, stations, pass points; grid units)."""
+        return self.route.xy
+
+    @property
+    def dwells(self) -> NDArray[np.bool_]:
+        """Which points of the route are stations, where the boat holds station for ``dwell`` s."""
+        return self.route.is_station
+
+    @property
     def tour_length(self) -> float:
         """Length of the boat's route, pass points included (grid units)."""
         return self.route.length
@@ -129,6 +139,11 @@ class Plan:
     def survey_time_s(self) -> float:
         """Estimated boat time: route length / speed + dwell per station."""
         return self.tour_length / self.options['speed'] + self.options['dwell'] * len(self.stations)
+
+    def summary(self) -> str:
+        """One line for logs and diagnostics."""
+        c = self.coverage
+        return f'{c.stations} stations, coverage {100 * c.coverage:.2f} %, overlap {100 * c.overlap:.1f} %'
 
     def report(self) -> dict[str, Any]:
         """Everything a person or a script wants to know about the plan."""
@@ -226,9 +241,14 @@ def start_of(opts: Mapping[str, Any]) -> tuple[float, float] | None:
     return None if math.isnan(opts['start_x']) else (opts['start_x'], opts['start_y'])
 
 
-def survey_for(opts: Mapping[str, Any], bathy: Bathymetry, boundary: NDArray[np.bool_] | None) -> Survey:
+def survey_for(
+    opts: Mapping[str, Any],
+    bathy: Bathymetry,
+    boundary: NDArray[np.bool_] | None,
+    keep_out: NDArray[np.bool_] | None = None,
+) -> Survey:
     """The survey (sensor model, masks) that resolved options describe on ``bathy``; cells
-    outside ``boundary`` (if given) need not be seen."""
+    outside ``boundary`` (if given) need not be seen, cells in ``keep_out`` may not be entered."""
     return make_survey(
         bathy,
         half_angle_deg=opts['half_angle_deg'],
@@ -238,6 +258,7 @@ def survey_for(opts: Mapping[str, Any], bathy: Bathymetry, boundary: NDArray[np.
         nav_depth=opts['nav_depth'],
         start=start_of(opts),
         margin_cells=opts['coverage_margin'],
+        keep_out=keep_out,
     )
 
 
@@ -246,6 +267,7 @@ def make_plan(
     say: Say | None = None,
     seen: NDArray[np.bool_] | None = None,
     reuse: NDArray[np.float64] | None = None,
+    keep_out: NDArray[np.bool_] | None = None,
 ) -> Plan | LinesPlan:
     """Plan a survey from options (see :data:`PARAMS`); ``say`` receives progress lines and
     warnings (a :class:`~lakecover_common.progress.Reporter` also shows counted progress).
@@ -253,7 +275,8 @@ def make_plan(
     Cells already seen (``seen``, on the bathymetry grid, or the ``seen`` raster option) are
     left out of the survey: only the rest is planned (the boat still navigates over them).
     ``reuse``: stations of an earlier plan (K×2, grid units) to start from instead of placing
-    anew (:func:`~lakecover_planner.core.stations.reuse.reuse_stations`)."""
+    anew (:func:`~lakecover_planner.core.stations.reuse.reuse_stations`). ``keep_out``: cells
+    the boat may not enter (obstacles met on an earlier drive), on the bathymetry grid."""
     say = say or (lambda _text: None)
     warnings: list[str] = []
 
@@ -270,7 +293,7 @@ def make_plan(
     if seen is not None:
         mask = ~seen if mask is None else mask & ~seen
     start = start_of(opts)
-    survey = survey_for(opts, bathy, mask)
+    survey = survey_for(opts, bathy, mask, keep_out)
     what = 'survey lines' if opts['mode'] == 'lines' else f'method {opts["method"]}'
     say(f'{bathy.name}: {int(survey.surveyed.sum())} cells to survey, {what}')
     for text in survey_warnings(survey, start):

@@ -38,6 +38,10 @@ from lakecover_planner.core.bathymetry import Bathymetry
 RESOLVED_CELLS = math.sqrt(0.5)  # smallest footprint radius the grid resolves, in cells (half the diagonal)
 
 
+class NothingReachable(LakecoverError):
+    """There is water to survey, but the boat can see none of it from where it may go."""
+
+
 @dataclass(frozen=True)
 class Survey:
     """A bathymetry grid prepared for coverage: radii (grid units) and masks."""
@@ -145,6 +149,7 @@ def make_survey(
     nav_depth: float | None = None,
     start: tuple[float, float] | None = None,
     margin_cells: float = 0.0,
+    keep_out: NDArray[np.bool_] | None = None,
 ) -> Survey:
     """Validate the sensor options and build the survey masks and footprint radii.
 
@@ -154,7 +159,9 @@ def make_survey(
     with footprints ε cells smaller (ε ≤ √½), so that wherever a cell centre is seen, every point
     within ε cells of it is seen too (the radius is 1-Lipschitz in the station's distance), and a
     holiday can be at most (√2 − 2ε) cells wide. Where a footprint is smaller than the margin,
-    its cell needs a station right over its centre.
+    its cell needs a station right over its centre. ``keep_out``: cells the boat must not enter
+    (an obstacle seen on the water): no station or leg goes there, as over shallows, and what
+    lies there is seen from outside where the footprints reach.
     """
     if not (0.0 <= margin_cells <= math.sqrt(0.5)):
         raise LakecoverError(f'coverage margin must be within [0, 0.7071] cells, got {margin_cells}')
@@ -174,6 +181,8 @@ def make_survey(
         raise LakecoverError(f'draft {draft} m is as deep as or deeper than the deepest water ({deepest:.3g} m)')
     deep = np.where(water, depth, -np.inf)
     navigable = water & (deep >= nav_depth) & (deep > draft)
+    if keep_out is not None:
+        navigable &= ~keep_out
     wanted = water & (deep >= min_depth) & (deep > draft)
     if boundary is not None:
         wanted &= boundary
@@ -194,7 +203,7 @@ def make_survey(
         gap = ndimage.distance_transform_edt(~reachable, sampling=(abs(bathy.dy), abs(bathy.dx)))
         seeable |= shallow & (gap <= (deep - draft) * tan)
     if not seeable.any():
-        raise LakecoverError(
+        raise NothingReachable(
             f'nothing to survey is reachable: no water {min_depth} m deep or more lies in the basin '
             + ('of the start' if start is not None else 'the boat can reach')
             + f' at nav depth {nav_depth} m'

@@ -37,9 +37,10 @@ from lakecover_common.messages import Pose2D
 from lakecover_common.params import ParamSpec, validate
 from lakecover_planner.core.bathymetry import boundary_mask
 from lakecover_planner.core.coverage import seen_by
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import METHODS, Plan, load_input, make_plan, resolve_options, survey_for
 from lakecover_planner.core.planner import PARAMS as PLAN_PARAMS
-from lakecover_planner.core.survey import Survey
+from lakecover_planner.core.survey import NothingReachable, Survey
 from lakecover_progress.core.frames import GridFrames
 
 MODES = ('stations', 'lines')
@@ -61,7 +62,22 @@ PARAMS: tuple[ParamSpec, ...] = (
         "planner's method)",
         choices=(REUSE, '', *METHODS),
     ),
+    ParamSpec(
+        'keep_out',
+        10.0,
+        'a replan keeps stations and legs this far from each waypoint skipped for an obstacle (m; the '
+        "monitor's clearance plus the obstacle's size; 0: off)",
+        low=0.0,
+    ),
 )
+
+
+class ObstructedRest(LakecoverError):
+    """What is still unseen cannot be seen without going near an obstacle the monitor skipped."""
+
+    def __init__(self, message: str, cells: int) -> None:
+        super().__init__(message)
+        self.cells = cells  # the unseen surveyed cells left
 
 
 @dataclass(frozen=True)
@@ -115,6 +131,7 @@ class Progress:
         self.ever_dropped: set[int] = set()  # ... or left out at some time on this path
         self.totals = {'visited': 0, 'passed': 0, 'skipped': 0, 'dropped': 0}  # dropped: skipped for the monitor
         self.history: list[dict[str, Any]] = []  # visited / skipped waypoints of earlier paths too
+        self.obstacles: list[tuple[float, float]] = []  # waypoints skipped for an obstacle there (grid units)
         self.position: tuple[float, float] | None = None  # grid units
         self.track: list[tuple[float, float]] = []  # every valid fix, grid units
         self._tree: cKDTree | None = None
@@ -235,6 +252,8 @@ class Progress:
         self.cursor = max(self.cursor, index + 1)
 
     def _skip(self, index: int, why: str) -> None:
+        if index in self.ever_dropped:
+            self.obstacles.append((float(self.grid_xy[index, 0]), float(self.grid_xy[index, 1])))
         self.state[index] = SKIPPED
         self.reasons[index] = why
         self.totals['skipped'] += 1
@@ -287,8 +306,38 @@ class Progress:
         """Plan the still-unseen cells from the boat's position (see :func:`replan_rest`)."""
         if self.position is None or self.frames is None:
             raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-        reuse = self.pending_stations()
-        return replan_rest(self.survey, self.replan_options(), self.frames, self.position, self.seen(), say, reuse)
+        reuse, keep_out, seen = self.pending_stations(), self.keep_out(), self.seen()
+        unseen = int((self.survey.surveyed & ~seen).sum())
+        try:
+            return replan_rest(
+                self.survey, self.replan_options(), self.frames, self.position, seen, say, reuse, keep_out
+            )
+        except NothingReachable as e:
+            if keep_out is None:
+                raise
+            raise ObstructedRest(
+                f'the {unseen} unseen cells lie within {self.options["keep_out"]} m of obstacles the monitor '
+                'skipped, or out of reach: nothing left to plan',
+                unseen,
+            ) from e
+
+    def keep_out(self) -> NDArray[np.bool_] | None:
+        """Cells within ``keep_out`` of a waypoint skipped for an obstacle, or left out of the
+        monitor's safe path now (None if there is none). Each disc stops a cell short of the
+        boat: it is there, and the replan starts from there."""
+        radius = self.options['keep_out']
+        points = self.obstacles + [tuple(self.grid_xy[i]) for i in sorted(self.dropped) if self.state[i] == PENDING]
+        if not points or radius <= 0:
+            return None
+        bathy = self.survey.bathy
+        cell = max(abs(bathy.dx), abs(bathy.dy))
+        rows, cols = np.indices(bathy.depth.shape)
+        xy = bathy.centres(rows.ravel(), cols.ravel())
+        mask = np.zeros(len(xy), dtype=bool)
+        for p in points:
+            r = radius if self.position is None else min(radius, math.dist(p, self.position) - cell)
+            mask |= np.hypot(xy[:, 0] - p[0], xy[:, 1] - p[1]) <= r
+        return mask.reshape(bathy.depth.shape) if mask.any() else None
 
     def replan_options(self) -> dict[str, Any]:
         """The planner's options for replanning: its own, but for a ``replan_method`` station method."""
@@ -296,8 +345,9 @@ class Progress:
         return dict(self.plan_options, method=method) if method not in ('', REUSE) else dict(self.plan_options)
 
     def pending_stations(self) -> NDArray[np.float64] | None:
-        """The pending waypoints (grid units) to replan from with ``replan_method`` 'reuse', else None."""
-        if self.options['replan_method'] != REUSE:
+        """The pending waypoints (grid units) to replan from with ``replan_method`` 'reuse', else
+        None (also in lines mode: a line plan is planned afresh)."""
+        if self.options['replan_method'] != REUSE or self.options['mode'] == 'lines':
             return None
         pending = [i for i in range(self.cursor, len(self.poses)) if self.state[i] == PENDING]
         return self.grid_xy[pending]
@@ -311,15 +361,16 @@ def replan_rest(
     seen: NDArray[np.bool_],
     say: Callable[[str], None] | None = None,
     reuse: NDArray[np.float64] | None = None,
-) -> Plan:
+    keep_out: NDArray[np.bool_] | None = None,
+) -> Plan | LinesPlan:
     """Plan the cells not ``seen`` from ``position`` (grid units) with the planner core and the
-    same options, from the ``reuse`` stations if given; the plan's ``map_route`` is in the map
-    frame of ``frames``."""
+    same options, from the ``reuse`` stations if given, keeping out of the ``keep_out`` cells;
+    the plan's ``map_route`` is in the map frame of ``frames``."""
     if not (survey.surveyed & ~seen).any():
         raise LakecoverError('every surveyed cell has been seen: nothing left to plan')
     opts = dict(plan_options, start_x=position[0], start_y=position[1], closed=False)
-    plan = make_plan(opts, say, seen=seen, reuse=reuse)
-    xy = frames.grid_to_map(plan.route.xy[:, 0], plan.route.xy[:, 1])
+    plan = make_plan(opts, say, seen=seen, reuse=reuse, keep_out=keep_out)
+    xy = frames.grid_to_map(plan.grid_route[:, 0], plan.grid_route[:, 1])
     return dataclasses.replace(plan, datum=frames.datum, map_route=xy)
 
 

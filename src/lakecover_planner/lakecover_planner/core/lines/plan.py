@@ -76,6 +76,16 @@ class LinesPlan:
         """WGS 84 lon/lat of the path samples (None without a CRS)."""
         return self.route_lonlat
 
+    @property
+    def grid_route(self) -> NDArray[np.float64]:
+        """The path as the boat drives it (grid units)."""
+        return self.path
+
+    @property
+    def dwells(self) -> NDArray[np.bool_]:
+        """Which path samples the boat holds station at: none, it logs on the move."""
+        return np.zeros(len(self.path), dtype=bool)
+
     def summary(self) -> str:
         """One line for logs and diagnostics."""
         rep = self.report()

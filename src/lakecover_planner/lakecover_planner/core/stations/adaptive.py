@@ -295,14 +295,19 @@ def close_holes(
 
 
 def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
-    """``stations`` plus one station per unseen patch, repeated until every cell is seen."""
+    """``stations`` plus one station per unseen patch, repeated until every cell is seen. A
+    patch off the reachable water (shallows seen from beside them, an obstacle's keep-out) gets
+    its station at the nearest reachable cell centre; a patch that not even that sees is left
+    (the coverage report counts it)."""
     shape = survey.surveyed.shape
     cover = Cover.of(survey, stations)
     structure = np.ones((3, 3), dtype=bool)
+    left = -1
     while True:
         unseen = survey.surveyed & (cover.counts.reshape(shape) == 0)
-        if not unseen.any():
+        if not unseen.any() or int(unseen.sum()) == left:
             break
+        left = int(unseen.sum())
         labels, n = ndimage.label(unseen, structure=structure)
         flat = np.flatnonzero(labels)
         lab = labels.ravel()[flat]
@@ -314,7 +319,7 @@ def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
         d = np.hypot(xy[:, 0] - cx[lab], xy[:, 1] - cy[lab])
         order = np.lexsort((d, lab))
         first = order[np.r_[True, lab[order][1:] != lab[order][:-1]]]
-        for station in xy[first]:
+        for station in survey.snap_to_navigable(xy[first]):
             cover.add_nearby(station[None, :])
     return cover.stations()
 

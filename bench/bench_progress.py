@@ -6,9 +6,10 @@
 2. Replanning the unseen two thirds from the boat's position with the same options (target < 5 s).
 3. The simulated drive (lakecover_sim: the buoy on the route, a crossing boat, the shore, a
    current, GPS dropout and outage) in closed loop with both drivers and the monitor; its
-   progress; the rest replanned and driven (the buoy still moored) until every surveyed cell
-   of the area is seen or three replans have been tried. Prints boat time against the plan's
-   estimate.
+   progress; the rest replanned and driven (the buoy still moored, kept out of) until every
+   surveyed cell of the area is seen, only cells under the buoy's keep-out are left, or four
+   replans have been tried. In station mode and in lines mode. Prints boat time against the
+   plan's estimate.
 
     .venv/bin/python bench/bench_progress.py
 """
@@ -25,10 +26,10 @@ from lakecover_planner.core.coverage import seen_counts
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply
-from lakecover_progress.core.progress import Progress
+from lakecover_progress.core.progress import ObstructedRest, Progress
 from lakecover_progress.messages import DATUM_TOPIC, FIX_TOPIC, PATH_TOPIC, SAFE_TOPIC
 from lakecover_sim.core.radar import Scene
-from lakecover_sim.core.scenario import SAMPLE_DRIVE
+from lakecover_sim.core.scenario import DRIVES
 from lakecover_sim.run import simulate
 
 S = 1_000_000_000
@@ -98,49 +99,57 @@ def lake_progress() -> None:
     print(f'seen + the rest covers {100 * float((p.seen() | planned)[p.survey.surveyed].mean()):.2f} % of the lakebed')
 
 
-def drive_to_the_end() -> None:
-    opts = SAMPLE_DRIVE.plan_options
-    progress = Progress({**opts, 'dwell_tolerance': 2.0})
+def drive_to_the_end(mode: str) -> None:
+    sample = DRIVES[mode]
+    progress = Progress({**sample.plan_options, 'dwell_tolerance': 2.0})
 
     def on_output(out):
         if out.topic in INPUTS:
             apply(progress, BagMessage(out.topic, out.msg.__msgtype__, out.stamp, out.msg))
 
     t = time.perf_counter()
-    first = simulate(SAMPLE_DRIVE, on_output=on_output)
+    first = simulate(sample, on_output=on_output)
     boat, estimate = first.track.duration, first.plan.survey_time_s
     s = progress.summary()
     print(
-        f'\nsimulated drive ({len(first.plan.stations)} stations, buoy on leg {SAMPLE_DRIVE.buoy_leg}): '
+        f'\nsimulated drive in {mode} mode ({first.plan.summary()}; buoy on leg {sample.buoy_leg}): '
         f"{boat:.0f} s of boat time against the plan's {estimate:.0f} s; {100 * s.fraction_seen:.2f} % seen, "
-        f'{s.skipped} skipped ({time.perf_counter() - t:.0f} s to simulate)'
+        f'{s.skipped} waypoints skipped ({time.perf_counter() - t:.0f} s to simulate)'
     )
     scene = Scene(first.scene.buoys, (), first.scene.water, first.scene.range_max, first.scene.mount)
-    t0 = SAMPLE_DRIVE.t0_ns + round(boat * S) + S
-    total_boat, total_estimate = boat, estimate
-    for k in range(1, 4):
+    t0 = sample.t0_ns + round(boat * S) + S
+    total_boat, total_estimate, hidden = boat, estimate, 0
+    for k in range(1, 5):
         if progress.summary().fraction_seen >= 1.0:
             break
-        rest = progress.replan()
-        scenario = dataclasses.replace(SAMPLE_DRIVE, t0_ns=t0, crossing=None, seed=SAMPLE_DRIVE.seed + k)
+        try:
+            rest = progress.replan()
+        except ObstructedRest as e:
+            hidden = e.cells
+            print(f'replan {k}: {e}')
+            break
+        scenario = dataclasses.replace(sample, t0_ns=t0, crossing=None, seed=sample.seed + k)
         drive = simulate(scenario, plan=rest, scene=scene, on_output=on_output)
         s = progress.summary()
         total_boat += drive.track.duration
         total_estimate += rest.survey_time_s
         t0 += round(drive.track.duration * S) + S
         print(
-            f'replan {k}: {len(rest.stations)} stations for {rest.coverage.surveyed_cells} unseen cells, '
+            f'replan {k}: {rest.summary()} for {rest.coverage.surveyed_cells} unseen cells, '
             f'{drive.track.duration:.0f} s (estimate {rest.survey_time_s:.0f} s); '
             f'now {100 * s.fraction_seen:.2f} % seen'
         )
     s = progress.summary()
-    verdict = 'met' if s.fraction_seen >= 1.0 else 'NOT met'
+    reachable = s.surveyed_cells - hidden
+    verdict = 'met' if s.seen_cells >= reachable else 'NOT met'
     print(
-        f"end: {100 * s.fraction_seen:.2f} % of the area's lakebed seen (target 100 %: {verdict}); boat time "
-        f"{total_boat:.0f} s against the plans' estimates {total_estimate:.0f} s"
+        f"end: {100 * s.fraction_seen:.2f} % of the area's lakebed seen, {100 * s.seen_cells / reachable:.2f} % of "
+        f'what the boat can see keeping {progress.options["keep_out"]} m from the buoy ({hidden} cells under it; '
+        f"target 100 %: {verdict}); boat time {total_boat:.0f} s against the plans' estimates {total_estimate:.0f} s"
     )
 
 
 if __name__ == '__main__':
     lake_progress()
-    drive_to_the_end()
+    drive_to_the_end('stations')
+    drive_to_the_end('lines')

@@ -21,6 +21,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import EnuFrame
 from lakecover_common.messages import Pose2D, path_poses
 from lakecover_common.types import typestore
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.messages import plan_datum, plan_navigable, plan_path
 from lakecover_sim.core.drive import STEP_S, Boat, Track, Waypoint, track_of
@@ -41,7 +42,7 @@ class Drive:
     """A simulated drive: the plan, the boat's true track, and what the sensors sent."""
 
     scenario: DriveScenario
-    plan: Plan
+    plan: Plan | LinesPlan
     mission: list[Waypoint]
     track: Track
     scene: Scene
@@ -61,7 +62,7 @@ def follow(boat: Boat, poses: Sequence[Pose2D], dwell_at: dict[tuple[float, floa
 
 def simulate(
     scenario: DriveScenario = SAMPLE_DRIVE,
-    plan: Plan | None = None,
+    plan: Plan | LinesPlan | None = None,
     *,
     max_time: float = 36_000.0,
     scene: Scene | None = None,

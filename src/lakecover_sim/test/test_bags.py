@@ -12,6 +12,7 @@ from lakecover_sim.replay import main as replay_main
 BAGS = Path(__file__).resolve().parents[3] / 'bags'
 DRIVE = BAGS / 'drive_sample'
 EXPECTED = BAGS / 'drive_sample_expected'
+LINES_DRIVE = BAGS / 'drive_sample_lines'
 PARAMS = Path(__file__).resolve().parents[1] / 'lakecover_sim' / 'data' / 'drive.yaml'
 
 
@@ -19,9 +20,10 @@ def records(path):
     return [(m.topic, m.stamp, m.data) for m in read_raw(path)]
 
 
-def test_committed_drive_bag_is_regenerated_exactly(tmp_path):
-    assert sim_main(['--out', str(tmp_path / 'drive')]) == 0
-    got, want = records(tmp_path / 'drive'), records(DRIVE)
+@pytest.mark.parametrize(('mode', 'bag'), [('stations', DRIVE), ('lines', LINES_DRIVE)])
+def test_committed_drive_bag_is_regenerated_exactly(tmp_path, mode, bag):
+    assert sim_main(['--out', str(tmp_path / 'drive'), '--mode', mode]) == 0
+    got, want = records(tmp_path / 'drive'), records(bag)
     assert len(got) == len(want) > 10_000
     assert got == want
 

@@ -51,6 +51,32 @@ def test_turn_rate_is_limited():
     assert np.abs(track.yaw_rate).max() > math.radians(15.0)
 
 
+def test_a_dense_path_is_followed_sample_by_sample_in_a_cross_current():
+    boat = BoatModel(current=(0.0, 0.4))
+    path = [Waypoint(float(x), 0.0) for x in range(0, 101)]  # a survey line sampled every 1 m
+    b = Boat(path, boat, nav=None)
+    while not b.finished and b.k < 20_000:
+        b.step()
+    # every sample is reached in order (past it along its leg, the boat need not come within
+    # 1 m: it holds ~1.7 m downstream of the line), with no loop back: the straight-run time
+    assert b.done == path
+    assert b.k * STEP_S < 3.0 + 97.75 / 1.5 + 5.0
+
+
+def test_pure_pursuit_on_a_sampled_circle_holds_the_textbook_radius():
+    r, ahead = 20.0, 6.0
+    ring = [Waypoint(r * math.cos(a), r * math.sin(a)) for a in np.arange(0.0, 4 * math.pi, 1.0 / r)]
+    track = drive(ring, BoatModel(lookahead=ahead))
+    radius = np.hypot(track.x, track.y)[(track.t > 30.0) & (track.t < track.duration - 30.0)]
+    # aiming at the path point `ahead` away while on a concentric circle: rho² + ahead² = r²
+    assert float(np.median(radius)) == pytest.approx(math.sqrt(r * r - ahead * ahead), abs=0.3)
+
+
+def test_a_sharp_corner_is_turned_at_not_cut():
+    track = drive([Waypoint(0.0, 0.0), Waypoint(40.0, 0.0), Waypoint(40.0, 40.0)], BoatModel())
+    assert np.hypot(track.x - 40.0, track.y).min() <= 1.0  # the corner is reached
+
+
 def decode(reads):
     config, _ = config_from({})
     pipe = WitPipeline(config)

@@ -1,12 +1,14 @@
 """The boat: a deterministic track along a path of waypoints, some with a dwell.
 
 The Jetyak is modelled in the ``map`` frame (ENU m) at ``STEP_S``: it steers toward a point a
-look-ahead distance along the current leg (so a current that pushes it off the line is
-steered back), its yaw rate follows the command with a time constant and a limit, and its
-speed through the water follows the command with an acceleration limit, slowing to stop at
-a dwell point. At a dwell point it holds station against the current (the hull's thrusters
-cancel the drift, with a proportional pull back to the point) for the dwell time, counted
-from when it first comes within the arrival radius. Ground velocity = water velocity + current.
+look-ahead distance along its path (so a current that pushes it off the line is steered
+back; on a sampled curve the aim runs on past the samples), its yaw rate follows the
+command with a time constant and a limit, and its speed through the water follows the
+command with an acceleration limit, slowing to stop at a dwell point. At a dwell point it
+holds station against the current (the hull's thrusters cancel the drift, with a
+proportional pull back to the point) for the dwell time, counted from when it first comes
+within the arrival radius; a waypoint without a dwell is reached within that radius or once
+the boat is past it along its leg. Ground velocity = water velocity + current.
 """
 
 from __future__ import annotations
@@ -20,6 +22,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 STEP_S = 0.02  # s: the IMU rate, 50 Hz
+SMOOTH_BEND = math.radians(30.0)  # guidance looks ahead past a waypoint that bends the path less than this
+Point = tuple[float, float]
 
 
 @dataclass(frozen=True)
@@ -161,7 +165,7 @@ class Boat:
         path = self.path
         if self.i < len(path):
             wp = path[self.i]
-            if not self.holding and math.hypot(wp.x - gx, wp.y - gy) <= m.arrive_radius:
+            if not self.holding and (math.hypot(wp.x - gx, wp.y - gy) <= m.arrive_radius or self._passed(wp, gx, gy)):
                 self.holding, self.held = wp.dwell > 0, 0.0
                 if not self.holding:
                     self._reached(wp)
@@ -181,7 +185,7 @@ class Boat:
         else:
             if self.i < len(path):
                 wp = path[self.i]
-                aim = _lookahead(self.prev, (wp.x, wp.y), (gx, gy), m.lookahead)
+                aim = _lookahead(self.prev, path[self.i :], (gx, gy), m.lookahead)
                 yaw_cmd = math.atan2(aim[1] - gy, aim[0] - gx)
                 dist = math.hypot(wp.x - gx, wp.y - gy)
                 slow = wp.dwell > 0 or self.i == len(path) - 1
@@ -203,6 +207,15 @@ class Boat:
         self.yaw = _wrap(self.yaw + self.r * STEP_S)
         self.k += 1
         return state
+
+    def _passed(self, wp: Waypoint, gx: float, gy: float) -> bool:
+        """A waypoint without a dwell is also reached once the boat (at GPS position gx, gy) is
+        past the line through it square to the leg: on a densely sampled path (survey lines)
+        the boat need not come within the arrival radius of every sample."""
+        if wp.dwell > 0:
+            return False
+        lx, ly = wp.x - self.prev[0], wp.y - self.prev[1]
+        return (gx - wp.x) * lx + (gy - wp.y) * ly >= 0.0 and (lx != 0.0 or ly != 0.0)
 
     def _reached(self, wp: Waypoint) -> None:
         self.done.append(wp)
@@ -241,14 +254,28 @@ def drive(
     return track_of(states)
 
 
-def _lookahead(
-    a: tuple[float, float], b: tuple[float, float], p: tuple[float, float], ahead: float
-) -> tuple[float, float]:
-    """The point ``ahead`` m along leg A→B beyond the foot of P's perpendicular (B at most)."""
+def _lookahead(a: tuple[float, float], ahead_of: Sequence[Waypoint], p: tuple[float, float], ahead: float) -> Point:
+    """The point ``ahead`` m along the path beyond the foot of P's perpendicular on the leg from A
+    to the first waypoint of ``ahead_of``. The aim runs on past waypoints without a dwell where the
+    path bends by at most ``SMOOTH_BEND`` (a sampled curve: pure pursuit), and stops at a dwell
+    point, a sharp corner or the end (a corner is turned at, not cut, so a route round land
+    stays off it)."""
+    b = (ahead_of[0].x, ahead_of[0].y)
     lx, ly = b[0] - a[0], b[1] - a[1]
     length = math.hypot(lx, ly)
     if length < 1e-9:
         return b
-    s = ((p[0] - a[0]) * lx + (p[1] - a[1]) * ly) / length
-    s = min(length, max(0.0, s) + ahead)
-    return a[0] + lx * s / length, a[1] + ly * s / length
+    left = max(0.0, ((p[0] - a[0]) * lx + (p[1] - a[1]) * ly) / length) + ahead
+    for j, wp in enumerate(ahead_of):
+        if left <= length:
+            return a[0] + lx * left / length, a[1] + ly * left / length
+        left -= length
+        if wp.dwell > 0 or j + 1 == len(ahead_of):
+            break
+        nxt = ahead_of[j + 1]
+        mx, my = nxt.x - wp.x, nxt.y - wp.y
+        seg = math.hypot(mx, my)
+        if seg < 1e-9 or abs(_wrap(math.atan2(my, mx) - math.atan2(ly, lx))) > SMOOTH_BEND:
+            break
+        a, lx, ly, length = (wp.x, wp.y), mx, my, seg
+    return ahead_of[j].x, ahead_of[j].y

@@ -1,12 +1,13 @@
 """A survey drive: a planner plan on the sample lake, the boat driving it, and what it meets.
 
-The plan comes from the planner core (any mode whose route marks its dwell points: a
-generic path of waypoints, dwelling ``dwell`` s at every station). The scene puts a moored
+The plan comes from the planner core, in either mode: a path of waypoints, dwelling ``dwell``
+s at every station (a lines plan has none: the boat logs while it drives). The scene puts a moored
 buoy on one leg, sends a boat across the route, and lets the radar see the shoreline.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import math
 from collections.abc import Mapping
@@ -16,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 from lakecover_common.errors import LakecoverError
+from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.navmap import navigable_grid
 from lakecover_planner.core.planner import Plan, make_plan
 from lakecover_planner.core.samples import SAMPLE_LAKE_ORIGIN
@@ -65,21 +67,28 @@ SAMPLE_DRIVE = DriveScenario(
 )
 
 
-def plan_drive(scenario: DriveScenario) -> Plan:
+# the same drive in lines mode: a 4 m turning radius (the boat turns at 3.4 m at 1.5 m/s and
+# 25 °/s), the buoy half-way along the first survey line
+SAMPLE_LINES_DRIVE = dataclasses.replace(
+    SAMPLE_DRIVE, plan_options={**SAMPLE_DRIVE.plan_options, 'mode': 'lines', 'turn_radius': 4.0}, buoy_leg=45
+)
+DRIVES = {'stations': SAMPLE_DRIVE, 'lines': SAMPLE_LINES_DRIVE}
+
+
+def plan_drive(scenario: DriveScenario) -> Plan | LinesPlan:
     """The scenario's plan (the planner core)."""
     return make_plan(scenario.plan_options)
 
 
-def mission(plan: Plan) -> list[Waypoint]:
-    """The plan's route in the map frame, with the plan's dwell at every station."""
+def mission(plan: Plan | LinesPlan) -> list[Waypoint]:
+    """The plan's route in the map frame, with the plan's dwell at every station (none in lines mode)."""
     dwell = float(plan.options['dwell'])
     return [
-        Waypoint(float(x), float(y), dwell if s else 0.0)
-        for (x, y), s in zip(plan.map_route, plan.route.is_station, strict=True)
+        Waypoint(float(x), float(y), dwell if s else 0.0) for (x, y), s in zip(plan.map_route, plan.dwells, strict=True)
     ]
 
 
-def make_scene(scenario: DriveScenario, plan: Plan, route: list[Waypoint]) -> Scene:
+def make_scene(scenario: DriveScenario, plan: Plan | LinesPlan, route: list[Waypoint]) -> Scene:
     """Buoy on the chosen leg, a boat crossing the route, the shoreline from the lake's water."""
     buoys: tuple[tuple[float, float], ...] = ()
     if scenario.buoy_leg is not None:

@@ -216,9 +216,12 @@ def write_outputs(
             (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
         write_bag(plan, scratch / 'plan_bag', stamp)
         if plot and isinstance(plan, LinesPlan):
+            from lakecover_planner.layers import lines_layers
             from lakecover_planner.plot_lines import plot_lines
+            from lakecover_planner.webmap import write_html_map
 
             plot_lines(plan, scratch / 'plan.png')
+            write_html_map(lines_layers(plan, unreachable=unreachable), scratch / 'plan.html')
         elif plot:
             from lakecover_planner.layers import plan_layers
             from lakecover_planner.plot import plot_map

@@ -1,27 +1,36 @@
-"""The layers of a plan's maps (plan.png and plan.html), given explicitly so any mask can be fed in."""
+"""The layers of a plan's maps (plan.png and plan.html), given explicitly so any mask can be fed in.
+
+Both modes share the areas (:class:`AreaLayers`, :func:`area_layers`); stations add their
+footprints and tour (:class:`MapLayers`), survey lines their path and swaths (:class:`LinesLayers`).
+"""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import CoverageReport
+from lakecover_planner.core.lines.plan import LinesPlan
+from lakecover_planner.core.lines.sweep import Holiday
 from lakecover_planner.core.planner import Plan
+from lakecover_planner.core.survey import Survey
 from lakecover_planner.export import station_radii
+from lakecover_planner.export_lines import swath_ring
 
 
 @dataclass(frozen=True)
-class MapLayers:
-    """Everything drawn on a plan's map, in grid units; masks are grid-shaped.
+class AreaLayers:
+    """What every plan's map draws, in grid units; masks are grid-shaped.
 
     ``surveyed``: cells to be seen; ``shallows``: water left out as shallower than the min
     depth or the draft; ``unreachable``: water the boat cannot reach; ``outside``: water
     outside the survey boundary (neither of those, nor surveyed); ``unseen``: surveyed
-    cells no station sees; ``counts``: how many stations see each cell; ``navigable``: water
-    at least ``nav_depth`` deep, where stations and the route may go.
+    cells the plan does not see; ``navigable``: water at least ``nav_depth`` deep, where
+    stations, the route and the path may go.
     """
 
     bathy: Bathymetry
@@ -30,46 +39,95 @@ class MapLayers:
     unreachable: NDArray[np.bool_]
     outside: NDArray[np.bool_]
     unseen: NDArray[np.bool_]
-    counts: NDArray[np.int32]
     navigable: NDArray[np.bool_]
     nav_depth: float
-    stations: NDArray[np.float64]  # K×2, tour order
-    radii: NDArray[np.float64]  # footprint radius of each station (grid units)
-    route: NDArray[np.float64]  # the boat's route, pass points included
     start: tuple[float, float] | None
     title: str
     caption: str
 
 
-def plan_layers(plan: Plan, *, unreachable: NDArray[np.bool_] | None = None) -> MapLayers:
-    """The map layers of ``plan``; ``unreachable`` (grid-shaped) marks water the boat cannot
-    reach (default: the survey's water to survey that it cannot reach)."""
-    survey = plan.survey
+@dataclass(frozen=True)
+class MapLayers(AreaLayers):
+    """A station plan's map: the areas, and the stations with their footprints and the tour.
+    ``counts``: how many stations see each cell."""
+
+    counts: NDArray[np.int32]
+    stations: NDArray[np.float64]  # K×2, tour order
+    radii: NDArray[np.float64]  # footprint radius of each station (grid units)
+    route: NDArray[np.float64]  # the boat's route, pass points included
+
+
+@dataclass(frozen=True)
+class LinesLayers(AreaLayers):
+    """A lines plan's map: the areas, and the drivable path with its survey lines and swaths."""
+
+    path: NDArray[np.float64]  # N×2, the drivable path as sampled (plan.json's ``path``)
+    lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
+    swaths: list[NDArray[np.float64]]  # closed outline of the lakebed each line sees
+    waypoints: NDArray[np.float64]  # K×2, the mission's points: line ends and points along the turns
+    repaired: list[Holiday]  # holidays the sweep left, visited by repair runs
+
+
+def area_layers(survey: Survey, unreachable: NDArray[np.bool_] | None) -> dict[str, Any]:
+    """The areas of ``survey``'s map (AreaLayers keywords); ``unreachable`` (grid-shaped) marks
+    water the boat cannot reach (default: the survey's water to survey that it cannot reach)."""
     b = survey.bathy
     if unreachable is None:
         unreachable = survey.unreachable_surveyed
     blocked = np.zeros(b.shape, dtype=bool) if unreachable is None else np.asarray(unreachable, dtype=bool)
     with np.errstate(invalid='ignore'):  # NaN depths off the water
         deep = b.water & (b.depth >= survey.min_depth) & (b.depth > survey.draft)
+    return {
+        'bathy': b,
+        'surveyed': survey.surveyed,
+        'shallows': b.water & ~deep & ~blocked,
+        'unreachable': blocked,
+        'outside': deep & ~survey.surveyed & ~blocked,
+        'navigable': survey.navigable,
+        'nav_depth': survey.nav_depth,
+    }
+
+
+def survey_terms(survey: Survey) -> str:
+    """The sensor and depth settings, for a map's title."""
+    return f'θ = {survey.half_angle_deg:g}°, min depth {survey.min_depth:g} m, draft {survey.draft:g} m'
+
+
+def plan_layers(plan: Plan, *, unreachable: NDArray[np.bool_] | None = None) -> MapLayers:
+    """The map layers of ``plan``; ``unreachable`` (grid-shaped) marks water the boat cannot
+    reach (default: the survey's water to survey that it cannot reach)."""
+    survey = plan.survey
     return MapLayers(
-        bathy=b,
-        surveyed=survey.surveyed,
-        shallows=b.water & ~deep & ~blocked,
-        unreachable=blocked,
-        outside=deep & ~survey.surveyed & ~blocked,
+        **area_layers(survey, unreachable),
         unseen=survey.surveyed & (plan.counts == 0),
         counts=plan.counts,
-        navigable=survey.navigable,
-        nav_depth=survey.nav_depth,
         stations=plan.stations,
         radii=station_radii(plan),
         route=plan.route.xy,
         start=plan.start,
-        title=(
-            f'{b.name}: {plan.options["method"]} plan, θ = {survey.half_angle_deg:g}°, '
-            f'min depth {survey.min_depth:g} m, draft {survey.draft:g} m'
-        ),
+        title=f'{survey.bathy.name}: {plan.options["method"]} plan, {survey_terms(survey)}',
         caption=caption(plan),
+    )
+
+
+def lines_layers(plan: LinesPlan, *, unreachable: NDArray[np.bool_] | None = None) -> LinesLayers:
+    """The map layers of a lines plan (``unreachable`` as for :func:`plan_layers`); the start
+    is where the path begins."""
+    survey = plan.survey
+    return LinesLayers(
+        **area_layers(survey, unreachable),
+        unseen=survey.surveyed & ~plan.seen,
+        path=plan.path,
+        lines=list(plan.lines),
+        swaths=[swath_ring(plan, poly) for poly in plan.lines],
+        waypoints=plan.path[plan.waypoint],
+        repaired=list(plan.holidays_before_repair),
+        start=plan.start if plan.start is not None else (float(plan.path[0, 0]), float(plan.path[0, 1])),
+        title=(
+            f'{survey.bathy.name}: survey lines, {survey_terms(survey)}, '
+            f'turn radius {plan.options["turn_radius"]:g} {survey.bathy.units}'
+        ),
+        caption=lines_caption(plan),
     )
 
 
@@ -117,4 +175,23 @@ def caption(plan: Plan) -> str:
             f'{plan.survey.raised_cells:,} cells have footprints smaller than the grid resolves: planned with '
             f'radius {plan.survey.resolved_radius:.3g} {u}'
         )
+    return '\n'.join(lines)
+
+
+def lines_caption(plan: LinesPlan) -> str:
+    """The summary under a lines plan's map: coverage, path length against L*, turning, time."""
+    rep = plan.report()
+    u = plan.survey.bathy.units
+    repaired = len(plan.holidays_before_repair)
+    lines = [
+        f'{rep["lines"]:,} survey lines; coverage {100 * rep["coverage"]:.2f} % of {rep["surveyed_cells"]:,} '
+        f'surveyed cells ({area_text(rep["surveyed_area"], u)}), {rep["unseen_cells"]:,} unseen in '
+        f'{rep["holidays"]:,} holidays; {repaired:,} holidays the sweep left visited by repair runs',
+        f'path {length_text(rep["path_length"], u)} = {rep["path_per_l_star"]:.3f} L* '
+        f'(L* = {length_text(rep["l_star"], u)}), {100 * rep["turning_share"]:.1f} % of it turning; '
+        f'survey time {rep["survey_time_s"] / 3600:.2f} h at {rep["speed"]:g} m/s; '
+        f'shallows left out: {area_text(plan.survey.excluded_area, u)}',
+    ]
+    if plan.sharp_corners:
+        lines.append(f'{plan.sharp_corners:,} sharp corners bend tighter than the turn radius (straight legs on water)')
     return '\n'.join(lines)

@@ -10,6 +10,9 @@ from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.lines.tour import LINE
 from lakecover_planner.export_lines import swath_ring
 
+SWATH = 'gold'  # the lakebed a line sees
+TURN = 'darkorange'  # the path off the survey lines: turns and connections
+
 
 def plot_lines(plan: LinesPlan, path: str | Path) -> None:
     """Render a lines plan to a PNG file."""
@@ -26,12 +29,12 @@ def plot_lines(plan: LinesPlan, path: str | Path) -> None:
     img = ax.imshow(np.ma.masked_invalid(b.depth), extent=extent, origin='upper', cmap='Blues', interpolation='nearest')
     fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
     rings = [swath_ring(plan, poly) for poly in plan.lines]
-    ax.add_collection(PolyCollection(rings, facecolor='gold', edgecolor='none', alpha=0.15))
+    ax.add_collection(PolyCollection(rings, facecolor=SWATH, edgecolor='none', alpha=0.15))
     xy = plan.path
     segs = np.stack([xy[:-1], xy[1:]], axis=1)
     on_line = plan.kind[1:] == LINE
     ax.add_collection(LineCollection(segs[on_line], colors='black', linewidths=0.6))
-    ax.add_collection(LineCollection(segs[~on_line], colors='darkorange', linewidths=0.6))
+    ax.add_collection(LineCollection(segs[~on_line], colors=TURN, linewidths=0.6))
     if plan.start is not None:
         ax.plot(*plan.start, marker='*', color='green', markersize=12, label='start')
     unseen = plan.survey.surveyed & ~plan.seen

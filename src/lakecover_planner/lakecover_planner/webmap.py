@@ -1,5 +1,10 @@
 """plan.html: an interactive map of a plan (Leaflet), one self-contained file that works offline.
 
+One page serves both modes: it draws the overlays its data lists, in order (rasters, polylines,
+polygons, circles, dots). Both modes share the area rasters, the start and the unseen cells;
+stations add footprints, tour and stations, survey lines their swaths, path, lines, waypoints
+and repaired holidays.
+
 Leaflet's JS and CSS (vendored in data/leaflet, BSD-2-Clause) and the rasters (PNG, base64)
 are inlined; there are no background tiles and nothing is fetched. With a CRS the map is in
 WGS 84 (rasters drawn over their lon/lat bounding box); without one it is in grid units.
@@ -13,6 +18,7 @@ import base64
 import io
 import json
 import re
+from collections.abc import Callable
 from importlib import resources
 from pathlib import Path
 from typing import Any
@@ -20,20 +26,39 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from lakecover_planner.layers import MapLayers
-from lakecover_planner.plot import FOOTPRINT, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
+from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.layers import AreaLayers, LinesLayers, MapLayers, area_text
+from lakecover_planner.plot import FOOTPRINT, NAV_LINE, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
+from lakecover_planner.plot_lines import SWATH, TURN
 
-LAYER_NAMES = (
+LAYER_NAMES = (  # a station plan's layers, in drawing order
     'depth',
+    'left-out shallows',
+    'unreachable water',
+    'outside the boundary',
+    'shallower than the nav depth',
     'footprints',
     'tour',
     'stations',
     'start',
+    'unseen cells',
+)
+LINES_LAYER_NAMES = (  # a lines plan's layers, in drawing order
+    'depth',
     'left-out shallows',
     'unreachable water',
     'outside the boundary',
+    'shallower than the nav depth',
+    'swaths',
+    'path',
+    'survey lines',
+    'waypoints',
+    'repaired holidays',
+    'start',
     'unseen cells',
 )
+COORD_DECIMALS = 8  # lon/lat as in plan.json (about 1 mm)
+GRID_DECIMALS = 6  # grid units without a CRS, as in plan.json
 
 
 def _asset(name: str) -> str:
@@ -67,54 +92,161 @@ def _mask_rgba(mask: NDArray[np.bool_], colour: str, alpha: float = 0.85) -> NDA
     return rgba
 
 
-def map_data(layers: MapLayers) -> dict[str, Any]:
-    """What the page draws: coordinates as [lat, lon] (or [y, x] in grid units without a CRS)."""
-    b = layers.bathy
-    georef = b.crs is not None
+LatLng = Callable[[NDArray[np.float64]], list[list[float]]]
+
+
+def _latlng(b: Bathymetry) -> LatLng:
+    """Points (N×2 grid units) to what Leaflet draws: [lat, lon], or [y, x] without a CRS."""
 
     def latlng(xy: NDArray[np.float64]) -> list[list[float]]:
         xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
-        if georef and len(xy):
+        if b.crs is not None and len(xy):
             both = np.vstack([xy, xy[:1]])  # never one point: pyproj 3.6 with numpy 1.26 warns on those
             lon, lat = b.to_lonlat(both[:, 0], both[:, 1])
-            return np.column_stack([lat, lon])[: len(xy)].round(7).tolist()
-        return xy[:, ::-1].round(6).tolist()
+            return np.column_stack([lat, lon])[: len(xy)].round(COORD_DECIMALS).tolist()
+        return xy[:, ::-1].round(GRID_DECIMALS).tolist()
 
+    return latlng
+
+
+def _parts(latlng: LatLng, parts: list[NDArray[np.float64]]) -> list[list[list[float]]]:
+    """Each polyline or ring of ``parts`` through ``latlng``, all in one transform."""
+    if not parts:
+        return []
+    points = latlng(np.vstack(parts))
+    ends = np.cumsum([len(p) for p in parts])
+    return [points[i:j] for i, j in zip([0, *ends[:-1]], ends, strict=True)]
+
+
+def _overlay(name: str, kind: str, count: int, **fields: Any) -> dict[str, Any]:
+    """One overlay of the page: ``kind`` is how the page draws it (image, polylines, polygons,
+    circles, dots), ``count`` the features it holds (what the page records once drawn)."""
+    return {'name': name, 'type': kind, 'count': count, **fields}
+
+
+def _raster(name: str, rgba: NDArray[np.float64], count: int) -> dict[str, Any]:
+    return _overlay(name, 'image', count, url=_png(rgba))
+
+
+def _area_overlays(layers: AreaLayers) -> list[dict[str, Any]]:
+    """The rasters both modes draw first: depth, left-out shallows, unreachable water, water
+    outside the boundary, and surveyed water too shallow for the boat (seen from deeper water)."""
+    b = layers.bathy
+    too_shallow = layers.surveyed & ~layers.navigable
+    return [
+        _raster('depth', _depth_rgba(b.depth, b.water), int(b.water.sum())),
+        _raster('left-out shallows', _mask_rgba(layers.shallows, SHALLOWS), int(layers.shallows.sum())),
+        _raster('unreachable water', _mask_rgba(layers.unreachable, UNREACHABLE), int(layers.unreachable.sum())),
+        _raster('outside the boundary', _mask_rgba(layers.outside, OUTSIDE, 0.6), int(layers.outside.sum())),
+        _raster('shallower than the nav depth', _mask_rgba(too_shallow, NAV_LINE, 0.35), int(too_shallow.sum())),
+    ]
+
+
+def _marker_overlays(layers: AreaLayers, latlng: LatLng) -> list[dict[str, Any]]:
+    """What both modes draw last: the start and the unseen cells."""
+    start = latlng(np.array([layers.start])) if layers.start is not None else []
+    unseen = latlng(layers.bathy.centres(*np.nonzero(layers.unseen)))
+    start_style = {'radius': 7, 'color': 'white', 'weight': 2, 'fillColor': START, 'fillOpacity': 1}
+    return [
+        _overlay('start', 'dots', len(start), points=start, style=start_style, tooltip='start'),
+        _overlay(
+            'unseen cells', 'dots', len(unseen), points=unseen,
+            style={'radius': 3, 'color': UNSEEN, 'weight': 1, 'fillOpacity': 0.9},
+        ),
+    ]  # fmt: skip
+
+
+def _station_overlays(layers: MapLayers, latlng: LatLng) -> list[dict[str, Any]]:
+    stations = latlng(layers.stations)
+    radii = np.asarray(layers.radii, dtype=np.float64).round(4).tolist()
+    return [
+        _overlay(
+            'footprints', 'circles', len(stations), points=stations, radii=radii,
+            style={'color': FOOTPRINT, 'weight': 0.7, 'fill': False},
+        ),
+        _overlay(
+            'tour', 'polylines', len(layers.route), parts=[latlng(layers.route)],
+            style={'color': TOUR, 'weight': 1, 'opacity': 0.8},
+        ),
+        _overlay(
+            'stations', 'dots', len(stations), points=stations, tooltip='station {i}',
+            style={'radius': 2, 'color': TOUR, 'weight': 0, 'fillOpacity': 0.9},
+        ),
+    ]  # fmt: skip
+
+
+def _lines_overlays(layers: LinesLayers, latlng: LatLng) -> list[dict[str, Any]]:
+    u = layers.bathy.units
+    repaired = np.array([[h.x, h.y] for h in layers.repaired]).reshape(-1, 2)
+    notes = [
+        f'holiday of {h.cells:,} cells ({area_text(h.area, u)}) the sweep left, visited by a repair run'
+        for h in layers.repaired
+    ]
+    return [
+        _overlay(
+            'swaths', 'polygons', len(layers.swaths), parts=_parts(latlng, layers.swaths),
+            style={'stroke': False, 'fillColor': SWATH, 'fillOpacity': 0.25, 'fillRule': 'nonzero'},
+        ),
+        _overlay(
+            'path', 'polylines', len(layers.path), parts=[latlng(layers.path)],
+            style={'color': TURN, 'weight': 1.5, 'opacity': 0.9},
+        ),
+        _overlay(
+            'survey lines', 'polylines', len(layers.lines), parts=_parts(latlng, layers.lines),
+            style={'color': TOUR, 'weight': 1.5, 'opacity': 0.9},
+        ),
+        _overlay(
+            'waypoints', 'dots', len(layers.waypoints), points=latlng(layers.waypoints), tooltip='waypoint {i}',
+            style={'radius': 2, 'color': TOUR, 'weight': 0, 'fillOpacity': 0.9},
+        ),
+        _overlay(
+            'repaired holidays', 'dots', len(layers.repaired), points=latlng(repaired), tooltips=notes,
+            style={'radius': 5, 'color': UNSEEN, 'weight': 1.5, 'fill': False},
+        ),
+    ]  # fmt: skip
+
+
+def _legend(layers: AreaLayers) -> list[list[str]]:
+    """Legend rows: [label, swatch colour], both modes' areas and markers around each mode's own."""
+    u = 'm' if layers.bathy.units == 'm' else f'{layers.bathy.units} units'
+    areas = [
+        ['depth (darker is deeper)', '#4292c6'],
+        ['left-out shallows', SHALLOWS],
+        ['unreachable water', UNREACHABLE],
+        ['outside the boundary (veiled)', '#c6dbef'],
+        [f'surveyed, shallower than the nav depth {layers.nav_depth:g} {u}: seen from deeper water', NAV_LINE],
+    ]
+    if isinstance(layers, LinesLayers):
+        own = [
+            ['swaths: the lakebed each line sees', SWATH],
+            ['path: turns and connections', TURN],
+            ['survey lines / waypoints', TOUR],
+            ['repaired holidays (circled)', UNSEEN],
+        ]
+    else:
+        own = [['footprints', FOOTPRINT], ['tour / stations', TOUR]]
+    return [*areas, *own, ['start', START], ['unseen cells', UNSEEN]]
+
+
+def map_data(layers: AreaLayers) -> dict[str, Any]:
+    """What the page draws: overlays in drawing order, coordinates as [lat, lon] (or [y, x] in
+    grid units without a CRS), each with the number of features it holds."""
+    b = layers.bathy
+    latlng = _latlng(b)
     xmin, ymin, xmax, ymax = b.bounds()
     corners = np.array(latlng(np.array([[xmin, ymin], [xmin, ymax], [xmax, ymin], [xmax, ymax]])))
-    bounds = [corners.min(axis=0).tolist(), corners.max(axis=0).tolist()]
-    unseen = b.centres(*np.nonzero(layers.unseen))
+    if isinstance(layers, LinesLayers):
+        own = _lines_overlays(layers, latlng)
+    else:
+        assert isinstance(layers, MapLayers)
+        own = _station_overlays(layers, latlng)
     return {
-        'georeferenced': georef,
-        'bounds': bounds,
-        'rasters': {
-            'depth': _png(_depth_rgba(b.depth, b.water)),
-            'left-out shallows': _png(_mask_rgba(layers.shallows, SHALLOWS)),
-            'unreachable water': _png(_mask_rgba(layers.unreachable, UNREACHABLE)),
-            'outside the boundary': _png(_mask_rgba(layers.outside, OUTSIDE, 0.6)),
-        },
-        'counts': {
-            'depth': int(b.water.sum()),
-            'left-out shallows': int(layers.shallows.sum()),
-            'unreachable water': int(layers.unreachable.sum()),
-            'outside the boundary': int(layers.outside.sum()),
-        },
-        'stations': latlng(layers.stations),
-        'radii': np.asarray(layers.radii, dtype=np.float64).round(4).tolist(),
-        'tour': latlng(layers.route),
-        'start': latlng(np.array([layers.start])) if layers.start is not None else [],
-        'unseen': latlng(unseen),
+        'georeferenced': b.crs is not None,
+        'bounds': [corners.min(axis=0).tolist(), corners.max(axis=0).tolist()],
+        'overlays': [*_area_overlays(layers), *own, *_marker_overlays(layers, latlng)],
+        'legend': _legend(layers),
         'title': layers.title,
         'caption': layers.caption,
-        'colours': {
-            'footprints': FOOTPRINT,
-            'tour': TOUR,
-            'stations': TOUR,
-            'start': START,
-            'left-out shallows': SHALLOWS,
-            'unreachable water': UNREACHABLE,
-            'unseen cells': UNSEEN,
-        },
     }
 
 
@@ -122,49 +254,29 @@ PAGE_SCRIPT = r"""
 const D = JSON.parse(document.getElementById('plan-data').textContent);
 const map = L.map('map', {crs: D.georeferenced ? L.CRS.EPSG3857 : L.CRS.Simple, preferCanvas: true,
                           attributionControl: false, minZoom: -10, zoomSnap: 0.25});
+map.fitBounds(D.bounds);  // a view before any vector layer: polygons clip to the renderer's bounds
+function tip(o, i) { return o.tooltips ? o.tooltips[i] : o.tooltip && o.tooltip.replace('{i}', i); }
+function dot(o, p, i) { const m = L.circleMarker(p, o.style); const t = tip(o, i); return t ? m.bindTooltip(t) : m; }
+const make = {
+  image: o => L.imageOverlay(o.url, D.bounds, {className: 'raster'}),
+  polylines: o => L.polyline(o.parts, o.style),
+  polygons: o => L.layerGroup(o.parts.map(ring => L.polygon(ring, o.style))),
+  circles: o => L.layerGroup(o.points.map((p, i) => L.circle(p, Object.assign({radius: o.radii[i]}, o.style)))),
+  dots: o => L.layerGroup(o.points.map((p, i) => dot(o, p, i))),
+};
 const overlays = {}, counts = {};
-function add(name, layer, n) { overlays[name] = layer; counts[name] = n; layer.addTo(map); }
-add('depth', L.imageOverlay(D.rasters['depth'], D.bounds, {className: 'raster'}), D.counts['depth']);
-add('left-out shallows', L.imageOverlay(D.rasters['left-out shallows'], D.bounds, {className: 'raster'}),
-    D.counts['left-out shallows']);
-add('unreachable water', L.imageOverlay(D.rasters['unreachable water'], D.bounds, {className: 'raster'}),
-    D.counts['unreachable water']);
-add('outside the boundary', L.imageOverlay(D.rasters['outside the boundary'], D.bounds, {className: 'raster'}),
-    D.counts['outside the boundary']);
-const c = D.colours;
-const fp = L.layerGroup();
-D.stations.forEach((p, i) => L.circle(p, {radius: D.radii[i], color: c.footprints, weight: 0.7, fill: false})
-  .addTo(fp));
-add('footprints', fp, D.stations.length);
-add('tour', L.polyline(D.tour, {color: c.tour, weight: 1, opacity: 0.8}), D.tour.length);
-const st = L.layerGroup();
-D.stations.forEach((p, i) => L.circleMarker(p, {radius: 2, color: c.stations, weight: 0, fillOpacity: 0.9})
-  .bindTooltip('station ' + i).addTo(st));
-add('stations', st, D.stations.length);
-const sp = L.layerGroup();
-D.start.forEach(p => L.circleMarker(p, {radius: 7, color: 'white', weight: 2, fillColor: c.start, fillOpacity: 1})
-  .bindTooltip('start').addTo(sp));
-add('start', sp, D.start.length);
-const un = L.layerGroup();
-D.unseen.forEach(p => L.circleMarker(p, {radius: 3, color: c['unseen cells'], weight: 1, fillOpacity: 0.9})
-  .addTo(un));
-add('unseen cells', un, D.unseen.length);
+D.overlays.forEach(o => { overlays[o.name] = make[o.type](o).addTo(map); counts[o.name] = o.count; });
 L.control.layers(null, overlays, {collapsed: false}).addTo(map);
 if (D.georeferenced) { L.control.scale({imperial: false}).addTo(map); }
 const legend = L.control({position: 'bottomright'});
 legend.onAdd = function () {
   const div = L.DomUtil.create('div', 'legend');
-  const rows = [['depth (darker is deeper)', '#4292c6'], ['left-out shallows', c['left-out shallows']],
-                ['unreachable water', c['unreachable water']], ['outside the boundary (veiled)', '#c6dbef'],
-                ['unseen cells', c['unseen cells']], ['footprints', c.footprints], ['tour / stations', c.tour],
-                ['start', c.start]];
-  div.innerHTML = '<b>' + D.title + '</b><br>' + rows.map(r => '<i style="background:' + r[1] + '"></i>' + r[0])
+  div.innerHTML = '<b>' + D.title + '</b><br>' + D.legend.map(r => '<i style="background:' + r[1] + '"></i>' + r[0])
     .join('<br>') + '<br><span class="caption">' + D.caption.replace(/\n/g, '<br>') + '</span>' +
     (D.georeferenced ? '<br>north is up (WGS 84)' : '<br>grid units, no CRS');
   return div;
 };
 legend.addTo(map);
-map.fitBounds(D.bounds);
 document.body.dataset.layers = JSON.stringify(counts);
 """
 
@@ -177,7 +289,7 @@ html, body, #map { height: 100%; margin: 0; background: #e8e3d3; }
 """
 
 
-def html_document(layers: MapLayers) -> str:
+def html_document(layers: AreaLayers) -> str:
     """The whole page as one string."""
     css = re.sub(r'url\(images/[^)]*\)', 'none', _asset('leaflet.css'))  # no image is ever fetched
     data = json.dumps(map_data(layers)).replace('</', '<\\/')
@@ -191,6 +303,6 @@ def html_document(layers: MapLayers) -> str:
     )
 
 
-def write_html_map(layers: MapLayers, path: str | Path) -> None:
+def write_html_map(layers: AreaLayers, path: str | Path) -> None:
     """Write plan.html."""
     Path(path).write_text(html_document(layers), encoding='utf-8')

@@ -4,22 +4,26 @@ import dataclasses
 import json
 import os
 import random
+import re
 import shutil
 import signal
 import subprocess
 import sys
 import time
+from importlib import resources
 
 import numpy as np
 import pytest
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
 
+from lakecover_planner.cli import main
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from lakecover_planner.core.planner import make_plan
-from lakecover_planner.layers import plan_layers
+from lakecover_planner.layers import length_text, plan_layers
 from lakecover_planner.plot import UNREACHABLE, UNSEEN, axis_names, nice_length, plot_map
-from lakecover_planner.webmap import LAYER_NAMES, write_html_map
+from lakecover_planner.plot_lines import TURN
+from lakecover_planner.webmap import LAYER_NAMES, LINES_LAYER_NAMES, write_html_map
 
 CHROMIUM_FLAGS = (
     '--headless',
@@ -126,8 +130,110 @@ def test_html_map_renders_every_layer_offline(case, pond_plan, tmp_path):
         plan.survey.bathy.water.sum()
     )
     assert drawn['outside the boundary'] == int(layers.outside.sum())
-    assert dom.count('leaflet-image-layer') >= 4  # depth, shallows, unreachable, outside the boundary
+    assert drawn['shallower than the nav depth'] == int((plan.survey.surveyed & ~plan.survey.navigable).sum())
+    assert dom.count('leaflet-image-layer') >= 5  # depth, shallows, unreachable, outside, under the nav depth
     assert 'leaflet-control-scale' in dom if case == 'pond' else 'grid units, no CRS' in dom
+
+
+def _screenshot(html, tmp_path):
+    png = tmp_path / 'shot.png'
+    subprocess.run(
+        [_chromium(), *CHROMIUM_FLAGS, f'--user-data-dir={tmp_path / "profile"}', '--window-size=1000,800',
+         f'--screenshot={png}', html.as_uri()],
+        capture_output=True,
+        timeout=120,
+        check=True,
+    )  # fmt: skip
+    return imread(png)
+
+
+def _embedded(text):
+    """The data plan.html draws (JSON reads the page's <\\/ as </) and the text it was read from."""
+    raw = text.split('<script type="application/json" id="plan-data">', 1)[1].split('</script>', 1)[0]
+    return json.loads(raw), raw
+
+
+EXTERNAL = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?|url\(\s*["']?|@import\s+["']?)(?:https?:)?//""", re.I)
+
+
+@pytest.mark.parametrize('crs', ['EPSG:32617', None])
+def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, capsys):
+    """plan.html in lines mode: what it holds is plan.json's path and lines (and plan.geojson's
+    swaths), and headless Chromium draws every layer, offline; without a CRS in grid units."""
+    d = np.full((30, 40), 4.0)
+    d[0, :] = -1.0  # land along the top
+    d[12:16, 18:22] = -1.0  # an island
+    d[1:, 39] = 3.0  # a shelf shallower than the nav depth 3.5 m, seen from deeper water (r = 3 m > one cell)
+    d[1:, 0] = 1.0  # too shallow to see from deeper water (r = 1 m < one cell): unreachable
+    if crs:
+        bathy = tmp_path / 'pond.tif'
+        write_depth_geotiff(bathy, d, crs, (481500.0, 3767680.0), 2.0, nodata=-1.0)
+        where = ['--start', '481510', '3767630']
+    else:
+        bathy = tmp_path / 'pond.npy'
+        np.save(bathy, d)
+        where = ['--cell-size', '2', '--nodata', '-1', '--start', '10', '10']
+    out = tmp_path / 'plan'
+    argv = [str(bathy), *where, '--mode', 'lines', '--half-angle-deg', '45', '--nav-depth', '3.5']
+    assert main([*argv, '--turn-radius', '3', '--out', str(out), '--quiet']) == 0
+    capsys.readouterr()
+    wgs84 = ['mission.waypoints', 'plan.geojson'] if crs else []
+    assert sorted(p.name for p in out.iterdir()) == sorted(['plan.html', 'plan.json', 'plan.png', 'plan_bag', *wgs84])
+    doc = json.loads((out / 'plan.json').read_text())
+    rep = doc['report']
+    html = out / 'plan.html'
+    text = html.read_text()
+    assert '<script src=' not in text and '<link ' not in text  # Leaflet, its CSS and the rasters are inline
+    leaflet = (resources.files('lakecover_planner') / 'data' / 'leaflet' / 'leaflet.js').read_text(encoding='utf-8')
+    # nothing but Leaflet's own attribution (a link to leafletjs.com, switched off) names another site
+    assert leaflet in text and not EXTERNAL.search(text.replace(leaflet, ''))
+
+    data, raw = _embedded(text)
+    overlays = {o['name']: o for o in data['overlays']}
+    assert tuple(overlays) == LINES_LAYER_NAMES
+
+    def drawn_as(points):  # Leaflet's order: [lat, lon], or [y, x] in grid units
+        return [[b, a] for a, b in points]
+
+    path = doc['path_lonlat'] if crs else doc['path']
+    assert overlays['path']['parts'] == [drawn_as(path)] and overlays['path']['count'] == len(doc['path']) > 10
+    assert overlays['start']['points'] == drawn_as(path[:1])
+    assert overlays['waypoints']['points'] == drawn_as([path[i] for i in doc['waypoints']])
+    assert overlays['survey lines']['count'] == len(doc['lines']) == rep['lines'] > 0
+    assert overlays['swaths']['count'] == rep['lines']
+    if crs:  # the lines and swaths as plan.geojson has them (the same transform and rounding)
+        features = json.loads((out / 'plan.geojson').read_text())['features']
+        for kind, name in (('line', 'survey lines'), ('swath', 'swaths')):
+            geometry = [f['geometry']['coordinates'] for f in features if f['properties']['kind'] == kind]
+            rings = [g[0] if kind == 'swath' else g for g in geometry]
+            assert overlays[name]['parts'] == [drawn_as(g) for g in rings]
+    else:
+        assert overlays['survey lines']['parts'] == [drawn_as(line) for line in doc['lines']]
+
+    drawn, dom = _rendered_layers(html, tmp_path)
+    assert drawn == {name: o['count'] for name, o in overlays.items()}
+    for name in LINES_LAYER_NAMES:
+        assert f'<span> {name}</span>' in dom  # in the layer switcher
+    assert drawn['unreachable water'] == 29 and drawn['shallower than the nav depth'] == 29  # the two columns
+    assert drawn['depth'] == 29 * 40 - 16 and drawn['left-out shallows'] == drawn['outside the boundary'] == 0
+    assert drawn['unseen cells'] == rep['unseen_cells'] and drawn['repaired holidays'] == rep['holidays_before_repair']
+    assert drawn['start'] == 1
+    assert leaflet in dom and not EXTERNAL.search(dom.replace(leaflet, ''))  # nor what the page added while drawing
+    summary = (
+        f'coverage {100 * rep["coverage"]:.2f} %',
+        f'path {length_text(rep["path_length"], "m")} = {rep["path_per_l_star"]:.3f} L*',
+        f'{100 * rep["turning_share"]:.1f} % of it turning',
+        f'survey time {rep["survey_time_s"] / 3600:.2f} h at 1.5 m/s',
+    )
+    for part in summary:
+        assert part in dom, part
+    assert 'leaflet-control-scale' in dom if crs else 'grid units, no CRS' in dom
+    # the path is drawn, not only listed: the page without it has far fewer pixels of its colour
+    next(o for o in data['overlays'] if o['name'] == 'path')['parts'] = []
+    bare = tmp_path / 'bare.html'
+    bare.write_text(text.replace(raw, json.dumps(data).replace('</', '<\\/')), encoding='utf-8')
+    with_path, without = (_pixels_near(_screenshot(page, tmp_path), TURN, 0.12) for page in (html, bare))
+    assert with_path - without > 500, (with_path, without)
 
 
 def test_ctrl_c_at_random_moments_exits_130_and_writes_nothing(tmp_path):

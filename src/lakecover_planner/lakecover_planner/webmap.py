@@ -31,6 +31,8 @@ from lakecover_planner.layers import AreaLayers, LinesLayers, MapLayers, area_te
 from lakecover_planner.plot import FOOTPRINT, NAV_LINE, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
 from lakecover_planner.plot_lines import SWATH, TURN
 
+REPAIRED = '#c51b7d'  # circles where the sweep left a holiday that a repair run then saw
+
 LAYER_NAMES = (  # a station plan's layers, in drawing order
     'depth',
     'left-out shallows',
@@ -118,10 +120,11 @@ def _parts(latlng: LatLng, parts: list[NDArray[np.float64]]) -> list[list[list[f
     return [points[i:j] for i, j in zip([0, *ends[:-1]], ends, strict=True)]
 
 
-def _overlay(name: str, kind: str, count: int, **fields: Any) -> dict[str, Any]:
+def _overlay(name: str, kind: str, count: int, show: bool = True, **fields: Any) -> dict[str, Any]:
     """One overlay of the page: ``kind`` is how the page draws it (image, polylines, polygons,
-    circles, dots), ``count`` the features it holds (what the page records once drawn)."""
-    return {'name': name, 'type': kind, 'count': count, **fields}
+    circles, dots), ``count`` the features it holds (what the page records once drawn); one not
+    shown is in the layer switcher, switched off."""
+    return {'name': name, 'type': kind, 'count': count, 'show': show, **fields}
 
 
 def _raster(name: str, rgba: NDArray[np.float64], count: int) -> dict[str, Any]:
@@ -196,12 +199,12 @@ def _lines_overlays(layers: LinesLayers, latlng: LatLng) -> list[dict[str, Any]]
             style={'color': TOUR, 'weight': 1.5, 'opacity': 0.9},
         ),
         _overlay(
-            'waypoints', 'dots', len(layers.waypoints), points=latlng(layers.waypoints), tooltip='waypoint {i}',
-            style={'radius': 2, 'color': TOUR, 'weight': 0, 'fillOpacity': 0.9},
+            'waypoints', 'dots', len(layers.waypoints), False, points=latlng(layers.waypoints),
+            tooltip='waypoint {i}', style={'radius': 2, 'color': TOUR, 'weight': 0, 'fillOpacity': 0.9},
         ),
         _overlay(
             'repaired holidays', 'dots', len(layers.repaired), points=latlng(repaired), tooltips=notes,
-            style={'radius': 5, 'color': UNSEEN, 'weight': 1.5, 'fill': False},
+            style={'radius': 3, 'color': REPAIRED, 'weight': 1, 'fill': False},
         ),
     ]  # fmt: skip
 
@@ -220,8 +223,8 @@ def _legend(layers: AreaLayers) -> list[list[str]]:
         own = [
             ['swaths: the lakebed each line sees', SWATH],
             ['path: turns and connections', TURN],
-            ['survey lines / waypoints', TOUR],
-            ['repaired holidays (circled)', UNSEEN],
+            ['survey lines (waypoints: switched off)', TOUR],
+            ['holidays the sweep left, seen by repair runs (circled)', REPAIRED],
         ]
     else:
         own = [['footprints', FOOTPRINT], ['tour / stations', TOUR]]
@@ -265,7 +268,11 @@ const make = {
   dots: o => L.layerGroup(o.points.map((p, i) => dot(o, p, i))),
 };
 const overlays = {}, counts = {};
-D.overlays.forEach(o => { overlays[o.name] = make[o.type](o).addTo(map); counts[o.name] = o.count; });
+D.overlays.forEach(o => {
+  overlays[o.name] = make[o.type](o);
+  counts[o.name] = o.count;
+  if (o.show) { overlays[o.name].addTo(map); }
+});
 L.control.layers(null, overlays, {collapsed: false}).addTo(map);
 if (D.georeferenced) { L.control.scale({imperial: false}).addTo(map); }
 const legend = L.control({position: 'bottomright'});

@@ -212,8 +212,10 @@ def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, 
 
     drawn, dom = _rendered_layers(html, tmp_path)
     assert drawn == {name: o['count'] for name, o in overlays.items()}
-    for name in LINES_LAYER_NAMES:
-        assert f'<span> {name}</span>' in dom  # in the layer switcher
+    boxes = re.findall(r'<input ([^>]*)><span> ([^<]+)</span>', dom)  # the layer switcher
+    assert sorted(name for _, name in boxes) == sorted(LINES_LAYER_NAMES)
+    shown = {name for attrs, name in boxes if 'checked' in attrs}
+    assert shown == set(LINES_LAYER_NAMES) - {'waypoints'}  # the mission's points crowd the turns: off at first
     assert drawn['unreachable water'] == 29 and drawn['shallower than the nav depth'] == 29  # the two columns
     assert drawn['depth'] == 29 * 40 - 16 and drawn['left-out shallows'] == drawn['outside the boundary'] == 0
     assert drawn['unseen cells'] == rep['unseen_cells'] and drawn['repaired holidays'] == rep['holidays_before_repair']

@@ -220,8 +220,9 @@ def write_outputs(
             from lakecover_planner.plot_lines import plot_lines
             from lakecover_planner.webmap import write_html_map
 
-            plot_lines(plan, scratch / 'plan.png')
-            write_html_map(lines_layers(plan, unreachable=unreachable), scratch / 'plan.html')
+            lines = lines_layers(plan, unreachable=unreachable)
+            plot_lines(lines, scratch / 'plan.png')
+            write_html_map(lines, scratch / 'plan.html')
         elif plot:
             from lakecover_planner.layers import plan_layers
             from lakecover_planner.plot import plot_map

@@ -8,14 +8,13 @@ seen twice or more are shaded instead, so the map never turns into a solid mass.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from lakecover_planner.core.lines.plan import LinesPlan
-from lakecover_planner.core.planner import Plan
-from lakecover_planner.layers import MapLayers, plan_layers
-from lakecover_planner.plot_lines import plot_lines
+from lakecover_planner.layers import AreaLayers, MapLayers
 
 LAND = '#e8e3d3'
 SHALLOWS = '#f2c14e'
@@ -29,13 +28,6 @@ NAV_LINE = '#7b3294'  # dashed: the nav-depth line, shallower water the boat kee
 MIN_FOOTPRINT_PX = 5.0  # footprints with a smaller radius on the page are shaded, not outlined
 WIDTH_IN, DPI = 10.0, 150
 PT_PER_PX = 72.0 / DPI
-
-
-def plot_plan(plan: Plan | LinesPlan, path: str | Path) -> None:
-    """Render ``plan`` (no unreachable water) to a PNG file."""
-    if isinstance(plan, LinesPlan):
-        return plot_lines(plan, path)
-    plot_map(plan_layers(plan), path)
 
 
 def axis_names(crs_wkt: str | None, units: str) -> tuple[str, str]:
@@ -64,17 +56,23 @@ def _mask_image(mask: np.ndarray, colour: str, alpha: float = 1.0) -> np.ndarray
     return rgba
 
 
-def plot_map(layers: MapLayers, path: str | Path) -> None:
-    """Render ``layers`` to a PNG file."""
+@dataclass(frozen=True)
+class MapFrame:
+    """A map figure with its areas drawn: what each mode draws its own layers on."""
+
+    fig: Any  # matplotlib Figure
+    ax: Any  # its Axes, in grid units
+    show: dict[str, Any]  # imshow keywords that lay a grid-shaped image over the map
+    px_per_unit: float  # page pixels per grid unit
+
+
+def area_frame(layers: AreaLayers) -> MapFrame:
+    """A figure sized for the grid, with the depths, the left-out shallows, the unreachable
+    water, the veil outside the boundary and the dashed nav-depth line drawn."""
     import matplotlib
 
     matplotlib.use('Agg')
     import matplotlib.pyplot as plt
-    from matplotlib.collections import LineCollection, PatchCollection
-    from matplotlib.lines import Line2D
-    from matplotlib.patches import Circle, Patch
-    from matplotlib.ticker import MaxNLocator, ScalarFormatter
-    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
     b = layers.bathy
     xmin, ymin, xmax, ymax = b.bounds()
@@ -89,8 +87,7 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     ax.imshow(_mask_image(layers.shallows, SHALLOWS), **show)
     ax.imshow(_mask_image(layers.unreachable, UNREACHABLE), **show)
     ax.imshow(_mask_image(layers.outside, OUTSIDE, 0.6), **show)
-    nav_line = bool((b.water & ~layers.navigable).any())
-    if nav_line:  # where the water gets too shallow for the boat
+    if _nav_line(layers):  # where the water gets too shallow for the boat
         ax.contour(
             layers.navigable.astype(float),
             levels=[0.5],
@@ -100,37 +97,35 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
             extent=extent,
             origin='upper',
         )
+    return MapFrame(fig, ax, show, WIDTH_IN * DPI * 0.8 / max(xmax - xmin, 1e-12))
 
-    px_per_unit = WIDTH_IN * DPI * 0.8 / max(xmax - xmin, 1e-12)
-    typical = float(np.median(layers.radii)) if len(layers.radii) else 0.0
-    outlines = typical * px_per_unit >= MIN_FOOTPRINT_PX
-    if outlines:
-        lw = 0.5 if typical * px_per_unit > 12 else 0.25
-        circles = [Circle((x, y), r) for (x, y), r in zip(layers.stations, layers.radii, strict=True)]
-        ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor=FOOTPRINT, linewidth=lw, alpha=0.75))
-        label = f'sensor footprints ({len(layers.radii):,})'
-        footprint_handle = Line2D([], [], ls='', marker='o', mfc='none', mec=FOOTPRINT, ms=9, label=label)
-    else:
-        ax.imshow(_mask_image(layers.surveyed & (layers.counts >= 2), FOOTPRINT, 0.45), **show)
-        footprint_handle = Patch(
-            facecolor=FOOTPRINT, alpha=0.45, label='footprints overlap (cells seen ≥ 2×; too small to outline)'
-        )
-    # Where stations crowd (small footprints, short legs) dots and legs are drawn finer, so the
-    # shore band stays readable: dot diameter ~ r/4, leg width ~ leg length/30 (page pixels).
-    route = layers.route
-    legs = np.stack([route[:-1], route[1:]], axis=1)
-    leg_px = np.hypot(*(legs[:, 1] - legs[:, 0]).T) * px_per_unit
-    ax.add_collection(LineCollection(legs, colors=TOUR, linewidths=np.clip(leg_px / 30, 0.2, 0.55), alpha=0.85))
-    dot_pt = np.clip(layers.radii * px_per_unit / 4 * PT_PER_PX, 0.5, 2.6)
-    ax.scatter(layers.stations[:, 0], layers.stations[:, 1], s=dot_pt**2, color=TOUR, linewidths=0, zorder=4)
+
+def _nav_line(layers: AreaLayers) -> bool:
+    """Whether the map has water shallower than the nav depth, and so a nav-depth line."""
+    return bool((layers.bathy.water & ~layers.navigable).any())
+
+
+def draw_markers(frame: MapFrame, layers: AreaLayers) -> None:
+    """The start (a star) and the unseen cells (red squares), over everything else."""
     if layers.start is not None:
-        ax.plot(*layers.start, marker='*', color=START, markersize=14, mec='white', mew=0.8, zorder=5)
-    unseen = int(layers.unseen.sum())
-    if unseen:
+        frame.ax.plot(*layers.start, marker='*', color=START, markersize=14, mec='white', mew=0.8, zorder=5)
+    if layers.unseen.any():
         rows, cols = np.nonzero(layers.unseen)
-        xy = b.centres(rows, cols)
-        ax.plot(xy[:, 0], xy[:, 1], 's', color=UNSEEN, markersize=3.5, mec='white', mew=0.3, zorder=6)
+        xy = layers.bathy.centres(rows, cols)
+        frame.ax.plot(xy[:, 0], xy[:, 1], 's', color=UNSEEN, markersize=3.5, mec='white', mew=0.3, zorder=6)
 
+
+def finish_map(frame: MapFrame, layers: AreaLayers, own: list[Any], start_label: str) -> None:
+    """Axes in the CRS's units, scale bar, north arrow, the legend (the water, the mode's own
+    handles ``own``, then the start and the areas) and, under it, the title and caption."""
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from matplotlib.ticker import MaxNLocator, ScalarFormatter
+    from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
+
+    fig, ax, b = frame.fig, frame.ax, layers.bathy
+    xmin, ymin, xmax, ymax = b.bounds()
     ax.set_xlim(xmin, xmax)
     ax.set_ylim(ymin, ymax)
     ax.set_aspect('equal')
@@ -162,21 +157,17 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     outside = int(layers.outside.sum())
     handles = [
         Patch(facecolor=plt.get_cmap('Blues')(0.65), label='water: depth (colour bar)'),
-        footprint_handle,
-        Line2D([], [], color=TOUR, lw=1.0, label='tour'),
-        Line2D([], [], ls='', marker='o', color=TOUR, ms=3, label=f'stations ({len(layers.stations):,})'),
-        Line2D(
-            [], [], ls='', marker='*', color=START, ms=11, label='start' if layers.start else 'start: first station'
-        ),
+        *own,
+        Line2D([], [], ls='', marker='*', color=START, ms=11, label=start_label),
         Patch(facecolor=SHALLOWS, label=f'left-out shallows ({int(layers.shallows.sum()):,} cells)'),
         Patch(facecolor=UNREACHABLE, label=f'unreachable water ({int(layers.unreachable.sum()):,} cells)'),
         Patch(facecolor='#c6dbef', edgecolor='0.6', label=f'outside the boundary ({outside:,} cells)'),
-        Line2D([], [], ls='', marker='s', color=UNSEEN, ms=5, label=f'unseen cells ({unseen:,})'),
+        Line2D([], [], ls='', marker='s', color=UNSEEN, ms=5, label=f'unseen cells ({int(layers.unseen.sum()):,})'),
         Patch(facecolor=LAND, edgecolor='0.6', label='land / no data'),
     ]
-    if nav_line:
+    if _nav_line(layers):
         label = f'nav depth {layers.nav_depth:g} {b.units}: the boat keeps to deeper water'
-        handles.insert(6, Line2D([], [], color=NAV_LINE, lw=0.8, ls='--', label=label))
+        handles.insert(len(own) + 3, Line2D([], [], color=NAV_LINE, lw=0.8, ls='--', label=label))
     legend = ax.legend(
         handles=handles, loc='upper center', bbox_to_anchor=(0.5, -0.08), ncol=3, fontsize=8, frameon=False
     )
@@ -184,5 +175,55 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     fig.canvas.draw()  # to place the caption under the legend
     below = fig.transFigure.inverted().transform(legend.get_window_extent().p0)[1]
     fig.text(0.5, below - 0.01, layers.caption, ha='center', va='top', fontsize=8, linespacing=1.5)
+
+
+def save_map(fig: Any, path: str | Path) -> None:
+    """Write a finished map figure to a PNG file and free it."""
+    import matplotlib.pyplot as plt
+
     fig.savefig(path, bbox_inches='tight', pad_inches=0.15)
     plt.close(fig)
+
+
+def plot_map(layers: MapLayers, path: str | Path) -> None:
+    """Render ``layers`` to a PNG file."""
+    save_map(map_figure(layers), path)
+
+
+def map_figure(layers: MapLayers) -> Any:
+    """The station map of ``layers``: the areas, footprints, tour and stations (a Figure)."""
+    from matplotlib.collections import LineCollection, PatchCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Circle, Patch
+
+    frame = area_frame(layers)
+    ax, px_per_unit = frame.ax, frame.px_per_unit
+    typical = float(np.median(layers.radii)) if len(layers.radii) else 0.0
+    outlines = typical * px_per_unit >= MIN_FOOTPRINT_PX
+    if outlines:
+        lw = 0.5 if typical * px_per_unit > 12 else 0.25
+        circles = [Circle((x, y), r) for (x, y), r in zip(layers.stations, layers.radii, strict=True)]
+        ax.add_collection(PatchCollection(circles, facecolor='none', edgecolor=FOOTPRINT, linewidth=lw, alpha=0.75))
+        label = f'sensor footprints ({len(layers.radii):,})'
+        footprint_handle = Line2D([], [], ls='', marker='o', mfc='none', mec=FOOTPRINT, ms=9, label=label)
+    else:
+        ax.imshow(_mask_image(layers.surveyed & (layers.counts >= 2), FOOTPRINT, 0.45), **frame.show)
+        footprint_handle = Patch(
+            facecolor=FOOTPRINT, alpha=0.45, label='footprints overlap (cells seen ≥ 2×; too small to outline)'
+        )
+    # Where stations crowd (small footprints, short legs) dots and legs are drawn finer, so the
+    # shore band stays readable: dot diameter ~ r/4, leg width ~ leg length/30 (page pixels).
+    route = layers.route
+    legs = np.stack([route[:-1], route[1:]], axis=1)
+    leg_px = np.hypot(*(legs[:, 1] - legs[:, 0]).T) * px_per_unit
+    ax.add_collection(LineCollection(legs, colors=TOUR, linewidths=np.clip(leg_px / 30, 0.2, 0.55), alpha=0.85))
+    dot_pt = np.clip(layers.radii * px_per_unit / 4 * PT_PER_PX, 0.5, 2.6)
+    ax.scatter(layers.stations[:, 0], layers.stations[:, 1], s=dot_pt**2, color=TOUR, linewidths=0, zorder=4)
+    draw_markers(frame, layers)
+    own = [
+        footprint_handle,
+        Line2D([], [], color=TOUR, lw=1.0, label='tour'),
+        Line2D([], [], ls='', marker='o', color=TOUR, ms=3, label=f'stations ({len(layers.stations):,})'),
+    ]
+    finish_map(frame, layers, own, 'start' if layers.start else 'start: first station')
+    return frame.fig

@@ -1,59 +1,50 @@
-"""plan.png in lines mode: depth map, swaths, the path (lines black, turns orange), holidays in red."""
+"""plan.png in lines mode: the station map's areas, frame, legend and caption (plot.py), with
+the swaths, the drivable path (orange where it turns or connects), the survey lines in black
+over it, and circles where the sweep left a holiday that a repair run then saw."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
-from lakecover_planner.core.lines.plan import LinesPlan
-from lakecover_planner.core.lines.tour import LINE
-from lakecover_planner.export_lines import swath_ring
+from lakecover_planner.layers import LinesLayers
+from lakecover_planner.plot import TOUR, area_frame, draw_markers, finish_map, save_map
 
 SWATH = 'gold'  # the lakebed a line sees
 TURN = 'darkorange'  # the path off the survey lines: turns and connections
+REPAIRED = '#c51b7d'  # circles where the sweep left a holiday that a repair run then saw
 
 
-def plot_lines(plan: LinesPlan, path: str | Path) -> None:
-    """Render a lines plan to a PNG file."""
-    import matplotlib
+def plot_lines(layers: LinesLayers, path: str | Path) -> None:
+    """Render a lines plan's ``layers`` to a PNG file."""
+    save_map(lines_figure(layers), path)
 
-    matplotlib.use('Agg')
-    import matplotlib.pyplot as plt
+
+def lines_figure(layers: LinesLayers) -> Any:
+    """The lines map of ``layers`` (a Figure). The path is drawn whole in orange and the survey
+    lines over it in black, so what stays orange is where the boat turns or connects."""
     from matplotlib.collections import LineCollection, PolyCollection
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
 
-    b = plan.survey.bathy
-    xmin, ymin, xmax, ymax = b.bounds()
-    extent = (xmin, xmax, ymin, ymax) if b.dy < 0 else (xmin, xmax, ymax, ymin)
-    fig, ax = plt.subplots(figsize=(9, 9 * (ymax - ymin) / max(xmax - xmin, 1e-9) + 0.8), dpi=110)
-    img = ax.imshow(np.ma.masked_invalid(b.depth), extent=extent, origin='upper', cmap='Blues', interpolation='nearest')
-    fig.colorbar(img, ax=ax, shrink=0.7, label=f'depth ({b.units})')
-    rings = [swath_ring(plan, poly) for poly in plan.lines]
-    ax.add_collection(PolyCollection(rings, facecolor=SWATH, edgecolor='none', alpha=0.15))
-    xy = plan.path
-    segs = np.stack([xy[:-1], xy[1:]], axis=1)
-    on_line = plan.kind[1:] == LINE
-    ax.add_collection(LineCollection(segs[on_line], colors='black', linewidths=0.6))
-    ax.add_collection(LineCollection(segs[~on_line], colors=TURN, linewidths=0.6))
-    if plan.start is not None:
-        ax.plot(*plan.start, marker='*', color='green', markersize=12, label='start')
-    unseen = plan.survey.surveyed & ~plan.seen
-    if unseen.any():
-        rows, cols = np.nonzero(unseen)
-        pts = b.centres(rows, cols)
-        ax.plot(pts[:, 0], pts[:, 1], 's', color='red', markersize=2, label='unseen')
-    rep = plan.report()
-    ax.set_title(
-        f'{b.name}: survey lines, θ = {plan.survey.half_angle_deg:g}°, {rep["lines"]} lines, '
-        f'turn radius {rep["turn_radius"]:g}\ncoverage {100 * rep["coverage"]:.2f} %, path {rep["path_length"]:.0f} '
-        f'{b.units} ({rep["path_per_l_star"]:.2f} L*), turning {100 * rep["turning_share"]:.0f} %',
-        fontsize=10,
-    )
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
-    ax.set_aspect('equal')
-    if plan.start is not None or unseen.any():
-        ax.legend(loc='upper right', fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
+    frame = area_frame(layers)
+    ax = frame.ax
+    ax.add_collection(PolyCollection(layers.swaths, facecolor=SWATH, edgecolor='none', alpha=0.3))
+    ax.add_collection(LineCollection([layers.path], colors=TURN, linewidths=0.9))
+    ax.add_collection(LineCollection(layers.lines, colors=TOUR, linewidths=0.6))
+    holes = np.array([[h.x, h.y] for h in layers.repaired]).reshape(-1, 2)
+    ax.scatter(holes[:, 0], holes[:, 1], s=40, facecolors='none', edgecolors=REPAIRED, linewidths=1.0, zorder=4)
+    draw_markers(frame, layers)
+    own = [
+        Patch(facecolor=SWATH, alpha=0.5, label=f'swaths: the lakebed each line sees ({len(layers.swaths):,})'),
+        Line2D([], [], color=TURN, lw=1.5, label='path: turns and connections'),
+        Line2D([], [], color=TOUR, lw=1.0, label=f'survey lines ({len(layers.lines):,})'),
+        Line2D(
+            [], [], ls='', marker='o', mfc='none', mec=REPAIRED, ms=7,
+            label=f'holidays the sweep left, seen by repair runs ({len(layers.repaired):,})',
+        ),
+    ]  # fmt: skip
+    finish_map(frame, layers, own, 'start')
+    return frame.fig

@@ -29,9 +29,7 @@ from numpy.typing import NDArray
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.layers import AreaLayers, LinesLayers, MapLayers, area_text
 from lakecover_planner.plot import FOOTPRINT, NAV_LINE, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
-from lakecover_planner.plot_lines import SWATH, TURN
-
-REPAIRED = '#c51b7d'  # circles where the sweep left a holiday that a repair run then saw
+from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN
 
 LAYER_NAMES = (  # a station plan's layers, in drawing order
     'depth',

@@ -12,17 +12,20 @@ import sys
 import time
 from importlib import resources
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
+from matplotlib.collections import LineCollection, PathCollection, PolyCollection
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
+from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 
 from lakecover_planner.cli import main
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from lakecover_planner.core.planner import make_plan
-from lakecover_planner.layers import length_text, plan_layers
-from lakecover_planner.plot import UNREACHABLE, UNSEEN, axis_names, nice_length, plot_map
-from lakecover_planner.plot_lines import TURN
+from lakecover_planner.layers import length_text, lines_layers, plan_layers
+from lakecover_planner.plot import START, UNREACHABLE, UNSEEN, axis_names, nice_length, plot_map
+from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN, lines_figure, plot_lines, swept_area
 from lakecover_planner.webmap import LAYER_NAMES, LINES_LAYER_NAMES, write_html_map
 
 CHROMIUM_FLAGS = (
@@ -84,6 +87,121 @@ def test_png_draws_the_unreachable_and_unseen_masks_it_is_given(pond_plan, tmp_p
     unseen[5, 5] = unseen[25, 10] = True
     plot_map(dataclasses.replace(layers, unseen=unseen), tmp_path / 'u.png')
     assert _pixels_near(imread(tmp_path / 'u.png'), UNSEEN, 0.05) > _pixels_near(plain, UNSEEN, 0.05) + 10
+
+
+@pytest.fixture(scope='module', params=['EPSG:32617', None])
+def lines_pond(request, tmp_path_factory):
+    """A lines plan of the lines pond, with a UTM CRS or as a plain array in metres."""
+    where = tmp_path_factory.mktemp('lines-pond')
+    options = {'half_angle_deg': 45.0, 'nav_depth': 3.5, 'mode': 'lines', 'turn_radius': 3.0}
+    if request.param:
+        write_depth_geotiff(where / 'pond.tif', _lines_pond_depths(), request.param, (481500.0, 3767680.0), 2.0, -1.0)
+        options |= {'bathymetry': str(where / 'pond.tif'), 'start_x': 481510.0, 'start_y': 3767630.0}
+    else:
+        np.save(where / 'pond.npy', _lines_pond_depths())
+        options |= {'bathymetry': str(where / 'pond.npy'), 'cell_size': 2.0, 'nodata': '-1', 'start_x': 10.0}
+        options['start_y'] = 10.0
+    return make_plan(options)
+
+
+def test_lines_png_draws_each_layer_in_the_crs_frame_with_a_legend_and_caption(lines_pond, tmp_path):
+    plan, layers = lines_pond, lines_layers(lines_pond)
+    rep = plan.report()
+    fig = lines_figure(layers)
+    ax = fig.axes[0]
+    if plan.survey.bathy.crs:
+        assert ax.get_xlabel() == 'easting (m), WGS 84 / UTM zone 17N'
+        assert ax.get_ylabel() == 'northing (m), WGS 84 / UTM zone 17N'
+    else:
+        assert (ax.get_xlabel(), ax.get_ylabel()) == ('x (m, no CRS)', 'y (m, no CRS)')
+    texts = [t.get_text() for t in ax.texts]
+    assert ('N\n(grid)' if plan.survey.bathy.crs else 'N') in texts
+    bars = [a for a in ax.artists if isinstance(a, AnchoredSizeBar)]
+    assert [b.txt_label.get_text() for b in bars] == ['10 m']  # a fifth of the 80 m width, rounded down
+    labels = {t.get_text() for t in ax.get_legend().get_texts()}
+    n = rep['lines']
+    assert n > 5 and rep['holidays_before_repair'] > 0  # every lines layer has something to draw
+    for label in (
+        f'swaths: the lakebed each line sees ({n})',
+        'path: turns and connections',
+        f'survey lines ({n})',
+        f'holidays the sweep left, seen by repair runs ({rep["holidays_before_repair"]})',
+        'start',
+        'unreachable water (29 cells)',  # the 1 m column
+        'nav depth 3.5 m: the boat keeps to deeper water',  # the 3 m column
+        'unseen cells (0)',
+    ):
+        assert label in labels, (label, labels)
+    # the artists hold the plan itself: one swath per line, the path whole, the lines, the holidays
+    collections = ax.collections
+    swaths = next(c for c in collections if isinstance(c, PathCollection) and len(c.get_paths()) == n)
+    assert to_rgb(swaths.get_facecolor()[0]) == to_rgb(SWATH)
+    segments = [c.get_segments() for c in collections if isinstance(c, LineCollection)]
+    assert any(len(s) == 1 and np.array_equal(s[0], plan.path) for s in segments)
+    lines = next(s for s in segments if len(s) == n)
+    assert all(np.array_equal(a, b) for a, b in zip(lines, plan.lines, strict=True))
+    holidays = [(h.x, h.y) for h in plan.holidays_before_repair]
+    assert any(np.allclose(c.get_offsets(), holidays) for c in collections if len(c.get_offsets()) == len(holidays))
+    caption = '\n'.join(t.get_text() for t in fig.texts)
+    for part in (
+        f'{n} survey lines; coverage {100 * rep["coverage"]:.2f} %',
+        f'path {length_text(rep["path_length"], "m")} = {rep["path_per_l_star"]:.3f} L*',
+        f'(L* = {length_text(rep["l_star"], "m")})',
+        f'{100 * rep["turning_share"]:.1f} % of it turning',
+        f'survey time {rep["survey_time_s"] / 3600:.2f} h at 1.5 m/s',
+    ):
+        assert part in caption, part
+    plt.close(fig)
+
+
+def test_lines_png_shows_the_path_turns_holidays_and_unreachable_water(lines_pond, tmp_path):
+    """Pixels of each layer's colour, against the same map without that layer (the legend
+    swatches have the colours too)."""
+    layers = lines_layers(lines_pond)
+    none = np.zeros_like(layers.unreachable)
+
+    def pixels(colour, tol, **without):
+        plot_lines(dataclasses.replace(layers, **without), tmp_path / 'm.png')
+        return _pixels_near(imread(tmp_path / 'm.png'), colour, tol)
+
+    full = {c: pixels(c, 0.12) for c in (TURN, REPAIRED, UNREACHABLE, START)}
+    assert full[TURN] - pixels(TURN, 0.12, path=layers.path[:2]) > 2000  # turns: 40 % of 874 m at 15 px/m
+    assert full[REPAIRED] - pixels(REPAIRED, 0.12, repaired=[]) > 200  # 11 circles
+    assert full[UNREACHABLE] - pixels(UNREACHABLE, 0.12, unreachable=none) > 3000  # 29 cells of 30×30 px
+    assert full[START] - pixels(START, 0.12, start=None) > 50  # a 14 pt star
+
+
+def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_sees():
+    """A U-turn of radius 1 under a footprint of radius 3: the swath ring folds over itself,
+    the drawn swath is still every point within 3 of the line (pixels against distances)."""
+    t = np.linspace(-np.pi / 2, np.pi / 2, 20)[1:-1]
+    out, back = np.linspace(0.0, 10.0, 11), np.linspace(10.0, 0.0, 11)
+    line = np.vstack([np.column_stack([out, out * 0 - 1]), np.column_stack([10 + np.cos(t), np.sin(t)]),
+                      np.column_stack([back, back * 0 + 1])])  # fmt: skip
+    tangent = np.gradient(line, axis=0)
+    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]]) / np.hypot(*tangent.T)[:, None]
+    left, right = line + 3 * normal, line - 3 * normal
+    ring = np.vstack([left, right[::-1], left[:1]])  # as export_lines.swath_ring lays it out
+
+    def drawn(collection):  # 400×200 px over x in [-4, 16], y in [-5, 5]: 20 px per unit
+        fig = plt.figure(figsize=(4, 2), dpi=100)
+        ax = fig.add_axes((0, 0, 1, 1), xlim=(-4, 16), ylim=(-5, 5))
+        ax.axis('off')
+        ax.add_collection(collection)
+        fig.canvas.draw()
+        image = np.asarray(fig.canvas.buffer_rgba())[..., 0] < 128
+        plt.close(fig)
+        return image
+
+    x, y = np.meshgrid(-4 + (np.arange(400) + 0.5) / 20, 5 - (np.arange(200) + 0.5) / 20)
+    a, ab = line[:-1], np.diff(line, axis=0)
+    p = np.stack([x, y], axis=-1)[..., None, :]
+    along = np.clip(((p - a) * ab).sum(-1) / (ab**2).sum(-1), 0.0, 1.0)
+    seen = np.linalg.norm(p - (a + along[..., None] * ab), axis=-1).min(-1) <= 3.0
+    swath = drawn(PathCollection([swept_area(ring)], facecolor='black', edgecolor='none'))
+    assert np.sum(swath != seen) < 0.015 * seen.sum()  # edge pixels and the 16-gon discs
+    folded = drawn(PolyCollection([ring], facecolor='black', edgecolor='none'))
+    assert np.sum(folded != seen) > 0.1 * seen.sum()  # the ring alone leaves the inside of the turn out
 
 
 def _chromium() -> str:
@@ -156,15 +274,21 @@ def _embedded(text):
 EXTERNAL = re.compile(r"""(?:\b(?:src|href)\s*=\s*["']?|url\(\s*["']?|@import\s+["']?)(?:https?:)?//""", re.I)
 
 
-@pytest.mark.parametrize('crs', ['EPSG:32617', None])
-def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, capsys):
-    """plan.html in lines mode: what it holds is plan.json's path and lines (and plan.geojson's
-    swaths), and headless Chromium draws every layer, offline; without a CRS in grid units."""
+def _lines_pond_depths():
+    """30×40 cells of 2 m, 4 m deep, for lines mode at θ = 45° and nav depth 3.5 m (r = depth)."""
     d = np.full((30, 40), 4.0)
     d[0, :] = -1.0  # land along the top
     d[12:16, 18:22] = -1.0  # an island
     d[1:, 39] = 3.0  # a shelf shallower than the nav depth 3.5 m, seen from deeper water (r = 3 m > one cell)
     d[1:, 0] = 1.0  # too shallow to see from deeper water (r = 1 m < one cell): unreachable
+    return d
+
+
+@pytest.mark.parametrize('crs', ['EPSG:32617', None])
+def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, capsys):
+    """plan.html in lines mode: what it holds is plan.json's path and lines (and plan.geojson's
+    swaths), and headless Chromium draws every layer, offline; without a CRS in grid units."""
+    d = _lines_pond_depths()
     if crs:
         bathy = tmp_path / 'pond.tif'
         write_depth_geotiff(bathy, d, crs, (481500.0, 3767680.0), 2.0, nodata=-1.0)

@@ -10,11 +10,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from lakecover_planner.layers import AreaLayers, MapLayers
+
+if TYPE_CHECKING:
+    from matplotlib.artist import Artist
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
 
 LAND = '#e8e3d3'
 SHALLOWS = '#f2c14e'
@@ -60,8 +65,8 @@ def _mask_image(mask: np.ndarray, colour: str, alpha: float = 1.0) -> np.ndarray
 class MapFrame:
     """A map figure with its areas drawn: what each mode draws its own layers on."""
 
-    fig: Any  # matplotlib Figure
-    ax: Any  # its Axes, in grid units
+    fig: Figure
+    ax: Axes  # in grid units
     show: dict[str, Any]  # imshow keywords that lay a grid-shaped image over the map
     px_per_unit: float  # page pixels per grid unit
 
@@ -115,7 +120,7 @@ def draw_markers(frame: MapFrame, layers: AreaLayers) -> None:
         frame.ax.plot(xy[:, 0], xy[:, 1], 's', color=UNSEEN, markersize=3.5, mec='white', mew=0.3, zorder=6)
 
 
-def finish_map(frame: MapFrame, layers: AreaLayers, own: list[Any], start_label: str) -> None:
+def finish_map(frame: MapFrame, layers: AreaLayers, own: list[Artist], start_label: str) -> None:
     """Axes in the CRS's units, scale bar, north arrow, the legend (the water, the mode's own
     handles ``own``, then the start and the areas) and, under it, the title and caption."""
     import matplotlib.pyplot as plt
@@ -177,7 +182,7 @@ def finish_map(frame: MapFrame, layers: AreaLayers, own: list[Any], start_label:
     fig.text(0.5, below - 0.01, layers.caption, ha='center', va='top', fontsize=8, linespacing=1.5)
 
 
-def save_map(fig: Any, path: str | Path) -> None:
+def save_map(fig: Figure, path: str | Path) -> None:
     """Write a finished map figure to a PNG file and free it."""
     import matplotlib.pyplot as plt
 
@@ -190,8 +195,8 @@ def plot_map(layers: MapLayers, path: str | Path) -> None:
     save_map(map_figure(layers), path)
 
 
-def map_figure(layers: MapLayers) -> Any:
-    """The station map of ``layers``: the areas, footprints, tour and stations (a Figure)."""
+def map_figure(layers: MapLayers) -> Figure:
+    """The station map of ``layers``: the areas, footprints, tour and stations."""
     from matplotlib.collections import LineCollection, PatchCollection
     from matplotlib.lines import Line2D
     from matplotlib.patches import Circle, Patch

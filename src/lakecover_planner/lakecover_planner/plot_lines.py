@@ -5,13 +5,17 @@ over it, and circles where the sweep left a holiday that a repair run then saw."
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.layers import LinesLayers
-from lakecover_planner.plot import TOUR, area_frame, draw_markers, finish_map, save_map
+from lakecover_planner.plot import PT_PER_PX, TOUR, area_frame, draw_markers, finish_map, save_map
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
+    from matplotlib.path import Path as MplPath
 
 SWATH = 'gold'  # the lakebed a line sees
 TURN = 'darkorange'  # the path off the survey lines: turns and connections
@@ -24,8 +28,8 @@ def plot_lines(layers: LinesLayers, path: str | Path) -> None:
     save_map(lines_figure(layers), path)
 
 
-def lines_figure(layers: LinesLayers) -> Any:
-    """The lines map of ``layers`` (a Figure). The path is drawn whole in orange and the survey
+def lines_figure(layers: LinesLayers) -> Figure:
+    """The lines map of ``layers``. The path is drawn whole in orange and the survey
     lines over it in black, so what stays orange is where the boat turns or connects."""
     from matplotlib.collections import LineCollection, PathCollection
     from matplotlib.lines import Line2D
@@ -37,8 +41,10 @@ def lines_figure(layers: LinesLayers) -> Any:
     ax.add_collection(PathCollection(swept, facecolor=SWATH, edgecolor='none', alpha=0.25))
     ax.add_collection(LineCollection([layers.path], colors=TURN, linewidths=0.9))
     ax.add_collection(LineCollection(layers.lines, colors=TOUR, linewidths=0.6))
+    # a circle round each repaired holiday, as wide as the patch (3 to 10 pt, so many small ones stay apart)
     holes = np.array([[h.x, h.y] for h in layers.repaired]).reshape(-1, 2)
-    ax.scatter(holes[:, 0], holes[:, 1], s=40, facecolors='none', edgecolors=REPAIRED, linewidths=1.0, zorder=4)
+    wide = 2 * np.sqrt([h.area / np.pi for h in layers.repaired]) * frame.px_per_unit * PT_PER_PX
+    ax.scatter(*holes.T, s=np.clip(wide, 3, 10) ** 2, facecolors='none', edgecolors=REPAIRED, linewidths=0.8, zorder=4)
     draw_markers(frame, layers)
     own = [
         Patch(facecolor=SWATH, alpha=0.5, label=f'swaths: the lakebed each line sees ({len(layers.swaths):,})'),
@@ -53,7 +59,7 @@ def lines_figure(layers: LinesLayers) -> Any:
     return frame.fig
 
 
-def swept_area(ring: NDArray[np.float64]) -> Any:
+def swept_area(ring: NDArray[np.float64]) -> MplPath:
     """The lakebed a line sees as one matplotlib Path: the union of its footprint discs and of
     the band between each two samples, from a swath ring (``export_lines.swath_ring``: the left
     edge, then the right edge back, closed; the samples halfway, the radius half the width).

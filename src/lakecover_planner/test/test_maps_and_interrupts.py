@@ -136,6 +136,9 @@ def test_lines_png_draws_each_layer_in_the_crs_frame_with_a_legend_and_caption(l
     collections = ax.collections
     swaths = next(c for c in collections if isinstance(c, PathCollection) and len(c.get_paths()) == n)
     assert to_rgb(swaths.get_facecolor()[0]) == to_rgb(SWATH)
+    for swath, line in zip(swaths.get_paths(), plan.lines, strict=True):  # within the footprint radius of its line
+        reach = _distance_to(line, swath.vertices)
+        assert reach.max() <= 4.0 + 1e-9 and reach.max() > 3.9  # r = depth at θ = 45°: 4 m, 3 m on the shelf
     segments = [c.get_segments() for c in collections if isinstance(c, LineCollection)]
     assert any(len(s) == 1 and np.array_equal(s[0], plan.path) for s in segments)
     lines = next(s for s in segments if len(s) == n)
@@ -171,6 +174,14 @@ def test_lines_png_shows_the_path_turns_holidays_and_unreachable_water(lines_pon
     assert full[START] - pixels(START, 0.12, start=None) > 50  # a 14 pt star
 
 
+def _distance_to(line, points):
+    """Distance from each of ``points`` (…×2) to the polyline ``line`` (K×2)."""
+    a, ab = line[:-1], np.diff(line, axis=0)
+    p = np.asarray(points)[..., None, :]
+    along = np.clip(((p - a) * ab).sum(-1) / (ab**2).sum(-1), 0.0, 1.0)
+    return np.linalg.norm(p - (a + along[..., None] * ab), axis=-1).min(-1)
+
+
 def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_sees():
     """A U-turn of radius 1 under a footprint of radius 3: the swath ring folds over itself,
     the drawn swath is still every point within 3 of the line (pixels against distances)."""
@@ -194,10 +205,7 @@ def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_s
         return image
 
     x, y = np.meshgrid(-4 + (np.arange(400) + 0.5) / 20, 5 - (np.arange(200) + 0.5) / 20)
-    a, ab = line[:-1], np.diff(line, axis=0)
-    p = np.stack([x, y], axis=-1)[..., None, :]
-    along = np.clip(((p - a) * ab).sum(-1) / (ab**2).sum(-1), 0.0, 1.0)
-    seen = np.linalg.norm(p - (a + along[..., None] * ab), axis=-1).min(-1) <= 3.0
+    seen = _distance_to(line, np.stack([x, y], axis=-1)) <= 3.0
     swath = drawn(PathCollection([swept_area(ring)], facecolor='black', edgecolor='none'))
     assert np.sum(swath != seen) < 0.015 * seen.sum()  # edge pixels and the 16-gon discs
     folded = drawn(PolyCollection([ring], facecolor='black', edgecolor='none'))

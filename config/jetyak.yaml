@@ -39,6 +39,22 @@ obstacle_monitor:
     radar_y: 0.0
     radar_yaw: 0.0
 
+lakecover_progress:            # coverage progress; it declares the planner's parameters: keep these equal to
+  ros__parameters:             # lakecover_planner's above (repeated, not a YAML anchor: rcl's parser; tested)
+    bathymetry: /home/jetyak/maps/lake_murray.tif
+    half_angle_deg: 15.0
+    draft: 0.3
+    min_depth: 2.0
+    nav_depth: 0.8
+    method: adaptive
+    speed: 1.5
+    dwell: 10.0
+    frame_id: map
+    dwell_tolerance: 2.0       # m: a station counts while the boat is this near it
+    keep_out: 10.0             # m a replan keeps from stations the monitor skipped for an obstacle
+    publish_period: 1.0        # s
+    replan_on_skip: true       # replan (lakecover/path_remaining) once a station the monitor dropped is left behind
+
 lakecover_recorder:
   ros__parameters:
     folder: ~/bags             # every drive: ~/bags/drive_YYYYmmddTHHMMSSZ_NNN/ (rosbag2 MCAP)

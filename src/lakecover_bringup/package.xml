@@ -12,6 +12,7 @@
   <exec_depend>wit_gps_driver</exec_depend>
   <exec_depend>dragonfly_radar_driver</exec_depend>
   <exec_depend>obstacle_monitor</exec_depend>
+  <exec_depend>lakecover_progress</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rcl_interfaces</exec_depend>
   <exec_depend>std_msgs</exec_depend>

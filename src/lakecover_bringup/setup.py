@@ -34,6 +34,7 @@ setup(
         'wit_gps_driver',
         'dragonfly_radar_driver',
         'obstacle_monitor',
+        'lakecover_progress',
         'numpy',
         'scipy',
         'rosbags',

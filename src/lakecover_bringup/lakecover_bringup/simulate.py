@@ -45,6 +45,8 @@ from lakecover_common.messages import (
 )
 from lakecover_common.types import typestore
 from lakecover_planner.messages import DIAGNOSTIC_NAME as PLANNER_DIAGNOSTIC
+from lakecover_progress.core.progress import Summary
+from lakecover_progress.messages import diagnostics_status as progress_status
 from obstacle_monitor.messages import DATUM_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC
 from obstacle_monitor.simulate import BUOY, DATUM, SPEED, STATIONS, T0, boat_x, shore_grid
 from wit_gps_driver.core.pipeline import PARAMS as GPS_PARAMS
@@ -56,6 +58,7 @@ DURATION_S = 8.0
 HDOP = 1.2
 SATELLITES = 9
 SURVEY_TIME_S = 3600.0
+SURVEYED_CELLS = 120_000  # of the progress node's survey: none seen yet (the boat drives to the first station)
 RECORD_RATE_MB_PER_S = 0.05
 UERE = next(s.default for s in GPS_PARAMS if s.name == 'uere')
 GPS_PORT = '/dev/jetyak/gps'
@@ -79,6 +82,9 @@ def _diagnostics(backend: RosbagsBackend, stamp: int, fault: str | None, second:
         (f'wit_gps_driver: {GPS_PORT}', GPS_PORT, gps_level, gps_text, gps_values),
         ('dragonfly_radar_driver: radar 0', 'dragonfly_radar_driver', *radar),
         ('obstacle_monitor', 'obstacle_monitor', DIAG_OK, 'path clear', {}),
+        progress_status(
+            Summary(0.0, 0, SURVEYED_CELLS, 0, 0, 0, len(STATIONS), SURVEY_TIME_S, float(second), SPEED * second)
+        ),
         (RECORDER_DIAGNOSTIC, '/home/jetyak/bags', DIAG_OK, 'recording', recorder),
     ]
     return diagnostic_array_msg(backend, stamp, statuses)

@@ -3,10 +3,12 @@
 The recorder writes what is published into size-rotated bags that read_bag reads, each with the
 latched path; a disk below its floor stops it with an ERROR while it stays up. The whole boat
 (planner on a small pond, the GPS driver on a pty playing the module, the radar driver behind an
-SLCAN adapter on a pty, the monitor and the recorder) is judged by ``preflight`` listening live.
+SLCAN adapter on a pty, the monitor, the progress node and the recorder, as jetyak.launch.py
+starts them) is judged by ``preflight`` listening live, and again from the bag it recorded.
 """
 
 import array
+import json
 import subprocess
 import threading
 
@@ -14,17 +16,22 @@ import numpy as np
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Path
 from pyproj import Transformer
+from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
 from std_msgs.msg import Header, UInt8MultiArray
 
 from dragonfly_radar_driver.core.protocol import cycle_frames
 from dragonfly_radar_driver.simulate import SlcanAdapter
+from lakecover_bringup.core.boat import NODES, remappings
 from lakecover_bringup.core.recording import DIAGNOSTIC_NAME
 from lakecover_common import ros
 from lakecover_common.bag import read_bag
 from lakecover_common.graph_testing import NodeProcess, Probe, install_space, node_environment
+from lakecover_common.messages import path_poses
 from lakecover_common.ros_env import use_ros_interfaces
 from lakecover_common.testing import PtyDevice
 from lakecover_planner.core.bathymetry import write_depth_geotiff
+from lakecover_progress.messages import DIAGNOSTIC_NAME as PROGRESS_DIAGNOSTIC
+from lakecover_progress.messages import PATH_TOPIC, PROGRESS_TOPIC, REMAINING_TOPIC, SEEN_TOPIC
 from wit_gps_driver.core import protocol as p
 
 use_ros_interfaces()  # radar_msgs and can_msgs (built by scripts/build_ros_interfaces.sh), for every node started
@@ -141,22 +148,47 @@ class Boat(threading.Thread):
                     self.can.send(can_id, data)
 
 
-def test_live_preflight_on_the_whole_boat(tmp_path):
+DURABILITY = {DurabilityPolicy.TRANSIENT_LOCAL: 'Transient Local', DurabilityPolicy.VOLATILE: 'Volatile'}
+RELIABILITY = {ReliabilityPolicy.RELIABLE: 'Reliable', ReliabilityPolicy.BEST_EFFORT: 'Best Effort'}
+
+
+def publishers(probe: Probe, topics) -> dict[str, list[tuple[str, str, str]]]:
+    """Topic → (type, durability, reliability) of each of its publishers on the graph."""
+    return {
+        t: [
+            (i.topic_type, DURABILITY[i.qos_profile.durability], RELIABILITY[i.qos_profile.reliability])
+            for i in probe.node.get_publishers_info_by_topic(t)
+        ]
+        for t in topics
+    }
+
+
+def test_live_preflight_on_the_whole_boat(tmp_path, rviz_topics):
     gps, can = PtyDevice(tmp_path / 'gps'), SlcanAdapter(tmp_path / 'slcan')
     boat = Boat(gps, can)
     boat.start()
-    nodes = [
-        ('lakecover_planner', 'plan', {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}),
-        ('wit_gps_driver', 'driver', {'port': gps.link}),
-        ('dragonfly_radar_driver', 'driver', {'interface': 'slcan', 'channel': can.link, 'bitrate': 500_000}),
-        ('obstacle_monitor', 'monitor', {}),
-        ('lakecover_bringup', 'recorder', {'folder': str(tmp_path / 'bags'), 'min_free_mb': 0.0}),
+    plan = {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}  # the progress node's too
+    params = {
+        'lakecover_planner': plan,
+        'wit_gps_driver': {'port': gps.link},
+        'dragonfly_radar_driver': {'interface': 'slcan', 'channel': can.link, 'bitrate': 500_000},
+        'obstacle_monitor': {},
+        'lakecover_progress': plan,
+        'lakecover_recorder': {'folder': str(tmp_path / 'bags'), 'min_free_mb': 0.0},
+    }
+    assert list(params) == [n.name for n in NODES]  # every boat node, in the launch's order
+    procs = [  # as the launch starts them, follow_remaining left at its default
+        NodeProcess(n.package, n.executable, params=params[n.name], remap=dict(remappings(n.name, 'false')))
+        for n in NODES
     ]
-    procs = [NodeProcess(pkg, exe, params=params) for pkg, exe, params in nodes]
     try:
         for proc in procs:
             proc.start()
         assert procs[0].wait_for_output('published', timeout=90), procs[0].output
+        with Probe() as probe:  # what RViz subscribes is published with the type and QoS it expects
+            assert probe.spin_until(lambda: all(publishers(probe, rviz_topics).values()), timeout=30)
+            live = publishers(probe, rviz_topics)
+            assert live == {t: [shown] for t, shown in rviz_topics.items()}, live
         install = install_space()
         preflight = install / 'lakecover_bringup' / 'lib' / 'lakecover_bringup' / 'preflight'
         out = subprocess.run(
@@ -191,6 +223,20 @@ def test_live_preflight_on_the_whole_boat(tmp_path):
     )
     assert statuses(again.stdout) == lines, again.stdout + again.stderr
     assert again.returncode == out.returncode
+    # ... and it replays with the progress node's outputs: its diagnostics, the seen grid, the
+    # progress line and the remainder, which is the plan from the first waypoint not yet done
+    topics = (PATH_TOPIC, SEEN_TOPIC, PROGRESS_TOPIC, REMAINING_TOPIC)
+    recorded = {t: [m.msg for m in read_bag(bag, [t])] for t in topics}
+    assert all(recorded.values()), {t: len(v) for t, v in recorded.items()}
+    diags = [s for m in read_bag(bag, ['/diagnostics']) for s in m.msg.status if s.name == PROGRESS_DIAGNOSTIC]
+    assert diags and all(s.level == 0 for s in diags)
+    plan, rest = ([(q.x, q.y) for q in path_poses(recorded[t][-1])] for t in (PATH_TOPIC, REMAINING_TOPIC))
+    done = json.loads(recorded[PROGRESS_TOPIC][-1].data)
+    assert len(plan) > 1 and rest == plan[len(plan) - len(rest) :]
+    assert len(plan) - len(rest) == done['visited'] + done['passed'] + done['skipped']
+    seen = np.array(recorded[SEEN_TOPIC][-1].data)
+    assert seen.size >= 50 * 40 and seen.min() == -1  # land and the post: no lakebed to survey
+    assert ((seen > 0).sum() > 0) == (done['visited'] > 0)
 
 
 def statuses(report: str) -> dict[str, str]:

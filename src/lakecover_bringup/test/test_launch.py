@@ -1,16 +1,17 @@
 """The whole-boat launch: its arguments set real parameters, the launch file builds where
-``launch`` is installed, and the RViz file shows the topics the nodes publish, with their types."""
+``launch`` is installed, and the RViz file shows the topics the nodes publish, with their types
+and QoS (checked against the live publishers in test_graph.py)."""
 
 import importlib.util
 from pathlib import Path
 
 import pytest
-import yaml
 
 from dragonfly_radar_driver.messages import SCAN_TOPIC
-from lakecover_bringup.core.boat import DEVICE_ARGUMENTS, NODES, overrides
+from lakecover_bringup.core.boat import DEVICE_ARGUMENTS, FOLLOW_REMAINING, NODES, overrides, remappings
 from lakecover_bringup.core.tables import PREFLIGHT_SECTION, TABLES
 from lakecover_common.params import validate
+from lakecover_progress.messages import REMAINING_TOPIC, SEEN_TOPIC
 from obstacle_monitor.messages import MARKERS_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, SAFE_TOPIC
 
 PKG = Path(__file__).resolve().parents[1]
@@ -35,6 +36,19 @@ def test_empty_device_arguments_keep_the_parameters_file():
     assert overrides({}) == {}
 
 
+def test_follow_remaining_points_only_the_monitor_at_the_progress_remainder():
+    remap = [(PATH_TOPIC.lstrip('/'), REMAINING_TOPIC.lstrip('/'))]  # the topics the two nodes use
+    assert remappings('obstacle_monitor', 'true') == remappings('obstacle_monitor', 'True') == remap
+    assert remappings('obstacle_monitor', '1') == remap
+    for node in NODES:
+        assert remappings(node.name, 'false') == remappings(node.name, '0') == []
+        if node.name != 'obstacle_monitor':
+            assert remappings(node.name, 'true') == []
+    assert FOLLOW_REMAINING.node in {n.name for n in NODES}
+    with pytest.raises(ValueError, match="follow_remaining must be true or false, not 'yes'"):
+        remappings('obstacle_monitor', 'yes')
+
+
 def test_launch_file_builds_its_description():
     """Needs ROS 2's launch and launch_ros (not on PyPI): runs under colcon test on a ROS machine."""
     pytest.importorskip('launch_ros')
@@ -46,21 +60,16 @@ def test_launch_file_builds_its_description():
     spec.loader.exec_module(module)
     description = module.generate_launch_description()
     names = [a.name for a in description.get_launch_arguments()]
-    assert names == ['params_file', *(a.name for a in DEVICE_ARGUMENTS), 'rviz']
+    assert names == ['params_file', *(a.name for a in DEVICE_ARGUMENTS), FOLLOW_REMAINING.name, 'rviz']
     context = LaunchContext()
     context.launch_configurations.update(dict.fromkeys(names, ''))
     context.launch_configurations.update(params_file=str(PKG / 'config/jetyak.yaml'), gps_port='/dev/ttyUSB3')
+    context.launch_configurations[FOLLOW_REMAINING.name] = 'false'
     (opaque,) = [e for e in description.entities if isinstance(e, OpaqueFunction)]
     nodes = opaque.execute(context)
     assert [(n.node_package, n.node_executable) for n in nodes] == [(n.package, n.executable) for n in NODES]
 
 
-RVIZ_TYPES = {  # RViz display class → the message type it subscribes
-    'rviz_default_plugins/Map': 'nav_msgs/msg/OccupancyGrid',
-    'rviz_default_plugins/Path': 'nav_msgs/msg/Path',
-    'rviz_default_plugins/LaserScan': 'sensor_msgs/msg/LaserScan',
-    'rviz_default_plugins/MarkerArray': 'visualization_msgs/msg/MarkerArray',
-}
 # what the nodes publish (their node.py/messages.py) and with which durability/reliability
 PUBLISHED = {
     NAVIGABLE_TOPIC: ('nav_msgs/msg/OccupancyGrid', 'Transient Local', 'Reliable'),
@@ -68,20 +77,12 @@ PUBLISHED = {
     SAFE_TOPIC: ('nav_msgs/msg/Path', 'Transient Local', 'Reliable'),
     SCAN_TOPIC: ('sensor_msgs/msg/LaserScan', 'Volatile', 'Best Effort'),
     MARKERS_TOPIC: ('visualization_msgs/msg/MarkerArray', 'Volatile', 'Reliable'),
+    SEEN_TOPIC: ('nav_msgs/msg/OccupancyGrid', 'Transient Local', 'Reliable'),
+    REMAINING_TOPIC: ('nav_msgs/msg/Path', 'Transient Local', 'Reliable'),
 }
 
 
-def test_rviz_file_shows_the_boat_topics_with_matching_types_and_qos():
-    config = yaml.safe_load((PKG / 'rviz/jetyak.rviz').read_text())
-    manager = config['Visualization Manager']
-    assert manager['Global Options']['Fixed Frame'] == 'map'
-    shown = {}
-    for display in manager['Displays']:
-        if 'Topic' in display:
-            topic = display['Topic']
-            shown[topic['Value']] = (
-                RVIZ_TYPES[display['Class']],
-                topic['Durability Policy'],
-                topic['Reliability Policy'],
-            )
-    assert shown == PUBLISHED
+def test_rviz_file_shows_the_boat_topics_with_matching_types_and_qos(rviz_config, rviz_topics):
+    """The live publishers are checked against the same file in test_graph.py."""
+    assert rviz_config['Visualization Manager']['Global Options']['Fixed Frame'] == 'map'
+    assert rviz_topics == PUBLISHED

@@ -16,13 +16,14 @@ import argparse
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.cli import add_param_flags, options_from_args
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply, drive_messages
-from lakecover_progress.core.progress import PARAMS, Progress
+from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
 from lakecover_progress.export import write_outputs
 from lakecover_sim.replay import node_params
 
@@ -42,11 +43,18 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def options(args: argparse.Namespace) -> dict[str, Any]:
+    """The progress options of the command line and the parameters file's section; the live
+    node's own parameters there (publish period, replan on skip) mean nothing offline."""
+    values = options_from_args(args, PARAMS, NODE_NAME, _SPECIAL)
+    return {k: v for k, v in values.items() if k not in {s.name for s in NODE_PARAMS}}
+
+
 def _main(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
-    progress = Progress(options_from_args(args, PARAMS, NODE_NAME, _SPECIAL))
+    progress = Progress(options(args))
     estimate = None
     replay = node_params(args.params_file) if args.params_file else None
     for m in drive_messages(args.bag, replay):

@@ -9,7 +9,7 @@ from lakecover_common.backend import MessageBackend
 from lakecover_common.gridmap import grid_values_msg
 from lakecover_common.messages import DIAG_OK, DIAG_WARN, diagnostic_array_msg, path_msg
 from lakecover_progress.core.mapgrid import MapGrid
-from lakecover_progress.core.progress import Progress
+from lakecover_progress.core.progress import Progress, Summary
 
 FIX_TOPIC = '/gps/fix'
 IMU_TOPIC = '/imu/data'
@@ -43,13 +43,18 @@ def remaining_msg(backend: MessageBackend, progress: Progress, stamp: int, frame
     return path_msg(backend, stamp, frame_id, progress.remaining())
 
 
-def diagnostics_msg(backend: MessageBackend, progress: Progress, stamp: int) -> Any:
-    """The summary as diagnostics: OK while nothing is skipped, WARN once something is."""
-    s = progress.summary()
+def diagnostics_status(s: Summary) -> tuple[str, str, int, str, dict[str, Any]]:
+    """The summary as one diagnostic status (name, hardware id, level, message, values): OK while
+    nothing is skipped, WARN once something is."""
     level = DIAG_OK if s.skipped == 0 else DIAG_WARN
     text = (
         f'{100 * s.fraction_seen:.1f} % seen, {s.visited} stations visited, {s.skipped} skipped, '
         f'{s.remaining_time_s / 60:.1f} min left'
     )
     values = {k: (f'{v:.6g}' if isinstance(v, float) else v) for k, v in s.as_dict().items()}
-    return diagnostic_array_msg(backend, stamp, [(DIAGNOSTIC_NAME, 'lakecover_progress', level, text, values)])
+    return DIAGNOSTIC_NAME, 'lakecover_progress', level, text, values
+
+
+def diagnostics_msg(backend: MessageBackend, progress: Progress, stamp: int) -> Any:
+    """The progress node's /diagnostics message."""
+    return diagnostic_array_msg(backend, stamp, [diagnostics_status(progress.summary())])

@@ -26,9 +26,8 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import Pose2D, fix_fields, path_poses
-from lakecover_common.params import ParamSpec
 from lakecover_progress.core.mapgrid import MapGrid
-from lakecover_progress.core.progress import PARAMS, Progress, replan_rest
+from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress, replan_rest
 from lakecover_progress.messages import (
     DATUM_TOPIC,
     FIX_TOPIC,
@@ -47,10 +46,6 @@ from lakecover_progress.messages import (
 NODE_NAME = 'lakecover_progress'
 # sensor data (best effort), but a deeper queue: every fix counts toward a dwell
 FIX_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
-NODE_PARAMS: tuple[ParamSpec, ...] = (
-    ParamSpec('publish_period', 1.0, 'seconds between publications of what changed', low=0.05, high=60.0),
-    ParamSpec('replan_on_skip', True, 'replan once the boat has left a station the monitor dropped'),
-)
 
 
 def _topic(name: str) -> str:

@@ -23,6 +23,7 @@ NODES: tuple[BoatNode, ...] = (
     BoatNode('wit_gps_driver', 'driver', 'wit_gps_driver'),
     BoatNode('dragonfly_radar_driver', 'driver', 'dragonfly_radar_driver'),
     BoatNode('obstacle_monitor', 'monitor', 'obstacle_monitor'),
+    BoatNode('lakecover_progress', 'progress', 'lakecover_progress'),
     BoatNode('lakecover_bringup', 'recorder', 'lakecover_recorder'),
 )
 
@@ -56,3 +57,37 @@ def overrides(given: Mapping[str, str]) -> dict[str, dict[str, str]]:
         if value:
             out.setdefault(arg.node, {})[arg.parameter] = value
     return out
+
+
+@dataclass(frozen=True)
+class RemapSwitch:
+    """A true/false launch argument that, when true, remaps topic ``source`` of node ``node`` to ``target``."""
+
+    name: str
+    node: str
+    source: str
+    target: str
+    description: str
+
+
+# Off by default: a progress node that restarts has lost its seen counts and republishes the
+# whole plan as the remainder, and a monitor following it would send the boat round it again.
+FOLLOW_REMAINING = RemapSwitch(
+    'follow_remaining',
+    'obstacle_monitor',
+    'lakecover/path',
+    'lakecover/path_remaining',
+    "true: the obstacle monitor follows the progress node's remainder (replans included) instead of the plan",
+)
+_TRUE, _FALSE = ('true', '1'), ('false', '0')
+
+
+def remappings(node: str, follow_remaining: str) -> list[tuple[str, str]]:
+    """Topic remappings of ``node`` for the ``follow_remaining`` launch argument (true/false or
+    1/0, any case, as launch conditions read them)."""
+    value = follow_remaining.strip().lower()
+    if value not in _TRUE + _FALSE:
+        raise ValueError(f"{FOLLOW_REMAINING.name} must be true or false, not '{follow_remaining}'")
+    if value in _TRUE and node == FOLLOW_REMAINING.node:
+        return [(FOLLOW_REMAINING.source, FOLLOW_REMAINING.target)]
+    return []

@@ -4,8 +4,9 @@ with a disk-space floor that stops the recording (an ERROR status) before the di
 ROS-free: the node hands over the CDR bytes rclpy received (``raw=True``), tests hand over bytes
 serialized by rosbags. Each rotated bag is a complete rosbag2 bag of its own
 (``FOLDER/PREFIX_YYYYmmddTHHMMSSZ_NNN/``, metadata.yaml + .mcap) that ``read_bag`` and
-``ros2 bag`` read as it is; the latest transient-local messages (path, datum, navigable grid)
-are written again at the start of every bag, so each bag can be replayed alone.
+``ros2 bag`` read as it is; the latest transient-local messages (path, datum, navigable grid,
+the progress node's seen grid, progress and remainder) are written again at the start of every
+bag, so each bag can be replayed alone.
 """
 
 from __future__ import annotations
@@ -26,6 +27,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN
 from lakecover_common.params import ParamSpec
 from lakecover_common.types import typestore
+from lakecover_progress.messages import PROGRESS_TOPIC, REMAINING_TOPIC, SEEN_TOPIC
 from obstacle_monitor.messages import (
     DATUM_TOPIC,
     NAVIGABLE_TOPIC,
@@ -70,6 +72,9 @@ RECORDED: tuple[RecordedTopic, ...] = (
     RecordedTopic(SAFE_TOPIC, 'nav_msgs/msg/Path', 'latched', 1),
     RecordedTopic(DATUM_TOPIC, 'sensor_msgs/msg/NavSatFix', 'latched', 1),
     RecordedTopic(NAVIGABLE_TOPIC, 'nav_msgs/msg/OccupancyGrid', 'latched', 1),
+    RecordedTopic(SEEN_TOPIC, 'nav_msgs/msg/OccupancyGrid', 'latched', 1),
+    RecordedTopic(PROGRESS_TOPIC, 'std_msgs/msg/String', 'latched', 1),
+    RecordedTopic(REMAINING_TOPIC, 'nav_msgs/msg/Path', 'latched', 1),
     RecordedTopic(STOP_TOPIC, 'std_msgs/msg/Bool', 'default'),
     RecordedTopic(TF_TOPIC, 'tf2_msgs/msg/TFMessage', 'default', 100),
     RecordedTopic(TF_STATIC_TOPIC, 'tf2_msgs/msg/TFMessage', 'latched', 1),

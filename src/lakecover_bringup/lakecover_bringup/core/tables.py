@@ -7,6 +7,8 @@ from dragonfly_radar_driver.core.pipeline import PARAMS as RADAR
 from lakecover_bringup.core import preflight, recording
 from lakecover_common.params import ParamSpec
 from lakecover_planner.core.planner import PARAMS as PLANNER
+from lakecover_progress.core.progress import NODE_PARAMS as PROGRESS_NODE
+from lakecover_progress.core.progress import PARAMS as PROGRESS
 from obstacle_monitor.core.monitor import PARAMS as MONITOR
 from wit_gps_driver.core.pipeline import PARAMS as GPS
 
@@ -17,6 +19,7 @@ TABLES: dict[str, tuple[ParamSpec, ...]] = {
     'wit_gps_driver': GPS,
     'dragonfly_radar_driver': RADAR,
     'obstacle_monitor': MONITOR,
+    'lakecover_progress': PROGRESS + PROGRESS_NODE,
     recording.NODE_NAME: recording.PARAMS,
     PREFLIGHT_SECTION: preflight.PARAMS,
 }

@@ -70,6 +70,11 @@ PARAMS: tuple[ParamSpec, ...] = (
         low=0.0,
     ),
 )
+# the live node's own parameters (it declares PARAMS + NODE_PARAMS); an offline run ignores them
+NODE_PARAMS: tuple[ParamSpec, ...] = (
+    ParamSpec('publish_period', 1.0, 'seconds between publications of what changed', low=0.05, high=60.0),
+    ParamSpec('replan_on_skip', True, 'replan once the boat has left a station the monitor dropped'),
+)
 
 
 class ObstructedRest(LakecoverError):

@@ -13,6 +13,7 @@ import subprocess
 import threading
 
 import numpy as np
+import yaml
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Path
 from pyproj import Transformer
@@ -30,6 +31,7 @@ from lakecover_common.messages import path_poses
 from lakecover_common.ros_env import use_ros_interfaces
 from lakecover_common.testing import PtyDevice
 from lakecover_planner.core.bathymetry import write_depth_geotiff
+from lakecover_progress.cli import main as progress_report
 from lakecover_progress.messages import DIAGNOSTIC_NAME as PROGRESS_DIAGNOSTIC
 from lakecover_progress.messages import PATH_TOPIC, PROGRESS_TOPIC, REMAINING_TOPIC, SEEN_TOPIC
 from wit_gps_driver.core import protocol as p
@@ -106,7 +108,10 @@ def test_recorder_stops_at_the_disk_floor_and_stays_up(tmp_path):
 
 UTM17N = 'EPSG:32617'
 TOP_LEFT = (481_500.0, 3_767_800.0)  # m, UTM 17N (Lake Murray, SC)
-BOAT_UTM = (481_503.5, 3_767_780.0)  # at the ramp: 1 m off the west shore, a mooring post 10 m east
+# at the ramp: on the slipway 2.5 m west of the water, so farther than the progress node's
+# dwell_tolerance (2 m) from every station (a boat left within it of one for a dwell would count
+# that station visited and every one before it skipped: a WARN, so NO-GO); a mooring post 13 m east
+BOAT_UTM = (481_500.5, 3_767_780.0)
 POST = (20, 13)  # row, col of the one dry cell in the water
 
 
@@ -167,13 +172,13 @@ def test_live_preflight_on_the_whole_boat(tmp_path, rviz_topics):
     gps, can = PtyDevice(tmp_path / 'gps'), SlcanAdapter(tmp_path / 'slcan')
     boat = Boat(gps, can)
     boat.start()
-    plan = {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}  # the progress node's too
+    planning = {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}  # the progress node's too
     params = {
-        'lakecover_planner': plan,
+        'lakecover_planner': planning,
         'wit_gps_driver': {'port': gps.link},
         'dragonfly_radar_driver': {'interface': 'slcan', 'channel': can.link, 'bitrate': 500_000},
         'obstacle_monitor': {},
-        'lakecover_progress': plan,
+        'lakecover_progress': planning,
         'lakecover_recorder': {'folder': str(tmp_path / 'bags'), 'min_free_mb': 0.0},
     }
     assert list(params) == [n.name for n in NODES]  # every boat node, in the launch's order
@@ -224,7 +229,7 @@ def test_live_preflight_on_the_whole_boat(tmp_path, rviz_topics):
     assert statuses(again.stdout) == lines, again.stdout + again.stderr
     assert again.returncode == out.returncode
     # ... and it replays with the progress node's outputs: its diagnostics, the seen grid, the
-    # progress line and the remainder, which is the plan from the first waypoint not yet done
+    # progress line and the remainder: at the ramp, all of the plan
     topics = (PATH_TOPIC, SEEN_TOPIC, PROGRESS_TOPIC, REMAINING_TOPIC)
     recorded = {t: [m.msg for m in read_bag(bag, [t])] for t in topics}
     assert all(recorded.values()), {t: len(v) for t, v in recorded.items()}
@@ -232,11 +237,17 @@ def test_live_preflight_on_the_whole_boat(tmp_path, rviz_topics):
     assert diags and all(s.level == 0 for s in diags)
     plan, rest = ([(q.x, q.y) for q in path_poses(recorded[t][-1])] for t in (PATH_TOPIC, REMAINING_TOPIC))
     done = json.loads(recorded[PROGRESS_TOPIC][-1].data)
-    assert len(plan) > 1 and rest == plan[len(plan) - len(rest) :]
-    assert len(plan) - len(rest) == done['visited'] + done['passed'] + done['skipped']
+    assert (done['visited'], done['passed'], done['skipped'], done['seen_cells']) == (0, 0, 0, 0)  # at the ramp
+    assert len(plan) > 1 and rest == plan  # so all of the plan is still to do
     seen = np.array(recorded[SEEN_TOPIC][-1].data)
-    assert seen.size >= 50 * 40 and seen.min() == -1  # land and the post: no lakebed to survey
-    assert ((seen > 0).sum() > 0) == (done['visited'] > 0)
+    assert seen.size >= 50 * 40 and set(seen) == {-1, 0}  # nothing seen; land and the post: no lakebed
+    # the offline report reads the boat's bag with the boat's section (node-only parameters too)
+    section = {'lakecover_progress': {'ros__parameters': {**planning, 'publish_period': 1.0, 'replan_on_skip': True}}}
+    (tmp_path / 'boat.yaml').write_text(yaml.safe_dump(section))
+    args = [str(bag), '--out', str(tmp_path / 'report'), '--params-file', str(tmp_path / 'boat.yaml'), '--no-plot']
+    assert progress_report(args) == 0
+    report = json.loads((tmp_path / 'report' / 'progress.json').read_text())
+    assert report['surveyed_cells'] == done['surveyed_cells'] > 0
 
 
 def statuses(report: str) -> dict[str, str]:

@@ -10,11 +10,15 @@ import pytest
 from dragonfly_radar_driver.messages import SCAN_TOPIC
 from lakecover_bringup.core.boat import DEVICE_ARGUMENTS, FOLLOW_REMAINING, NODES, overrides, remappings
 from lakecover_bringup.core.tables import PREFLIGHT_SECTION, TABLES
-from lakecover_common.params import validate
+from lakecover_common.bag import read_bag
+from lakecover_common.params import load_ros_params, validate
+from lakecover_progress.bagfeed import apply
+from lakecover_progress.core.progress import Progress
 from lakecover_progress.messages import REMAINING_TOPIC, SEEN_TOPIC
 from obstacle_monitor.messages import MARKERS_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, SAFE_TOPIC
 
 PKG = Path(__file__).resolve().parents[1]
+ROOT = PKG.parents[1]
 EXAMPLES = {'gps_port': '/dev/jetyak/gps', 'can_interface': 'slcan', 'can_channel': 'can1', 'bag_folder': '/data/b'}
 
 
@@ -47,6 +51,29 @@ def test_follow_remaining_points_only_the_monitor_at_the_progress_remainder():
     assert FOLLOW_REMAINING.node in {n.name for n in NODES}
     with pytest.raises(ValueError, match="follow_remaining must be true or false, not 'yes'"):
         remappings('obstacle_monitor', 'yes')
+
+
+def test_a_restarted_progress_node_offers_the_whole_plan_again():
+    """Why follow_remaining is off by default. Over the committed drive, the progress after 100 s
+    has stations done and a shorter remainder; a progress node started afresh at that moment gets
+    the plan, datum and safe path (latched) and a second of fixes, and its remainder, the first it
+    publishes, is the whole plan again with nothing seen: a monitor following it sends the boat
+    back to the first station."""
+    data = ROOT / 'src/lakecover_sim/lakecover_sim/data'
+    params = load_ros_params(data / 'drive.yaml', 'lakecover_progress') | {'boundary': str(data / 'drive_area.geojson')}
+    messages = list(read_bag(ROOT / 'bags/drive_sample_expected'))
+    fixes = [m.stamp for m in messages if m.topic == '/gps/fix']
+    cut = fixes[0] + 100_000_000_000
+    before, after = Progress(params), Progress(params)
+    for m in messages:
+        if m.stamp <= cut:
+            apply(before, m)
+    latched = {m.topic: m for m in messages if m.stamp <= cut and m.topic != '/gps/fix'}  # what a restart gets
+    for m in [*latched.values(), *(m for m in messages if m.topic == '/gps/fix' and cut < m.stamp <= cut + 10**9)]:
+        apply(after, m)
+    plan = [(q.x, q.y) for q in after.poses]
+    assert before.totals['visited'] >= 3 and len(before.remaining()) < len(plan)
+    assert [(q.x, q.y) for q in after.remaining()] == plan and not after.seen().any()
 
 
 def test_launch_file_builds_its_description():

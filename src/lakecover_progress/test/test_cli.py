@@ -7,8 +7,10 @@ import numpy as np
 import pytest
 import rasterio
 
+from lakecover_common.params import validate
 from lakecover_planner.cli import main as plan_main
-from lakecover_progress.cli import main
+from lakecover_progress.cli import build_parser, main, options
+from lakecover_progress.core.progress import NODE_PARAMS, PARAMS
 
 ROOT = Path(__file__).resolve().parents[3]
 DRIVE = ROOT / 'bags' / 'drive_sample'
@@ -73,3 +75,12 @@ def test_bag_without_a_datum_is_one_line_exit_2(tmp_path, capsys):
         )
     assert main([str(tmp_path / 'b'), '--sample', 'lake', '--out', str(tmp_path / 'o')]) == 2
     assert 'no datum' in capsys.readouterr().err
+
+
+def test_the_live_nodes_own_parameters_in_a_parameters_file_are_left_out():
+    """progress.yaml (and the boat's jetyak.yaml) set the node's publish period and replan switch,
+    which mean nothing offline: they used to stop the command with 'unknown parameter(s)'."""
+    shipped = ROOT / 'src/lakecover_progress/config/progress.yaml'
+    opts = options(build_parser().parse_args(['bag', '--out', 'o', '--params-file', str(shipped)]))
+    assert {s.name for s in NODE_PARAMS}.isdisjoint(opts)
+    assert validate(PARAMS, opts)['half_angle_deg'] == 30.0  # the file's own value, accepted

@@ -189,11 +189,20 @@ def test_disk_needs_the_survey_volume_above_the_floor():
 
 
 def test_a_silent_or_missing_node_is_named():
-    names = ['lakecover_planner', 'wit_gps_driver', 'dragonfly_radar_driver', 'obstacle_monitor', 'lakecover_recorder']
+    names = [
+        'lakecover_planner',
+        'wit_gps_driver',
+        'dragonfly_radar_driver',
+        'obstacle_monitor',
+        'lakecover_progress',
+        'lakecover_recorder',
+    ]
     diags = {n: pf.Diagnostic(n + ': x', 0, 'ok', {}, 10 * S) for n in names}
     diags['obstacle_monitor: x'] = pf.Diagnostic('obstacle_monitor: x', 0, 'ok', {}, 2 * S)
+    diags['lakecover_progress: x'] = pf.Diagnostic('lakecover_progress: x', 1, '0.0 % seen, 2 skipped', {}, 10 * S)
     del diags['lakecover_recorder']
     obs = observed(diagnostics=diags, node_names=set(names) - {'dragonfly_radar_driver'})
     assert pf.check_nodes(obs, pf.options({})).detail == (
-        'dragonfly_radar_driver not running; obstacle_monitor: x: silent for 8 s; lakecover_recorder: no diagnostics'
+        'dragonfly_radar_driver not running; obstacle_monitor: x: silent for 8 s; '
+        'lakecover_progress: x WARN: 0.0 % seen, 2 skipped; lakecover_recorder: no diagnostics'
     )

@@ -4,11 +4,13 @@ The recorder writes what is published into size-rotated bags that read_bag reads
 latched path; a disk below its floor stops it with an ERROR while it stays up. The whole boat
 (planner on a small pond, the GPS driver on a pty playing the module, the radar driver behind an
 SLCAN adapter on a pty, the monitor, the progress node and the recorder, as jetyak.launch.py
-starts them) is judged by ``preflight`` listening live, and again from the bag it recorded.
+starts them) is judged by ``preflight`` listening live, and again from the bag it recorded. With
+``follow_remaining`` the monitor follows the progress node's remainder, replans included.
 """
 
 import array
 import json
+import math
 import subprocess
 import threading
 
@@ -18,7 +20,9 @@ from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Path
 from pyproj import Transformer
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+from sensor_msgs.msg import NavSatFix, NavSatStatus
 from std_msgs.msg import Header, UInt8MultiArray
+from std_srvs.srv import Trigger
 
 from dragonfly_radar_driver.core.protocol import cycle_frames
 from dragonfly_radar_driver.simulate import SlcanAdapter
@@ -26,14 +30,23 @@ from lakecover_bringup.core.boat import NODES, remappings
 from lakecover_bringup.core.recording import DIAGNOSTIC_NAME
 from lakecover_common import ros
 from lakecover_common.bag import read_bag
+from lakecover_common.geodesy import Datum, EnuFrame
 from lakecover_common.graph_testing import NodeProcess, Probe, install_space, node_environment
 from lakecover_common.messages import path_poses
 from lakecover_common.ros_env import use_ros_interfaces
 from lakecover_common.testing import PtyDevice
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from lakecover_progress.cli import main as progress_report
+from lakecover_progress.messages import (
+    DATUM_TOPIC,
+    FIX_TOPIC,
+    PATH_TOPIC,
+    PROGRESS_TOPIC,
+    REMAINING_TOPIC,
+    SAFE_TOPIC,
+    SEEN_TOPIC,
+)
 from lakecover_progress.messages import DIAGNOSTIC_NAME as PROGRESS_DIAGNOSTIC
-from lakecover_progress.messages import PATH_TOPIC, PROGRESS_TOPIC, REMAINING_TOPIC, SEEN_TOPIC
 from wit_gps_driver.core import protocol as p
 
 use_ros_interfaces()  # radar_msgs and can_msgs (built by scripts/build_ros_interfaces.sh), for every node started
@@ -253,3 +266,51 @@ def test_live_preflight_on_the_whole_boat(tmp_path, rviz_topics):
 def statuses(report: str) -> dict[str, str]:
     """Check name → PASS/FAIL/SKIP of a preflight report."""
     return {line.split()[1]: line.split()[0] for line in report.splitlines()[:-1]}
+
+
+def test_follow_remaining_makes_the_monitor_drive_the_replanned_rest(tmp_path):
+    """With follow_remaining:=true the monitor's safe path is the progress node's remainder: the
+    plan at first, and after a Trigger the rest replanned from the boat (open water: no detour)."""
+    planning = {'bathymetry': pond(tmp_path), 'half_angle_deg': 30.0, 'min_depth': 1.0}
+    given = {'lakecover_planner': planning, 'obstacle_monitor': {}, 'lakecover_progress': planning}
+    nodes = [n for n in NODES if n.name in given]
+    procs = [
+        NodeProcess(n.package, n.executable, params=given[n.name], remap=dict(remappings(n.name, 'true')))
+        for n in nodes
+    ]
+    lon, lat = Transformer.from_crs(UTM17N, 'EPSG:4326', always_xy=True).transform(481_530.5, 3_767_770.5)
+    try:
+        for proc in procs:
+            proc.start()
+        with Probe() as probe:
+            safe = probe.subscribe(SAFE_TOPIC, Path, ros.LATCHED_QOS)
+            remaining = probe.subscribe(REMAINING_TOPIC, Path, ros.LATCHED_QOS)
+            plan = probe.subscribe(PATH_TOPIC, Path, ros.LATCHED_QOS)
+            datum = probe.subscribe(DATUM_TOPIC, NavSatFix, ros.LATCHED_QOS)
+
+            def xy(msgs) -> list[tuple[float, float]]:
+                return [(round(q.x, 3), round(q.y, 3)) for q in path_poses(msgs[-1])] if msgs else []
+
+            assert probe.spin_until(lambda: datum and plan and xy(safe) == xy(plan) == xy(remaining), timeout=120), (
+                procs[0].output + procs[2].output
+            )
+            fix = probe.publisher(FIX_TOPIC, NavSatFix, ros.SENSOR_QOS)
+            assert probe.spin_until(lambda: fix.get_subscription_count() >= 2)  # the monitor and the progress node
+            for _ in range(10):  # the boat out on the pond, 27 m east of the west shore
+                stamp = probe.node.get_clock().now().to_msg()
+                head, status = Header(stamp=stamp, frame_id='gps'), NavSatStatus(status=NavSatStatus.STATUS_FIX)
+                fix.publish(NavSatFix(header=head, status=status, latitude=lat, longitude=lon))
+                probe.spin_for(0.1)
+            answer = probe.call(Trigger, '/lakecover_progress/replan', Trigger.Request(), timeout=90.0)
+            assert answer.success, answer.message
+            assert probe.spin_until(lambda: xy(remaining) != xy(plan) and xy(safe) == xy(remaining), timeout=30)
+            start = path_poses(safe[-1])[0]
+            d = datum[-1]
+    finally:
+        for proc in reversed(procs):
+            proc.stop()
+    for proc in procs:
+        proc.check_clean_exit()
+    east, north, _ = EnuFrame(Datum(d.latitude, d.longitude, d.altitude)).to_enu(lon, lat)
+    boat = (float(east), float(north))  # the map frame is ENU at the plan's datum
+    assert math.dist((start.x, start.y), boat) < 0.1  # the rest is planned from where the boat is

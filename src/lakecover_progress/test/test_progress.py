@@ -217,3 +217,19 @@ def test_lines_mode_replans_the_rest_as_lines(flat_lake):
     assert plan.report()['mode'] == 'lines' and plan.coverage.unseen_cells == 0
     assert plan.grid_route[0] == pytest.approx(p.position)
     assert not plan.dwells.any()
+
+
+def test_a_transit_past_a_later_station_skips_nothing(flat_lake):
+    path, datum, _ = flat_lake
+    a, b, c, d = (5.5, 5.5), (5.5, 20.5), (20.5, 20.5), (35.5, 20.5)
+    p, feed = start(path, datum, [a, b, c, d])
+    feed.line((35.5, 5.5), c, speed=3.0)  # from the ramp past c (no dwell) toward the first station
+    feed.line(c, a, speed=3.0)
+    assert p.summary().skipped == 0 and p.summary().passed == 0  # c is still pending
+    for station, nxt in ((a, b), (b, c), (c, d)):
+        feed.at(*station, 4.5)
+        feed.line(station, nxt, speed=3.0)
+    feed.at(*d, 4.5)
+    s = p.summary()
+    assert (s.visited, s.passed, s.skipped, s.pending) == (4, 0, 0, 0)
+    assert seen_cells(p) == disc(*a) | disc(*b) | disc(*c) | disc(*d)

@@ -8,10 +8,12 @@ same bathymetry grid, so "seen" means what the planner means by it.
 * ``stations`` mode: a waypoint of the path is being surveyed while valid fixes put the boat
   within ``dwell_tolerance`` m of it (fixes outside it, or none, for up to 1 s do not break
   the dwell, but do not count either); once it has stayed there ``dwell`` s the station is
-  *visited* and the cells seen from the mean of those fixes count one more time. A waypoint the
-  boat comes near but leaves sooner is *passed* (pass points are passed by design); waypoints
-  the boat leaves behind without coming near are *skipped*, with the reason (the obstacle
-  monitor dropped them from its safe path, or the boat did not come within the tolerance).
+  *visited* and the cells seen from the mean of those fixes count one more time. The waypoint
+  the boat is heading for that it comes near but leaves sooner is *passed* (pass points are
+  passed by design); coming near a later one on the way there (a transit from the ramp) leaves
+  it pending. Waypoints the boat leaves behind, when a later one is visited or passed, are
+  *skipped*, with the reason (the obstacle monitor dropped them from its safe path, or the
+  boat did not come within the tolerance).
 * ``lines`` mode: every valid fix sees its footprint; a cell's count goes up once per pass
   (fixes in a row that see it count once).
 
@@ -219,8 +221,9 @@ class Progress:
         if d is not None and near != d.index:
             if near is None and stamp - d.last <= MAX_FIX_GAP_NS:
                 return  # a fix just outside the tolerance (GPS noise) does not end the dwell
-            self._finish(d.index, PASSED, (d.last - d.start) / 1e9)  # left before the dwell was done
-            d = self._dwell = None
+            if d.index == self._next_due():  # left before the dwell was done
+                self._finish(d.index, PASSED, (d.last - d.start) / 1e9)
+            d = self._dwell = None  # (passing a later station on the way is no sign of progress)
         if near is None:
             return
         if d is not None and stamp - d.last > MAX_FIX_GAP_NS:
@@ -234,6 +237,13 @@ class Progress:
             self.counts.ravel()[cells] += 1
             self._dwell = None
             self._finish(d.index, VISITED)
+
+    def _next_due(self) -> int | None:
+        """The first pending waypoint the monitor does not leave out now: where the boat is heading."""
+        return next(
+            (i for i in range(self.cursor, len(self.poses)) if self.state[i] == PENDING and i not in self.dropped),
+            None,
+        )
 
     def _finish(self, index: int, state: int, dwelt: float | None = None) -> None:
         """Waypoint ``index`` is done (visited or passed); pending ones before it are skipped.

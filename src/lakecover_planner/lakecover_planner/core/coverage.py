@@ -48,6 +48,7 @@ class CoverageReport:
     bound_kind: str = 'n_star'  # 'n_star', or 'cell_centres' when cells are coarser than the smallest footprint
     stations_per_bound: float = 0.0
     criterion: str = COVERAGE_CRITERION
+    subgrid_coverage: float = math.nan  # fraction of the sub-grid points seen, when the survey judges them
 
     def as_dict(self) -> dict[str, float | int]:
         return asdict(self)
@@ -280,16 +281,44 @@ def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int
         bound_kind=kind,
         stations_per_bound=float(k / lower),
         criterion=criterion(survey),
+        subgrid_coverage=_subgrid_coverage(survey, stations),
     )
+
+
+def _subgrid_coverage(survey: Survey, stations: NDArray[np.float64]) -> float:
+    """Fraction of the judged points seen (centres and sub-grids), NaN unless the survey judges them."""
+    from lakecover_planner.core.stations import between  # between builds on this module
+
+    if not between.applies(survey) or np.asarray(stations).size == 0:
+        return math.nan
+    return between.Judged(survey, survey.subgrid).coverage(stations)
 
 
 def criterion(survey: Survey) -> str:
     """The coverage criterion the plan was made to, in words."""
-    if survey.margin <= 0:
-        return COVERAGE_CRITERION
+    from lakecover_planner.core.stations import between  # between builds on this module
+
     eps = survey.margin / max(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    if survey.margin <= 0:
+        text = COVERAGE_CRITERION
+    else:
+        text = (
+            f'a surveyed cell is seen when its centre lies within the footprint radius less {eps:g} cells of a '
+            f'station, so the bed within {eps:g} cells of every centre is seen and no holiday is wider than '
+            f'{math.sqrt(2.0) - 2.0 * eps:.3g} cells'
+        )
+    k = survey.subgrid
+    if k < 2:
+        return text
+    if not between.applies(survey):
+        return text + (
+            f'; the {k}x{k} sub-grid is not judged: the plan is too large (N* over {between.STATIONS_MAX} '
+            f'or over {between.POINTS_MAX} points)'
+        )
+    width = max(between.holiday_width(k) - 2.0 * eps, 0.0)
     return (
-        f'a surveyed cell is seen when its centre lies within the footprint radius less {eps:g} cells of a '
-        f'station, so the bed within {eps:g} cells of every centre is seen and no holiday is wider than '
-        f'{math.sqrt(2.0) - 2.0 * eps:.3g} cells'
+        text.replace('; points between cell centres are not checked', '')
+        + f'; adaptive plans then move stations to also see the points of a {k}x{k} sub-grid of every cell '
+        f'(pitch 1/{k} cell, footprint radius interpolated bilinearly between cell centres): subgrid_coverage '
+        f'gives the share seen, and where every one is, no holiday is wider than {width:.3g} cells'
     )

@@ -72,6 +72,13 @@ PARAMS: tuple[ParamSpec, ...] = (
         low=0.0,
         high=0.7071,
     ),
+    ParamSpec(
+        'coverage_subgrid',
+        4,
+        'adaptive: also see the points of a k x k sub-grid of every cell (stations moved); 0 = cell centres only',
+        low=0,
+        high=8,
+    ),
     ParamSpec('method', 'adaptive', 'station placement method', choices=METHODS),
     ParamSpec(
         'points', 0, 'station count knob (sigma2d*: grid points, sigma1d: slices); 0 = minimal full coverage', low=0
@@ -238,6 +245,7 @@ def survey_for(opts: Mapping[str, Any], bathy: Bathymetry, boundary: NDArray[np.
         nav_depth=opts['nav_depth'],
         start=start_of(opts),
         margin_cells=opts['coverage_margin'],
+        subgrid=opts['coverage_subgrid'],
     )
 
 

@@ -35,6 +35,7 @@ from scipy.spatial import cKDTree
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
 
+SUBGRID_MAX = 8  # finest coverage sub-grid, points a cell side
 RESOLVED_CELLS = math.sqrt(0.5)  # smallest footprint radius the grid resolves, in cells (half the diagonal)
 
 
@@ -68,6 +69,7 @@ class Survey:
 
     true_r_min: float = math.nan  # smallest footprint radius before the resolution floor (grid units)
     raised: NDArray[np.bool_] | None = None  # surveyed cells whose footprint was raised to the floor
+    subgrid: int = 0  # coverage is also judged at a k×k sub-grid of every cell (stations.between); < 2: centres only
 
     @property
     def resolved_radius(self) -> float:
@@ -145,6 +147,7 @@ def make_survey(
     nav_depth: float | None = None,
     start: tuple[float, float] | None = None,
     margin_cells: float = 0.0,
+    subgrid: int = 0,
 ) -> Survey:
     """Validate the sensor options and build the survey masks and footprint radii.
 
@@ -154,10 +157,13 @@ def make_survey(
     with footprints ε cells smaller (ε ≤ √½), so that wherever a cell centre is seen, every point
     within ε cells of it is seen too (the radius is 1-Lipschitz in the station's distance), and a
     holiday can be at most (√2 − 2ε) cells wide. Where a footprint is smaller than the margin,
-    its cell needs a station right over its centre.
+    its cell needs a station right over its centre. ``subgrid``: k ≥ 2 also judges coverage at
+    the points of a k×k sub-grid of every surveyed cell (:mod:`.stations.between`).
     """
     if not (0.0 <= margin_cells <= math.sqrt(0.5)):
         raise LakecoverError(f'coverage margin must be within [0, 0.7071] cells, got {margin_cells}')
+    if not (0 <= subgrid <= SUBGRID_MAX):
+        raise LakecoverError(f'coverage sub-grid must be within [0, {SUBGRID_MAX}] points a side, got {subgrid}')
     if not (0.0 < half_angle_deg < 89.0):
         raise LakecoverError(f'half angle must be inside (0, 89) degrees, got {half_angle_deg}')
     if draft < 0 or not math.isfinite(draft):
@@ -222,6 +228,7 @@ def make_survey(
         float(margin),
         true_r_min,
         raised,
+        int(subgrid),
     )
 
 

@@ -16,6 +16,10 @@ Steps 1–4 are run from falling first counts while that helps (one for large pl
 :class:`Effort`) and the smallest covering is kept, then polished (stations nudged to
 overlap less, coverage kept) and pruned again, repeated while a round removes 2 % of the
 stations (three rounds at most).
+
+When the survey judges coverage between cell centres too (``Survey.subgrid``, within the
+reach of :func:`.between.applies`), the stations are finally moved to see the sub-grid points
+(:func:`.between.hold_between`).
 """
 
 from __future__ import annotations
@@ -32,6 +36,7 @@ from scipy.spatial import cKDTree
 from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
+from lakecover_planner.core.stations import between
 from lakecover_planner.core.stations.lattice import warped_hex
 from lakecover_planner.core.stations.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
@@ -97,6 +102,13 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
         say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
         if before - len(best) < POLISH_GAIN * before:
             break
+    if between.applies(survey):
+        judged = between.Judged(survey, survey.subgrid)
+        with task(
+            progress, f'adaptive: seeing a {survey.subgrid}x{survey.subgrid} sub-grid', 1 + between.ROUNDS
+        ) as advance:
+            best = between.hold_between(judged, best, advance=advance)
+        say(f'adaptive: {100 * judged.coverage(best):.4f} % of the sub-grid seen, {len(best)} stations')
     return best
 
 

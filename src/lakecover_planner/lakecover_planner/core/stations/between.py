@@ -1,0 +1,383 @@
+"""Coverage between cell centres: the points of a k×k sub-grid of every surveyed cell.
+
+A plan that sees every cell centre can leave slivers unseen between footprints, at the cell
+corners (holidays). Here the bed is also judged at the points of a k×k sub-grid inside every
+surveyed cell (pitch 1/k cell) and at its centre, with the footprint radius at each point
+interpolated bilinearly between the radii of the cell centres around it (over the surveyed
+ones only). As at the centres, a point p is seen from station s iff |p − s| ≤ r(p), the radius
+at the seen point, so p's nearest station decides it: one nearest-neighbour query.
+
+:func:`hold_between` takes a plan that sees every centre and moves stations to see as many
+sub-grid points as it can, while every point a station alone sees stays seen:
+
+1. moves: each station near an unseen point takes the shift (≤ MOVE_REACH cells) that lets it
+   see the most unseen points near it while it keeps every point only it sees (a 2-variable
+   linear programme with cutting planes: exact on the convex discs);
+2. pair moves: a station A is moved onto an unseen point, and a neighbour B takes over, with
+   its own move, what only A saw and A now misses;
+3. rounds from a shaken plan: the stations are refined (adaptive.refine) on all the judged
+   points, which opens a few holes and closes more, and 1–2 are repeated; a centre the moves
+   cannot bring back gets a station; the round is kept when it leaves fewer points unseen and
+   adds at most ROUND_EXTRA of the stations.
+
+It is a local search, not a proof: what it cannot reach stays unseen and is counted
+(:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.optimize import linprog
+from scipy.spatial import cKDTree
+
+from lakecover_planner.core.coverage import n_star, window_slices
+from lakecover_planner.core.survey import Survey
+
+POINTS_MAX = 4_000_000  # judged points beyond which plans are judged at cell centres only (memory)
+STATIONS_MAX = 1000  # N* beyond which plans are judged at cell centres only (time)
+RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
+CHUNK_CELLS = 50_000  # cells whose judged points are checked together
+MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
+MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
+MOVE_PASSES = 3
+SHIFT_SLACK = 0.01  # cells a moved station keeps inside each rim it must hold, at most
+SHIFT_COST = 0.01  # slack given up per cell of shift
+CUT_ROUNDS = 4  # cutting-plane rounds of one move's linear programme
+PAIR_TRIES = 3  # stations tried as A, and as B for each A, in a pair move
+ROUNDS = 3  # shaken rounds after the first
+REFINE_ITERATIONS = 20
+ROUND_EXTRA = 0.005  # stations a shaken round may add on cell centres, as a fraction of the plan
+
+
+def applies(survey: Survey) -> bool:
+    """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer, N* at
+    most STATIONS_MAX and at most POINTS_MAX judged points. The search's time grows with the
+    stations near holes (the sample lake's 2,400 took 12 min), so larger plans are judged at the
+    cell centres only, and the report's criterion says so."""
+    k = survey.subgrid
+    if k < 2 or int(survey.surveyed.sum()) * len(offsets(k)) > POINTS_MAX:
+        return False
+    return n_star(survey) <= STATIONS_MAX
+
+
+def offsets(k: int) -> NDArray[np.float64]:
+    """(row, col) offsets (in cells) of the points judged in a cell: its centre first, then a k×k sub-grid."""
+    f = (np.arange(k) + 0.5) / k - 0.5
+    fr, fc = np.meshgrid(f, f, indexing='ij')
+    grid = np.column_stack([fr.ravel(), fc.ravel()])
+    return np.vstack([[0.0, 0.0], grid[np.any(grid != 0.0, axis=1)]])
+
+
+def interpolate(radius: NDArray[np.float64], fr: NDArray[np.float64], fc: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Bilinear interpolation of ``radius`` at fractional (row, col), over its finite neighbours only
+    (weights renormalised), so a point of a surveyed cell never takes a radius from land."""
+    rows, cols = radius.shape
+    r0, c0 = np.floor(fr).astype(np.intp), np.floor(fc).astype(np.intp)
+    tr, tc = fr - r0, fc - c0
+    total = np.zeros(fr.shape)
+    weight = np.zeros(fr.shape)
+    for dr, dc, w in ((0, 0, (1 - tr) * (1 - tc)), (1, 0, tr * (1 - tc)), (0, 1, (1 - tr) * tc), (1, 1, tr * tc)):
+        rr, cc = r0 + dr, c0 + dc
+        inside = (rr >= 0) & (rr < rows) & (cc >= 0) & (cc < cols)
+        v = radius[np.clip(rr, 0, rows - 1), np.clip(cc, 0, cols - 1)]
+        ok = inside & np.isfinite(v) & (w > 0)
+        total += np.where(ok, w * np.where(ok, v, 0.0), 0.0)
+        weight += np.where(ok, w, 0.0)
+    return total / weight
+
+
+class Judged:
+    """The judged points of a survey's cells (centre first, then the k×k sub-grid), with their
+    radii computed once."""
+
+    def __init__(self, survey: Survey, k: int) -> None:
+        self.survey, self.k = survey, k
+        self.offsets = offsets(k)
+        self.cells = np.flatnonzero(survey.surveyed)
+        self.index = np.full(survey.surveyed.size, -1, dtype=np.intp)
+        self.index[self.cells] = np.arange(self.cells.size)
+        rows, cols = np.unravel_index(self.cells, survey.surveyed.shape)
+        self.radii = np.column_stack(
+            [interpolate(survey.radius, rows + fr, cols + fc) for fr, fc in self.offsets]
+        )  # surveyed cells × offsets
+
+    @property
+    def count(self) -> int:
+        return self.radii.size
+
+    def points(self, cells: NDArray[np.intp]) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The judged points of some surveyed cells (flat indices): (x, y) and radii, cell by cell."""
+        rows, cols = np.unravel_index(cells, self.survey.surveyed.shape)
+        fr = (rows[:, None] + self.offsets[None, :, 0]).ravel()
+        fc = (cols[:, None] + self.offsets[None, :, 1]).ravel()
+        return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
+
+    def near(self, x: float, y: float, reach: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Judged points of the surveyed cells within ``reach`` of (x, y) (with a cell to spare)."""
+        survey = self.survey
+        rs, cs = window_slices(survey, x, y, reach)
+        rr, cc = np.nonzero(survey.surveyed[rs, cs])
+        return self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
+
+    def unseen(
+        self, stations: NDArray[np.float64]
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """The judged points no station sees: (x, y), radius, and whether each is a cell centre."""
+        tree = cKDTree(np.asarray(stations, dtype=np.float64).reshape(-1, 2))
+        per_cell = len(self.offsets)
+        found_xy, found_r, found_c = [], [], []
+        for j0 in range(0, self.cells.size, CHUNK_CELLS):
+            xy, r = self.points(self.cells[j0 : j0 + CHUNK_CELLS])
+            dist, _ = tree.query(xy)
+            miss = dist > r * RIM
+            found_xy.append(xy[miss])
+            found_r.append(r[miss])
+            found_c.append((np.arange(len(xy)) % per_cell == 0)[miss])
+        return np.concatenate(found_xy).reshape(-1, 2), np.concatenate(found_r), np.concatenate(found_c)
+
+    def coverage(self, stations: NDArray[np.float64]) -> float:
+        """Fraction of the judged points seen."""
+        return 1.0 - len(self.unseen(stations)[1]) / self.count
+
+
+class _Plan:
+    """Stations being moved, with the judged points around each one."""
+
+    def __init__(self, judged: Judged, stations: NDArray[np.float64]) -> None:
+        self.judged, self.survey, self.k = judged, judged.survey, judged.k
+        self.xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
+        self.cell = max(abs(self.survey.bathy.dx), abs(self.survey.bathy.dy))
+
+    def others(self, i: int, x: float, y: float, reach: float) -> NDArray[np.float64]:
+        """Stations other than ``i`` within ``reach`` of (x, y)."""
+        near = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y) <= reach
+        near[i] = False
+        return self.xy[near]
+
+    def around(self, i: int, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """Points station ``i`` could see from within ``slack`` of where it is, their radii, and
+        whether another station sees them."""
+        survey = self.survey
+        x, y = self.xy[i]
+        pts, r = self.judged.near(x, y, survey.r_max + slack)
+        reach = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
+        pts, r = pts[reach], r[reach]
+        other = self.others(i, x, y, 2.0 * survey.r_max + slack)
+        if len(other) == 0:
+            return pts, r, np.zeros(len(pts), dtype=bool)
+        d, _ = cKDTree(other).query(pts)
+        return pts, r, d <= r * RIM
+
+    def move(self, i: int) -> int:
+        """Station ``i`` moved (at most MOVE_REACH cells along each axis) so that it sees as many
+        unseen points near it as it can while still seeing every point only it sees; returns how
+        many it newly sees. Unseen points are taken all at once if possible, else greedily,
+        nearest to being seen first, each kept if a shift that sees it and all taken before
+        exists (:meth:`_shift`).
+        """
+        cell = self.cell
+        reach = MOVE_REACH * cell
+        pts, r, other = self.around(i, math.sqrt(2.0) * reach)
+        s = self.xy[i]
+        vec = s - pts
+        d = np.hypot(vec[:, 0], vec[:, 1])
+        mine = d <= r * RIM
+        gaps = np.flatnonzero(~other & ~mine)
+        if gaps.size == 0:
+            return 0
+        needed = np.flatnonzero(mine & ~other & (r - d < math.sqrt(2.0) * reach))
+        gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[:MOVE_GAPS]]
+        taken: list[int] = []
+        shift = self._shift(s, pts[np.concatenate([needed, gaps])], r[np.concatenate([needed, gaps])])
+        if shift is not None:  # all of them at once
+            taken, gaps = [int(g) for g in gaps], gaps[:0]
+        for g in gaps:
+            rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
+            trial = self._shift(s, pts[rows], r[rows])
+            if trial is not None:
+                taken.append(int(g))
+                shift = trial
+        if shift is None:
+            return 0
+        new = s + shift
+        if not self.survey.over_water(new[None, :])[0]:
+            return 0
+        keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
+        if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
+            return 0
+        self.xy[i] = new
+        gaps_all = ~other & ~mine
+        return int(np.count_nonzero(np.hypot(*(pts[gaps_all] - new).T) <= r[gaps_all] * RIM))
+
+    def _shift(
+        self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64]
+    ) -> NDArray[np.float64] | None:
+        """A shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p for every point, or None.
+
+        Cutting planes: the distances are linearised at s, and again at each LP solution that
+        misses a point (a tangent plane lies below the convex distance, so no solution is lost).
+        """
+        cell = self.cell
+        vec = s - pts
+        d = np.maximum(np.hypot(vec[:, 0], vec[:, 1]), 1e-300)
+        a, b = vec / d[:, None], (r - d) / cell
+        # variables: δx, δy (cells), their magnitudes, and the slack t kept inside every rim (up to
+        # SHIFT_SLACK): the most slack, then the smallest shift
+        box = np.array([[1.0, 0, -1, 0, 0], [-1, 0, -1, 0, 0], [0, 1, 0, -1, 0], [0, -1, 0, -1, 0]])
+        for _ in range(CUT_ROUNDS):
+            lp = linprog(
+                [0.0, 0.0, SHIFT_COST, SHIFT_COST, -1.0],
+                A_ub=np.vstack([np.column_stack([a, np.zeros((len(a), 2)), np.ones(len(a))]), box]),
+                b_ub=np.concatenate([b, np.zeros(4)]),
+                bounds=[(-MOVE_REACH, MOVE_REACH)] * 2 + [(0.0, MOVE_REACH)] * 2 + [(1e-6, SHIFT_SLACK)],
+                method='highs',
+            )  # fmt: skip
+            if lp.status != 0:
+                return None
+            x = s + lp.x[:2] * cell
+            v = x - pts
+            dx = np.hypot(v[:, 0], v[:, 1])
+            bad = dx > r * RIM
+            if not bad.any():
+                return lp.x[:2] * cell
+            ux = v[bad] / dx[bad, None]
+            a = np.vstack([a, ux])
+            b = np.concatenate([b, (r[bad] - dx[bad] + ux @ (x - s)) / cell])
+        return None
+
+    def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
+        """The unseen point ``g`` seen by moving a station A onto it and a neighbour B to take what
+        only A saw and now misses (B keeping what only it sees); whether that was done."""
+        reach = MOVE_REACH * self.cell
+        dist = np.hypot(self.xy[:, 0] - g[0], self.xy[:, 1] - g[1])
+        for a in np.argsort(dist, kind='stable')[:PAIR_TRIES]:
+            sa = self.xy[a].copy()
+            gap = float(dist[a]) - rg * (1.0 - 1e-6)
+            if not (0.0 < gap <= reach):
+                continue
+            new_a = sa + (g - sa) / dist[a] * (gap + 1e-3 * self.cell)
+            if not self.survey.over_water(new_a[None, :])[0]:
+                continue
+            pts, r, other = self.around(int(a), 2.0 * reach)
+            only = ~other & (np.hypot(*(pts - sa).T) <= r * RIM)
+            lost = only & (np.hypot(*(pts - new_a).T) > r * RIM)
+            self.xy[a] = new_a
+            if not lost.any():
+                return True
+            lost_pts, lost_r = pts[lost], r[lost]
+            centre = lost_pts.mean(axis=0)
+            near = np.hypot(self.xy[:, 0] - centre[0], self.xy[:, 1] - centre[1])
+            near[a] = np.inf
+            for b in np.argsort(near, kind='stable')[:PAIR_TRIES]:
+                sb = self.xy[b]
+                if np.any(np.hypot(*(lost_pts - sb).T) - lost_r > math.sqrt(2.0) * reach):
+                    continue
+                pb, rb, ob = self.around(int(b), math.sqrt(2.0) * reach)
+                db = np.hypot(*(pb - sb).T)
+                keep = (db <= rb * RIM) & ~ob & (rb - db < math.sqrt(2.0) * reach)
+                shift = self._shift(sb, np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r]))
+                if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
+                    self.xy[b] = sb + shift
+                    return True
+            self.xy[a] = sa
+        return False
+
+    def settle(self) -> int:
+        """Moves, then pair moves on one point of each unseen patch, while they gain; returns how
+        many judged points are left unseen."""
+        reach = self.survey.r_max + MOVE_REACH * self.cell
+        gaps, radii, _ = self.judged.unseen(self.xy)
+        for _ in range(MOVE_PASSES):
+            if len(gaps) == 0:
+                break
+            before = len(gaps)
+            near = np.unique(np.concatenate(cKDTree(self.xy).query_ball_point(gaps, reach)).astype(np.intp))
+            for i in near:
+                self.move(int(i))
+            gaps, radii, _ = self.judged.unseen(self.xy)
+            for j in _one_per_patch(gaps, self.cell / self.k):
+                self.pair_move(gaps[j], float(radii[j]))
+            gaps, radii, _ = self.judged.unseen(self.xy)
+            if len(gaps) >= before:
+                break
+        return len(gaps)
+
+    def see_centres(self, gaps: int) -> int:
+        """Pair moves onto the unseen cell centres, and a station on any still unseen (the centre
+        criterion holds whatever the sub-grid's); returns the judged points left unseen."""
+        if gaps == 0:
+            return 0
+        xy, radii, centre = self.judged.unseen(self.xy)
+        for g, rg in zip(xy[centre], radii[centre], strict=True):
+            self.pair_move(g, float(rg))
+        xy, radii, centre = self.judged.unseen(self.xy)
+        if centre.any():
+            self.xy = np.vstack([self.xy, self.survey.snap_to_navigable(xy[centre])])
+            xy, radii, centre = self.judged.unseen(self.xy)
+        return len(xy)
+
+    def stations(self) -> NDArray[np.float64]:
+        return self.xy.copy()
+
+
+def hold_between(
+    judged: Judged, stations: NDArray[np.float64], *, advance: Callable[[int], None] | None = None
+) -> NDArray[np.float64]:
+    """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
+    search can, every point a station alone sees kept seen (see the module text). A shaken round
+    may add a station on a cell centre it could not bring back (at most ROUND_EXTRA of the
+    stations). ``advance(1)`` is told of each round (1 + ROUNDS)."""
+    from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
+
+    survey = judged.survey
+    plan = _Plan(judged, stations)
+    best_gaps = plan.settle()
+    best = plan.stations()
+    limit = len(stations) + max(1, math.floor(ROUND_EXTRA * len(stations)))
+    if advance is not None:
+        advance(1)
+    pts = None
+    current = best
+    for _ in range(ROUNDS):
+        if advance is not None:
+            advance(1)
+        if best_gaps == 0:
+            continue
+        if pts is None:
+            pts = judged.points(judged.cells)[0]
+        shaken = refine(survey, current, pts, judged.radii.ravel(), iterations=REFINE_ITERATIONS, tau=1.0)
+        plan = _Plan(judged, shaken)
+        gaps = plan.see_centres(plan.settle())
+        current = plan.stations()
+        if gaps < best_gaps and len(current) <= limit:
+            best, best_gaps = current, gaps
+    return best
+
+
+def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:
+    """Index of one point per connected patch of ``pts`` (neighbours within 1.5 pitch): the one
+    nearest the patch's centroid."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    if len(pts) == 0:
+        return np.zeros(0, dtype=np.intp)
+    pairs = cKDTree(pts).query_pairs(1.5 * pitch, output_type='ndarray')
+    n = len(pts)
+    graph = coo_matrix((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+    count, label = connected_components(graph, directed=False)
+    size = np.bincount(label, minlength=count)
+    cx = np.bincount(label, pts[:, 0], minlength=count) / size
+    cy = np.bincount(label, pts[:, 1], minlength=count) / size
+    d = np.hypot(pts[:, 0] - cx[label], pts[:, 1] - cy[label])
+    order = np.lexsort((d, label))
+    return order[np.r_[True, label[order][1:] != label[order][:-1]]]
+
+
+def holiday_width(k: int) -> float:
+    """Widest disc (cells) that can lie unseen between the points of a k×k sub-grid (pitch 1/k)."""
+    return math.sqrt(2.0) / k

@@ -1,0 +1,159 @@
+"""Coverage between cell centres (stations/between.py): the judged points, their radii, the
+repair of a known corner gap, and the thesis target checked on a 4× finer grid."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+from lakecover_common.errors import LakecoverError
+from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.coverage import n_star, report
+from lakecover_planner.core.samples import thesis_lakebed
+from lakecover_planner.core.stations import adaptive, between
+from lakecover_planner.core.survey import make_survey
+
+
+def grid(depth, step=1.0):
+    depth = np.asarray(depth, dtype=float)
+    d = np.where(depth > 0, depth, np.nan)
+    return Bathymetry(d, step / 2, step * (d.shape[0] - 0.5), step, -step, None, 'test')
+
+
+def test_offsets_are_the_centre_and_a_k_by_k_subgrid():
+    assert between.offsets(2).tolist() == [[0, 0], [-0.25, -0.25], [-0.25, 0.25], [0.25, -0.25], [0.25, 0.25]]
+    three = between.offsets(3)
+    assert len(three) == 9 and three[0].tolist() == [0, 0]  # the centre is a sub-grid point once
+    assert sorted({round(v, 9) for v in three[:, 0]}) == [round(-1 / 3, 9), 0.0, round(1 / 3, 9)]
+    assert between.holiday_width(4) == pytest.approx(math.sqrt(2) / 4)
+
+
+def test_subgrid_radii_are_exact_on_a_linear_bed():
+    # depth 2 + 0.3·col + 0.2·row (row 0 land), θ = 45°: r = depth, which bilinear interpolation reproduces
+    rows, cols = np.mgrid[0:10, 0:12]
+    depth = 2.0 + 0.3 * cols + 0.2 * rows
+    depth[0, :] = 0.0
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    inner = np.flatnonzero(((rows >= 2) & (rows <= 8) & (cols >= 1) & (cols <= 10)).ravel())
+    xy, r = judged.points(inner)
+    # back from (x, y) to fractional (row, col): x = col + 0.5, y = 9.5 − row
+    col, row = xy[:, 0] - 0.5, 9.5 - xy[:, 1]
+    assert r == pytest.approx(2.0 + 0.3 * col + 0.2 * row, abs=1e-12)
+    # a point of a cell beside land takes no radius from the land: row 1's points toward row 0
+    # interpolate along the row only
+    xy, r = judged.points(np.array([1 * 12 + 5]))
+    col = xy[:, 0] - 0.5
+    toward_land = xy[:, 1] > 8.5
+    assert r[toward_land] == pytest.approx(2.0 + 0.3 * col[toward_land] + 0.2 * 1.0, abs=1e-12)
+
+
+def test_unseen_points_match_brute_force():
+    rng = np.random.default_rng(3)
+    depth = 3.0 + rng.random((14, 16))
+    depth[0, :] = 0.0
+    depth[5:7, 4:9] = 0.0  # an island
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=3)
+    stations = rng.random((9, 2)) * [16, 13]
+    judged = between.Judged(s, 3)
+    xy, _, centre = judged.unseen(stations)
+    # brute force: every judged point of every surveyed cell, every station
+    rows, cols = np.nonzero(s.surveyed)
+    f = (np.arange(3) + 0.5) / 3 - 0.5
+    missed = set()
+    for rr, cc in zip(rows, cols, strict=True):
+        for fr in f:
+            for fc in f:
+                p = (cc + fc + 0.5, 13.5 - (rr + fr))
+                radius = between.interpolate(s.radius, np.array([rr + fr]), np.array([cc + fc]))[0]
+                if min(math.hypot(p[0] - x, p[1] - y) for x, y in stations) > radius * (1 + 1e-9):
+                    missed.add((round(p[0], 9), round(p[1], 9), fr == 0 and fc == 0))
+    assert {(round(a, 9), round(b, 9), bool(c)) for (a, b), c in zip(xy, centre, strict=True)} == missed
+    assert len(missed) > 0
+    assert judged.coverage(stations) == pytest.approx(1 - len(missed) / (9 * rows.size))
+
+
+def largest_unseen_gap(survey, stations, per_cell=40):
+    """Brute force on a dense grid of the surveyed cells: the farthest an unseen point lies from a
+    seen one (half the width of the widest holiday), and the unseen share."""
+    rows, cols = np.nonzero(survey.surveyed)
+    f = (np.arange(per_cell) + 0.5) / per_cell - 0.5
+    fr, fc = (v.ravel() for v in np.meshgrid(f, f, indexing='ij'))
+    pr, pc = (rows[:, None] + fr).ravel(), (cols[:, None] + fc).ravel()
+    pts = survey.bathy.centres(pr, pc)
+    depth = survey.radius[rows[0], cols[0]]  # constant-depth beds only
+    d, _ = cKDTree(stations).query(pts)
+    seen = d <= depth * (1 + 1e-9)
+    if seen.all():
+        return 0.0, 0.0
+    gap, _ = cKDTree(pts[seen]).query(pts[~seen])
+    return float(gap.max()), float(np.mean(~seen))
+
+
+def test_a_known_corner_gap_is_closed_by_a_move():
+    # a 6×6-cell pond, 4.07 deep at θ = 45° (r = 4.07 cells), one station 0.3 cells right of its
+    # middle (3, 3): it sees every centre (the farthest, (0.5, 0.5), is 3.75 away) but not three
+    # sub-points in each left corner of the pond: (0.125, 0.125) is 4.28 away, (0.375, 0.125) 4.10
+    # and (0.125, 0.375) 4.12. From the middle every sub-point is seen (the corner ones are 4.066
+    # away), so a move of the one station closes the gap.
+    depth = np.zeros((8, 8))
+    depth[1:7, 1:7] = 4.07
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    station = np.array([[4.3, 4.0]])  # grid x, y: the pond spans [1, 7] in both
+    assert report(s, station).coverage == 1.0
+    judged = between.Judged(s, 4)
+    before_xy, _, centre = judged.unseen(station)
+    assert len(before_xy) == 6 and not centre.any() and np.all(before_xy[:, 0] < 1.5)
+    wide_before, _ = largest_unseen_gap(s, station)
+    assert wide_before > between.holiday_width(4) / 2  # a holiday wider than the guarantee allows
+    moved = between.hold_between(judged, station)
+    assert len(moved) == 1 and judged.coverage(moved) == 1.0 and report(s, moved).coverage == 1.0
+    assert 3.95 <= moved[0, 0] <= 4.066 + 1e-9  # moved left, no farther than it had to go past the middle
+    wide_after, _ = largest_unseen_gap(s, moved)
+    assert wide_after <= between.holiday_width(4) / 2 + 1 / 40  # the guarantee, checked densely
+
+
+def test_adaptive_sees_the_subgrid_on_constant_depth():
+    # 30×30 cells, 5 deep at θ = 45°: N* ≈ 40 stations; the sub-grid plan sees every judged point
+    # and leaves no holiday wider than √2/4 cells on a dense check
+    depth = np.zeros((32, 32))
+    depth[1:31, 1:31] = 5.0
+    plain = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0)
+    fine = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    centres_only = adaptive.plan_adaptive(plain)
+    held = adaptive.plan_adaptive(fine)
+    rep = report(fine, held)
+    assert rep.coverage == 1.0 and rep.subgrid_coverage == 1.0 and '4x4 sub-grid' in rep.criterion
+    assert len(held) <= len(centres_only) + 1
+    wide, _ = largest_unseen_gap(fine, held)
+    assert wide <= between.holiday_width(4) / 2 + 1 / 40
+    assert math.isnan(report(plain, centres_only).subgrid_coverage)
+
+
+def test_subgrid_option_is_checked():
+    depth = np.full((6, 6), 4.0)
+    depth[0, :] = 0.0
+    with pytest.raises(LakecoverError, match='sub-grid'):
+        make_survey(grid(depth), half_angle_deg=45, subgrid=9)
+
+
+@pytest.fixture(scope='module')
+def thesis_held():
+    survey = make_survey(thesis_lakebed(), half_angle_deg=2.3, subgrid=4)
+    return survey, adaptive.plan_adaptive(survey)
+
+
+def test_thesis_holds_between_cells(thesis_held):
+    # the issue's target: >= 99.99 % seen on a 4× finer grid (analytic depth at every fine point),
+    # still <= 1.15 N* and <= 30 % overlap, every cell centre seen
+    survey, stations = thesis_held
+    rep = report(survey, stations)
+    assert rep.coverage == 1.0 and rep.overlap <= 0.30
+    assert len(stations) <= 1.15 * n_star(survey)
+    fine = make_survey(thesis_lakebed(4 * 300), half_angle_deg=2.3)
+    gx, gy = np.meshgrid(fine.bathy.xs(), fine.bathy.ys())
+    d, _ = cKDTree(stations).query(np.column_stack([gx.ravel(), gy.ravel()]), k=2)
+    r = fine.radius.ravel()
+    assert np.mean(d[:, 0] <= r * (1 + 1e-9)) >= 0.9999
+    assert np.mean(d[:, 1] <= r * (1 + 1e-9)) <= 0.30  # overlap on the fine grid too

@@ -6,13 +6,14 @@
    cell-centre bound (cells are coarser than the 8.7 m smallest footprint), under 60 s;
 2. the tour ordered on straight lines (then repaired with pass points) against the tour ordered
    on water distances, on the same stations, at θ = 30° and at a wide 75° cone (long legs);
-3. holidays between cells: the thesis lakebed with coverage margins 0 and 0.3 cells, checked on
-   a 4× finer grid;
+3. holidays between cells: the thesis lakebed with coverage margins 0 and 0.3 cells (cell centres
+   judged), and with the 4×4 sub-grid judged (coverage_subgrid 4, the planner's default), checked
+   on a 4× finer grid;
 4. the 1 M-cell case of bench_planner.py run with another tree's code (``--baseline DIR``, e.g.
    a checkout of main) and with this tree's, with the default nav depth and with nav depth = min
    depth (the baseline's problem), in the same session, one after the other.
 
-    .venv/bin/python bench/bench_reservoir.py [--baseline /path/to/main] [--skip-scale]
+    .venv/bin/python bench/bench_reservoir.py [--baseline /path/to/main] [--skip-scale] [--only-holidays]
 
 Each run is a fresh subprocess so its peak memory (ru_maxrss) is its own.
 """
@@ -31,7 +32,7 @@ from pathlib import Path
 HERE = Path(__file__).resolve().parent
 DOCK = (150.0, 850.0)  # m from the grid's lower-left corner: the far end of the arm
 SPARSE_HALF_ANGLE = 75.0  # a wide cone: a few hundred stations, long legs that islands and the arm bend
-HOLIDAY_MARGINS = (0.0, 0.3)  # coverage margins (cells) planned on the thesis lakebed
+HOLIDAY_CASES = ((0.0, 0), (0.3, 0), (0.0, 4))  # (coverage margin in cells, sub-grid) planned on the thesis lakebed
 SCALE_ARGS = ['--one', 'lake', 'adaptive', '3.4', '64.0', '2.0']  # bench_planner.py's 1 M-cell case
 
 
@@ -76,9 +77,9 @@ def reservoir_case(half_angle: float = 30.0) -> dict:
     }
 
 
-def holidays_case(margin: float) -> dict:
-    """The thesis lakebed (300² grid, θ = 2.3°) planned with a coverage margin, checked on a 4×
-    finer grid with the true footprints (the analytic depth at each fine point)."""
+def holidays_case(margin: float, subgrid: int) -> dict:
+    """The thesis lakebed (300² grid, θ = 2.3°) planned with a coverage margin and sub-grid, checked
+    on a 4× finer grid with the true footprints (the analytic depth at each fine point)."""
     import numpy as np
     from scipy.spatial import cKDTree
 
@@ -88,7 +89,7 @@ def holidays_case(margin: float) -> dict:
     from lakecover_planner.core.survey import make_survey
 
     t0 = time.perf_counter()
-    survey = make_survey(thesis_lakebed(), half_angle_deg=2.3, margin_cells=margin)
+    survey = make_survey(thesis_lakebed(), half_angle_deg=2.3, margin_cells=margin, subgrid=subgrid)
     stations = place_stations(survey, 'adaptive', 0, lambda _t: None)
     elapsed = time.perf_counter() - t0
     rep = report(survey, stations)
@@ -98,6 +99,7 @@ def holidays_case(margin: float) -> dict:
     seen = np.count_nonzero(d <= fine.radius.ravel()[:, None] * (1 + 1e-9), axis=1)
     return {
         'margin': margin,
+        'subgrid': subgrid,
         'stations': rep.stations,
         'per_n_star': rep.stations_per_n_star,
         'coverage': rep.coverage,
@@ -125,18 +127,33 @@ def scale_case(tree: Path, extra: str | None = None) -> dict:
     return json.loads(out.strip().splitlines()[-1])
 
 
+def holidays(env: dict) -> None:
+    """The holidays table: each case planned in its own subprocess."""
+    print('\n== holidays between cells: thesis lakebed, checked on a 4x finer grid (target >= 99.99 %)')
+    for margin, subgrid in HOLIDAY_CASES:
+        cmd = [sys.executable, __file__, '--holidays', str(margin), str(subgrid)]
+        h = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout.splitlines()[-1])
+        judged = f'{subgrid}x{subgrid} sub-grid' if subgrid else 'cell centres'
+        print(
+            f'margin {margin:4.2f} cells, {judged:13}: {h["stations"]} stations ({h["per_n_star"]:.3f} N*), grid '
+            f'coverage {100 * h["coverage"]:.2f} %, overlap {100 * h["overlap"]:.2f} %; 4x check: coverage '
+            f'{100 * h["fine_coverage"]:.3f} %, overlap {100 * h["fine_overlap"]:.2f} %; {h["time_s"]:.0f} s'
+        )
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--one', type=float, help=argparse.SUPPRESS)
-    ap.add_argument('--holidays', type=float, help=argparse.SUPPRESS)
+    ap.add_argument('--holidays', type=float, nargs=2, help=argparse.SUPPRESS)
     ap.add_argument('--baseline', type=Path, help='another tree (e.g. main) to run the 1 M-cell case with')
     ap.add_argument('--skip-scale', action='store_true', help='skip the 1 M-cell comparison')
+    ap.add_argument('--only-holidays', action='store_true', help='run only the holidays table')
     args = ap.parse_args()
     if args.one:
         print(json.dumps(reservoir_case(args.one)))
         return
     if args.holidays is not None:
-        print(json.dumps(holidays_case(args.holidays)))
+        print(json.dumps(holidays_case(args.holidays[0], int(args.holidays[1]))))
         return
     tree = HERE.parent
     env = dict(os.environ, PYTHONPATH=sources(tree))
@@ -146,6 +163,9 @@ def main() -> None:
         out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env)
         return json.loads(out.stdout.strip().splitlines()[-1])
 
+    if args.only_holidays:
+        holidays(env)
+        return
     r = case(30.0)
     print('== reservoir: θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour')
     print(
@@ -171,17 +191,7 @@ def main() -> None:
             print(f'  {name:9} {km:8.2f} km  {passes:4d} pass points  ordered in {seconds:5.1f} s  ({ordering})')
         s, w = c['tours']['straight'][0], c['tours']['water'][0]
         print(f'  water-distance tour is {100 * (s - w) / s:.1f} % shorter')
-    print('\n== holidays between cells: thesis lakebed, checked on a 4x finer grid (target >= 99.99 %)')
-    for margin in HOLIDAY_MARGINS:
-        out = subprocess.run(
-            [sys.executable, __file__, '--holidays', str(margin)], check=True, capture_output=True, text=True, env=env
-        )
-        h = json.loads(out.stdout.strip().splitlines()[-1])
-        print(
-            f'margin {margin:4.2f} cells: {h["stations"]} stations ({h["per_n_star"]:.3f} N*), grid coverage '
-            f'{100 * h["coverage"]:.2f} %, overlap {100 * h["overlap"]:.1f} %; 4x check: coverage '
-            f'{100 * h["fine_coverage"]:.3f} %, overlap {100 * h["fine_overlap"]:.1f} %; {h["time_s"]:.0f} s'
-        )
+    holidays(env)
     if args.skip_scale:
         return
     print('\n== 1 M-cell case (bench_planner.py scale run), this tree and the baseline, same session')

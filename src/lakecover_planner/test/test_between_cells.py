@@ -128,7 +128,7 @@ def test_adaptive_sees_the_subgrid_on_constant_depth():
     assert len(held) <= len(centres_only) + 1
     wide, _ = largest_unseen_gap(fine, held)
     assert wide <= between.holiday_width(4) / 2 + 1 / 40
-    assert math.isnan(report(plain, centres_only).subgrid_coverage)
+    assert report(plain, centres_only).subgrid_coverage is None
 
 
 def test_subgrid_option_is_checked():

@@ -48,9 +48,9 @@ class CoverageReport:
     bound_kind: str = 'n_star'  # 'n_star', or 'cell_centres' when cells are coarser than the smallest footprint
     stations_per_bound: float = 0.0
     criterion: str = COVERAGE_CRITERION
-    subgrid_coverage: float = math.nan  # fraction of the sub-grid points seen, when the survey judges them
+    subgrid_coverage: float | None = None  # fraction of the sub-grid points seen, when the survey judges them
 
-    def as_dict(self) -> dict[str, float | int]:
+    def as_dict(self) -> dict[str, float | int | str | None]:
         return asdict(self)
 
 
@@ -285,12 +285,12 @@ def report(survey: Survey, stations: NDArray[np.float64], counts: NDArray[np.int
     )
 
 
-def _subgrid_coverage(survey: Survey, stations: NDArray[np.float64]) -> float:
-    """Fraction of the judged points seen (centres and sub-grids), NaN unless the survey judges them."""
+def _subgrid_coverage(survey: Survey, stations: NDArray[np.float64]) -> float | None:
+    """Fraction of the judged points seen (centres and sub-grids), None unless the survey judges them."""
     from lakecover_planner.core.stations import between  # between builds on this module
 
     if not between.applies(survey) or np.asarray(stations).size == 0:
-        return math.nan
+        return None
     return between.Judged(survey, survey.subgrid).coverage(stations)
 
 

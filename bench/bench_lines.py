@@ -19,6 +19,8 @@ import subprocess
 import sys
 import time
 
+PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')  # as lakecover_planner.core.lines.tour.PARTS
+
 CASES = {
     'thesis': {'sample': 'thesis', 'half_angle_deg': 2.3, 'turn_radius': 0.01},
     'lake': {'sample': 'lake', 'half_angle_deg': 30.0, 'min_depth': 3.0, 'turn_radius': 5.0},
@@ -67,6 +69,7 @@ def run_lines(case: str, overlap: float) -> dict:
     rep = sweep_report(survey, seen)
     return {
         'coverage': rep.coverage,
+        'parts': {k: v / l_star(survey) for k, v in drv.drive.parts.items()},
         'holidays_before_repair': len(before),
         'lines': len(drv.drive.lines),
         'length': length,
@@ -181,14 +184,22 @@ def main() -> None:
         print(json.dumps(one(what, case, float(overlap))))
         return
     print('== survey lines side by side (targets: coverage 100 %, path <= 1.10 L*, every turn radius >= --turn-radius)')
+    print(
+        'NOTE: with overlap o the spacing alone gives a sweep of 1/(1 - o) L* (1.111 L* at the default 0.1) before\n'
+        'any turn, so "path <= 1.10 L*" can only be met at overlap 0; "/floor" = path / (L* / (1 - o)) judges each\n'
+        'run against its own floor. Breakdown: path per L* in survey lines, shore rings, turns from line to line,\n'
+        'transits (start, between cells, water-path detours) and repair runs to holidays.'
+    )
     head = (
-        f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"turn%":>6} {"min R":>7} {"R Dub.":>7} '
+        f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"/floor":>6} {"turn%":>6} {"min R":>7} '
+        f'{"R Dub.":>7} '
         f'{"sharp":>5} {"holid.":>6} {"mower/L*":>8} {"(lines)":>7} {"lines h":>8} {"stations h":>10} {"ratio":>6} '
         f'{"time s":>6}'
     )
     print(head)
     print('-' * len(head))
     verdicts = []
+    breakdown = []
     for case, o in CASES.items():
         stations = run('stations', case)
         for overlap in (0.1, 0.0):
@@ -199,14 +210,20 @@ def main() -> None:
             st_hours = stations['time_s'] / 3600
             print(
                 f'{case:8} {overlap:7.1f} {100 * r["coverage"]:7.2f} {r["lines"]:5d} {r["per_l_star"]:7.3f} '
+                f'{r["per_l_star"] * (1 - overlap):6.3f} '
                 f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["min_r_dubins"]:7.3g} '
                 f'{r["sharp_corners"]:5d} '
                 f'{r["holidays_before_repair"]:6d} {m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
                 f'{hours:8.3f} {st_hours:10.3f} {hours / st_hours:6.3f} {r["time_s"]:6.1f}'
             )
+            breakdown.append(
+                f'{case:8} {overlap:7.1f} '
+                + ' '.join(f'{r["parts"].get(k, 0.0):7.3f}' for k in PARTS)
+            )
             met = {
                 'coverage': r['coverage'] == 1.0,
                 'length': r['per_l_star'] <= 1.10,
+                'length against its overlap floor (<= 1.10)': r['per_l_star'] * (1 - overlap) <= 1.10,
                 'turns': r['min_turn_radius'] >= o['turn_radius'] * (1 - 1e-6),
                 'turns away from sharp corners': r['min_r_dubins'] >= o['turn_radius'] * (1 - 1e-6),
             }
@@ -214,12 +231,14 @@ def main() -> None:
                 f'{case} overlap {overlap}: ' + ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in met.items())
             )
     print('\n'.join(verdicts))
+    print(f'\n-- path per L*, by part\n{"case":8} {"overlap":>7} ' + ' '.join(f'{k:>7}' for k in PARTS))
+    print('\n'.join(breakdown))
     print(
         'columns: path/L* ours; mower/L*: constant spacing 2 r_min (1 - overlap) driven with Dubins turns, '
         '(lines): its straight lines alone; lines h / stations h: boat time at 1.5 units/s '
         '(stations: adaptive tour + 10 s dwell each); ratio = lines / stations; min R: smallest radius through three '
         'consecutive path samples, R Dub.: the same away from the sharp corners; sharp: corners where no Dubins piece '
-        'stayed on water'
+        'stayed on water; /floor: path / (L* / (1 - overlap))'
     )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells): < 60 s')

@@ -121,21 +121,24 @@ def _advance(x: NDArray, y: NDArray, yaw: NDArray, t: NDArray, kind: str) -> tup
     return x + t * np.cos(yaw), y + t * np.sin(yaw), yaw
 
 
-def shortest_path(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> DubinsPath:
-    """The shortest of the six Dubins words from pose ``q0`` to pose ``q1`` (radius > 0)."""
+def all_paths(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> list[DubinsPath]:
+    """Every Dubins word that exists from pose ``q0`` to pose ``q1`` (radius > 0), shortest first
+    (the next ones turn the other way, for where the shortest leaves the water)."""
     if radius <= 0:
         raise ValueError(f'turning radius must be > 0, got {radius}')
     dx, dy = q1[0] - q0[0], q1[1] - q0[1]
     d = math.hypot(dx, dy) / radius
     theta = _mod2pi(math.atan2(dy, dx)) if d > 0 else 0.0
     alpha, beta = _mod2pi(q0[2] - theta), _mod2pi(q1[2] - theta)
-    best: DubinsPath | None = None
-    for word in WORDS:
-        seg = _word(word, alpha, beta, d)
-        if seg is not None and (best is None or sum(seg) < sum(best.segments)):
-            best = DubinsPath((float(q0[0]), float(q0[1]), float(q0[2])), word, seg, float(radius))
-    assert best is not None  # LSL or RSR always exists
-    return best
+    start = (float(q0[0]), float(q0[1]), float(q0[2]))
+    out = [DubinsPath(start, w, seg, float(radius)) for w in WORDS if (seg := _word(w, alpha, beta, d)) is not None]
+    assert out  # LSL or RSR always exists
+    return sorted(out, key=lambda p: sum(p.segments))
+
+
+def shortest_path(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> DubinsPath:
+    """The shortest of the six Dubins words from pose ``q0`` to pose ``q1`` (radius > 0)."""
+    return all_paths(q0, q1, radius)[0]
 
 
 def shortest_length(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> float:

@@ -1,6 +1,7 @@
 """The lines pipeline: survey → lines per cell → drivable path → sweep coverage → :class:`LinesPlan`.
 
-After the sweep, any holiday left (at line ends pulled back for a turn, or where a line had to
+After the sweep, small holidays next to a line are closed by nudging the line toward them
+(:mod:`.nudge`); any holiday left (at line ends pulled back for a turn, or where a line had to
 stop short of the shore) is visited by a short repair run: points on the unseen cells, chosen
 so that each sees its neighbours, ordered from the end of the sweep and driven like any
 other connection, so the plan that is returned sees every surveyed cell.
@@ -21,6 +22,7 @@ from scipy.spatial import cKDTree
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
 from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
@@ -211,14 +213,21 @@ def _drive_and_repair(
     """The drivable path through the lines, with repair runs to any holiday it leaves."""
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
-    seen = swept(survey, drv.drive.arrays()[0])
-    before = holidays(survey, seen)
+    xy, _, kind, _ = drv.drive.arrays()
+    before = holidays(survey, swept(survey, xy))
+    if before:
+        bent, bumps = nudge(survey, drv.nav, xy, kind, rho, step)
+        say(f'{len(before)} holidays: {bumps} lines nudged toward them')
+        drv.drive.bend(bent.xy, bent.source, 'nudge')
+        xy = bent.xy
+    seen = swept(survey, xy)
     for _ in range(REPAIR_ROUNDS):
         pts = repair_points(survey, seen)
         if len(pts) == 0:
             break
         say(f'{len(holidays(survey, seen))} holidays: {len(pts)} repair points')
         here = drv.drive.pose()
+        drv.part = 'repair'
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])

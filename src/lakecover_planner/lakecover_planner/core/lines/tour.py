@@ -3,8 +3,10 @@ turns that keep to navigable water, sampled at a set spacing.
 
 The order and direction of the lines comes from :mod:`.order`. Each turn is tried with both
 line ends pulled back by each of ``TRIMS`` turning radii (a pulled-back end lets a sharp
-bend become a fillet, and a turn at a shore stay on water), keeping the shortest that stays
-on navigable water; failing all of them the boat follows the shortest water path
+bend become a fillet, and a turn at a shore stay on water), keeping the shortest turn that
+stays on navigable water, trying every Dubins word, not just the shortest, so a turn may go
+the other way round (the line length a pull-back drops is not counted as saved: the end it
+leaves unseen costs a repair run); failing all of them the boat follows the shortest water path
 (passage), with Dubins pieces between its pass points where they stay on water and straight
 legs, whose corners are counted as sharp, where not.
 """
@@ -19,14 +21,18 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.dubins import all_paths
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
-TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
+TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)  # line-end pull-backs tried for a turn, in turning radii
 LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
+# parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
+# onto the next, transits (from the start, between cells, wherever a turn had to follow the water
+# path), repair runs to holidays and the length nudges add (see nudge)
+PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
 
 
@@ -42,15 +48,48 @@ class Drive:
     turning_length: float = 0.0  # on the turning circles
     sharp_corners: int = 0  # corners where no Dubins piece stayed on water
     lines: list[NDArray[np.float64]] = field(default_factory=list)  # survey lines as driven (polylines)
+    parts: dict[str, float] = field(default_factory=dict)  # path length by part (see PARTS)
 
-    def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_]) -> None:
+    def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_], part: str = 'turn') -> None:
         if self.xy:
             poses, waypoints = poses[1:], waypoints[1:]  # the first pose repeats the last one added
         if len(poses):
+            gap = float(np.hypot(*(poses[0, :2] - self.xy[-1][-1]))) if self.xy else 0.0
+            self.parts[part] = self.parts.get(part, 0.0) + gap + polyline.length(poses[:, :2])
             self.xy.append(poses[:, :2])
             self.yaw.append(poses[:, 2])
             self.kind.append(np.full(len(poses), kind, dtype=np.int8))
             self.waypoint.append(waypoints)
+
+    def bend(self, xy: NDArray[np.float64], source: NDArray[np.intp], part: str) -> None:
+        """Take the path samples ``xy`` for the ones driven so far (``source``: for each, the index
+        in :meth:`arrays` of the sample it moved from, −1 for one added, which joins the next
+        sample's piece): headings follow the new chords, a survey line whose samples moved is that
+        polyline now, and the length gained counts as ``part``."""
+        gained = polyline.length(xy) - polyline.length(np.vstack(self.xy))
+        sizes = [len(c) for c in self.xy]
+        piece = np.repeat(np.arange(len(sizes)), sizes)
+        wp = np.concatenate(self.waypoint)
+        src = np.asarray(source)
+        nxt = np.minimum.accumulate(np.where(src >= 0, src, len(piece))[::-1])[::-1]  # the next kept sample
+        owner = piece[np.minimum(nxt, len(piece) - 1)]
+        line = -1
+        for j in range(len(sizes)):
+            line += int(self.kind[j][0] == LINE)
+            at = np.flatnonzero(owner == j)
+            new = xy[at]
+            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+                continue
+            whole = np.vstack([self.xy[j - 1][-1:], new]) if j else new
+            d = np.diff(whole, axis=0)
+            yaw = np.arctan2(d[:, 1], d[:, 0])
+            self.yaw[j] = yaw if j else np.concatenate([yaw[:1], yaw])
+            self.xy[j] = new
+            self.kind[j] = np.full(len(new), self.kind[j][0], dtype=np.int8)
+            self.waypoint[j] = np.where(src[at] >= 0, wp[np.maximum(src[at], 0)], False)
+            if self.kind[j][0] == LINE:
+                self.lines[line] = whole
+        self.parts[part] = self.parts.get(part, 0.0) + gained
 
     def length(self) -> float:
         """Length of the path so far (grid units)."""
@@ -73,18 +112,20 @@ class Driver:
         self.radius = turn_radius
         self.nav = survey.station_water if navigable is None else navigable
         self.drive = Drive(step)
+        self.part = 'transit'  # what go_to's connections count as (see PARTS)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
         return bool(chords_on_water(self.survey, self.nav, poses[:, :2]).all())
 
     def dubins(self, p: NDArray[np.float64], q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
-        """Sampled Dubins poses P→Q and their turning length, or None if they leave the water."""
-        path = shortest_path(tuple(p), tuple(q), self.radius)
-        poses = path.sample(self.drive.step)
-        if not self.clear(poses):
-            return None
-        return poses, path.turning_length
+        """Sampled Dubins poses P→Q and their turning length: the shortest word that stays on
+        water (the others turn the other way or loop), or None if every one leaves it."""
+        for path in all_paths(tuple(p), tuple(q), self.radius):
+            poses = path.sample(self.drive.step)
+            if self.clear(poses):
+                return poses, path.turning_length
+        return None
 
     def straight(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
         """Poses along A→B every step, facing along it."""
@@ -94,12 +135,12 @@ class Driver:
         xy = a[None, :2] + t * (b[:2] - a[:2])[None, :]
         return np.column_stack([xy, np.full(n + 1, yaw)])
 
-    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN) -> None:
+    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN, part: str | None = None) -> None:
         every = max(1, round(0.5 * self.radius / self.drive.step))
         wp = np.zeros(len(poses), dtype=bool)
         wp[::every] = True
         wp[-1] = True
-        self.drive.add(poses, kind, wp)
+        self.drive.add(poses, kind, wp, part or self.part)
         self.drive.turning_length += turning
 
     def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
@@ -146,7 +187,7 @@ class Driver:
         if len(poly) > 2:
             wp[:: max(1, round(0.5 * self.radius / self.drive.step))] = True
         wp[[0, -1]] = True
-        self.drive.add(np.column_stack([pts, yaw]), LINE, wp)
+        self.drive.add(np.column_stack([pts, yaw]), LINE, wp, 'ring' if len(poly) > 2 else 'line')
         self.drive.lines.append(np.asarray(poly, dtype=np.float64))
 
 
@@ -189,7 +230,7 @@ def drive_lines(
             if start is not None:
                 here = np.asarray(start, dtype=np.float64)
                 first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
-                drv.drive.add(first[None, :], TURN, np.array([True]))
+                drv.drive.add(first[None, :], TURN, np.array([True]), 'transit')
                 drv.go_to(_start_pose(line))
             pending = line
         else:
@@ -236,12 +277,12 @@ def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -
         end = polyline.cut(pending, 0.0, t) if t > 0 else pending
         begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
         got = drv.dubins(_end_pose(end), _start_pose(begin))
-        if got is not None and (best is None or polyline.length(got[0][:, :2]) - 2 * t < best[0]):
-            best = (polyline.length(got[0][:, :2]) - 2 * t, end, begin, got)
+        if got is not None and (best is None or polyline.length(got[0][:, :2]) < best[0]):
+            best = (polyline.length(got[0][:, :2]), end, begin, got)
     if best is not None:
         _, end, begin, got = best
         drv.add_line(end)
-        drv.add_turn(*got)
+        drv.add_turn(*got, part='turn')
         return begin
     drv.add_line(pending)
     drv.go_to(_start_pose(nxt))

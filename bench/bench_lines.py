@@ -216,10 +216,7 @@ def main() -> None:
                 f'{r["holidays_before_repair"]:6d} {m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
                 f'{hours:8.3f} {st_hours:10.3f} {hours / st_hours:6.3f} {r["time_s"]:6.1f}'
             )
-            breakdown.append(
-                f'{case:8} {overlap:7.1f} '
-                + ' '.join(f'{r["parts"].get(k, 0.0):7.3f}' for k in PARTS)
-            )
+            breakdown.append(f'{case:8} {overlap:7.1f} ' + ' '.join(f'{r["parts"].get(k, 0.0):7.3f}' for k in PARTS))
             met = {
                 'coverage': r['coverage'] == 1.0,
                 'length': r['per_l_star'] <= 1.10,

@@ -10,10 +10,13 @@ import pytest
 from lakecover_planner.core.bathymetry import Bathymetry, load_bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.decomposition import decompose, raster
-from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.dubins import all_paths, shortest_path
+from lakecover_planner.core.lines.nudge import nudge
+from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import plan_lines, plan_region
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.lines.sweep import holidays, l_star, sweep_report, swept
+from lakecover_planner.core.lines.tour import LINE, drive_lines
 from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
@@ -224,3 +227,91 @@ def test_lines_mode_writes_every_output(tmp_path, capsys):
     assert len(msgs['/lakecover/path'].poses) == len(doc['path'])
     assert msgs['/diagnostics'].status[0].message.startswith(f'{rep["lines"]} survey lines')
     assert (out / 'plan.png').stat().st_size > 10_000
+
+
+def test_dubins_words_the_other_way_round_reach_the_pose_too():
+    # onto the neighbouring line 2ρ up: the half circle left (LSL, πρ) is shortest; turning right
+    # instead takes 3/4 of a circle, the 4ρ between the right-hand circles, and 3/4 again: 3πρ + 4ρ
+    paths = all_paths((0.0, 0.0, 0.0), (0.0, 2 * RHO, math.pi), RHO)
+    assert paths[0].length == pytest.approx(math.pi * RHO)
+    assert [p.length for p in paths] == sorted(p.length for p in paths)
+    rsr = next(p for p in paths if p.word == 'RSR')
+    assert rsr.length == pytest.approx(3 * math.pi * RHO + 4 * RHO)
+    for p in paths:
+        end = p.poses_at(np.array([p.length]))[0]
+        assert end[:2] == pytest.approx([0.0, 2 * RHO], abs=1e-9) and math.cos(end[2] - math.pi) == pytest.approx(1.0)
+
+
+def test_constant_depth_rectangle_is_n_lines_and_n_minus_1_half_circles():
+    # r = 5 (45°, 5 m deep), overlap 0.1: lines 9 m = 2ρ apart for ρ = 4.5, so each turn is a half circle
+    depth = np.full((80, 100), 5.0)
+    inner = np.zeros(depth.shape, dtype=bool)
+    inner[23:60, 20:80] = True  # surveyed: x 20..80, y 20..57 (cell centres 20.5..79.5, 20.5..56.5); water all round
+    survey = make_survey(Bathymetry(depth, 0.5, 79.5, 1.0, -1.0, None, 'pond'), half_angle_deg=45.0, boundary=inner)
+    rho, step = 4.5, 1.125
+    (cell,) = plan_region(survey, 0.0, 0.1, rho)[0]
+    # first line ρ above the bottom row centre, then every 2ρ; the fourth sees the top row (56.5 = 52 + 4.5)
+    assert [ln.offset for ln in cell.lines] == pytest.approx([25.0, 34.0, 43.0, 52.0])
+    assert all(ln.length == pytest.approx(59.0) for ln in cell.lines)  # centre to centre, 20.5 → 79.5
+    drv = drive_lines(survey, [cell], None, rho, step)
+    # a half circle sampled every ≤ step: 13 chords of π/13 each, 2ρ·sin(π/26) long
+    half = 13 * 2 * rho * math.sin(math.pi / 26)
+    parts = drv.drive.parts
+    assert parts['line'] == pytest.approx(4 * 59.0) and parts['turn'] == pytest.approx(3 * half)
+    assert drv.drive.length() == pytest.approx(4 * 59.0 + 3 * half) == sum(parts.values())
+    assert drv.drive.turning_length == pytest.approx(3 * math.pi * rho)  # on the arcs themselves
+    assert drv.drive.sharp_corners == 0
+    assert sweep_report(survey, swept(survey, drv.drive.arrays()[0])).coverage == 1.0
+
+
+def test_the_tour_skips_lines_where_turning_onto_the_next_would_take_a_loop():
+    # 8 lines 2.5 apart, ρ = 5: onto the neighbour takes a bulb (33.6); four lines on is 2ρ away, a half
+    # circle πρ; five back is 12.5 away, πρ + 2.5. The skip order 3 7 2 6 1 5 0 4 costs 4·πρ + 3·(πρ + 2.5)
+    rho, d, n, length = 5.0, 2.5, 8, 50.0
+    ends = np.array([[[0.0, k * d], [length, k * d]] for k in range(n)])
+    outward = np.array([[[-1.0, 0.0], [1.0, 0.0]]] * n)
+
+    def turns(order):
+        total = 0.0
+        for (i, fi), (j, fj) in itertools.pairwise(order):
+            a, ya = (ends[i][1], 0.0) if fi else (ends[i][0], math.pi)
+            b, yb = (ends[j][0], 0.0) if fj else (ends[j][1], math.pi)
+            total += shortest_path((a[0], a[1], ya), (b[0], b[1], yb), rho).length
+        return total
+
+    bulb = shortest_path((length, 0.0, 0.0), (length, d, math.pi), rho).length
+    boustrophedon = [(k, k % 2 == 0) for k in range(n)]
+    assert turns(boustrophedon) == pytest.approx(7 * bulb) and bulb > 2 * math.pi * rho
+    skip = 7 * math.pi * rho + 3 * (5 * d - 2 * rho)
+    assert turns([(3, True), (7, False), (2, True), (6, False), (1, True), (5, False), (0, True), (4, False)]) == (
+        pytest.approx(skip)
+    )
+    got = order_lines(ends, outward, None, rho)
+    assert sorted(i for i, _ in got) == list(range(n))
+    assert turns(got) <= skip * (1 + 1e-9) < 0.5 * turns(boustrophedon)
+
+
+def test_a_nudge_bends_the_line_toward_a_cell_just_beyond_its_swath():
+    # r = 2 everywhere; a line along y = 10 sees the band y 10.5..11.5 above it, but not the cell at
+    # (30.5, 12.5), 2.5 away: the nudge lifts the line there by the 0.5 it misses plus 0.1 cell
+    depth = np.full((20, 60), 2.0)
+    want = np.zeros(depth.shape, dtype=bool)
+    want[8:10, 2:58] = True  # rows 8, 9: y = 11.5, 10.5
+    want[7, 30] = True  # (30.5, 12.5)
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0, boundary=want)
+    xy = np.column_stack([np.arange(2.0, 58.01, 0.5), np.full(113, 10.0)])
+    kind = np.full(len(xy), LINE, dtype=np.int8)
+    assert not swept(survey, xy)[7, 30] and swept(survey, xy)[8:10, 2:58].all()
+    bent, bumps = nudge(survey, survey.station_water, xy, kind, 2.0, 0.5)
+    assert bumps == 1 and swept(survey, bent.xy)[want].all()
+    lift = bent.xy[:, 1] - 10.0
+    assert lift.max() == pytest.approx(0.6) and bent.xy[np.argmax(lift), 0] == pytest.approx(30.5)
+    w = math.pi * math.sqrt(1.0 * 2.0 / (2 * 0.5))  # half width π·√(max(miss, 1 cell)·ρ / (2·½)) = π√2
+    far = np.abs(bent.xy[:, 0] - 30.5) >= w
+    assert np.abs(lift[far]).max() < 1e-12 and np.abs(lift[np.abs(bent.xy[:, 0] - 30.5) < w - 0.5]).min() > 0
+    # samples are added only inside the bump (where it would stretch a chord beyond the 0.5 spacing)
+    assert np.all(bent.source[far & (np.abs(bent.xy[:, 0] - 30.5) > w + 0.5)] >= 0)
+    assert np.array_equal(
+        bent.xy[bent.source >= 0][far[bent.source >= 0]], xy[bent.source[bent.source >= 0]][far[bent.source >= 0]]
+    )
+    assert polyline.bend_radii(bent.xy).min() >= 2.0 and np.hypot(*np.diff(bent.xy, axis=0).T).max() <= 0.5

@@ -1,9 +1,11 @@
 """The order in which the survey lines are driven, and in which direction each.
 
 One travelling-salesman tour (fast-tsp) over both ends of every line: the two ends of a
-line are joined at no cost and every other leg costs its straight-line length, plus up to
-two turning radii for the turn it needs (none when the boat carries on in the direction it
-left the last line, 2ρ when it must come about; symmetric, as a Dubins length is), plus a
+line are joined at no cost and every leg to one of an end's ``NEAR_ENDS`` nearest ends
+costs its Dubins length, so the tour can skip to a line further off where turning onto the
+next one would take a loop; every other leg costs its straight-line length plus up to two
+turning radii for the turn it needs (none when the boat carries on in the direction it left
+the last line, 2ρ when it must come about; symmetric, as a Dubins length is), plus a
 constant, so the tour takes each line whole and the constant does not change which tour
 is best. The start (dock) and a free end for an open route are two more nodes. Lines of a
 cell are neighbours, so cells come out as runs, ordered from the start.
@@ -15,10 +17,28 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
+from lakecover_planner.core.lines.dubins import shortest_length
 from lakecover_planner.core.route import default_budget
 
 SCALE = 30_000  # the longest straight leg, in the solver's uint16 units
 JOIN = 30_000  # added to every leg that is not a line itself
+NEAR_ENDS = 10  # line ends joined at their true Dubins length (the rest: straight length + up to 2ρ)
+
+
+def _dubins_near(d: NDArray[np.float64], pts: NDArray[np.float64], out: NDArray[np.float64], radius: float) -> None:
+    """Put the true Dubins length into ``d`` for each end's ``NEAR_ENDS`` nearest other ends:
+    leaving end x along out_x, entering end y against out_y (the same length both ways round,
+    as a Dubins path driven backwards is one from y to x). Next to a line, where the straight
+    estimate is worst (a turn onto a line closer than 2ρ takes a loop), the tour sees the cost."""
+    n = len(pts)
+    if n < 3:
+        return
+    yaw = np.arctan2(out[:, 1], out[:, 0])
+    near = np.argsort(cdist(pts, pts), axis=1)[:, 1 : NEAR_ENDS + 2]
+    pairs = {(min(x, int(y)), max(x, int(y))) for x in range(n) for y in near[x] if x // 2 != y // 2}
+    for x, y in pairs:
+        a = (float(pts[x, 0]), float(pts[x, 1]), float(yaw[x]))
+        d[x, y] = d[y, x] = shortest_length(a, (float(pts[y, 0]), float(pts[y, 1]), float(yaw[y] + np.pi)), radius)
 
 
 def order_lines(
@@ -32,6 +52,7 @@ def order_lines(
     pts = ends.reshape(-1, 2)
     out = outward.reshape(-1, 2)
     d = cdist(pts, pts) + turn_radius * (1.0 + out @ out.T)  # leaving x along out_x, entering y against out_y
+    _dubins_near(d, pts, out, turn_radius)
     if start is not None:
         home = np.asarray(start, dtype=np.float64)[None, :]
         d = np.block([[d, cdist(pts, home)], [cdist(home, pts), np.zeros((1, 1))]])

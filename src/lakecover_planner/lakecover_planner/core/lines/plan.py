@@ -18,19 +18,24 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 from scipy.spatial import cKDTree
+from scipy.spatial.distance import cdist
 
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
 from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.dubins import shortest_length
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines
+from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines, via_headings
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
 REPAIR_ROUNDS = 2
+INSERT_TURN_RADII = 2.0  # a turn passes over a repair point if that costs at most this many ρ more ...
+INSERT_FOOTPRINTS = 1.0  # ... plus this many of the largest footprint radius (the shorter plan is kept)
+NEAR_TURNS = 3  # turns costed for each repair point
 RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
 LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
@@ -213,14 +218,40 @@ def _drive_and_repair(
     """The drivable path through the lines, with repair runs to any holiday it leaves."""
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
+    before = holidays(survey, swept(survey, drv.drive.arrays()[0]))
+    seen = _nudged(survey, drv, rho, step, say)
+    tries = [(drv, seen)]
+    if survey.surveyed.sum() <= LARGE_PLAN_CELLS:
+        limit = INSERT_TURN_RADII * rho + INSERT_FOOTPRINTS * survey.r_max
+        via = repairs_on_the_way(drv.joins, repair_points(survey, seen), rho, limit)
+        if via:
+            say(f'{len(via)} repair points passed over in turns')
+            again = drive_lines(survey, cells, start, rho, step, closed=False, via=via)
+            tries.append((again, _nudged(survey, again, rho, step, say)))
+    best: tuple[Driver, NDArray[np.bool_]] | None = None
+    for got, got_seen in tries:
+        got_seen = _repair_runs(survey, got, got_seen, say)
+        if best is None or got.drive.length() < best[0].drive.length():
+            best = (got, got_seen)
+    assert best is not None
+    drv, seen = best
+    return drv, seen, before
+
+
+def _nudged(survey: Survey, drv: Driver, rho: float, step: float, say: Callable[[str], None]) -> NDArray[np.bool_]:
+    """Nudge the drive's lines toward the small holidays it leaves (:mod:`.nudge`); the cells seen then."""
     xy, _, kind, _ = drv.drive.arrays()
-    before = holidays(survey, swept(survey, xy))
-    if before:
-        bent, bumps = nudge(survey, drv.nav, xy, kind, rho, step)
-        say(f'{len(before)} holidays: {bumps} lines nudged toward them')
-        drv.drive.bend(bent.xy, bent.source, 'nudge')
-        xy = bent.xy
-    seen = swept(survey, xy)
+    if not holidays(survey, swept(survey, xy)):
+        return swept(survey, xy)
+    bent, bumps = nudge(survey, drv.nav, xy, kind, rho, step)
+    say(f'{bumps} nudges of lines toward holidays')
+    drv.drive.bend(bent.xy, bent.source, 'nudge')
+    return swept(survey, bent.xy)
+
+
+def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Callable[[str], None]) -> NDArray[np.bool_]:
+    """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds);
+    returns the cells seen after them."""
     for _ in range(REPAIR_ROUNDS):
         pts = repair_points(survey, seen)
         if len(pts) == 0:
@@ -233,7 +264,34 @@ def _drive_and_repair(
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
             drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]), free_heading=True)
         seen = swept(survey, drv.drive.arrays()[0])
-    return drv, seen, before
+    return seen
+
+
+def repairs_on_the_way(
+    joins: list[tuple[NDArray[np.float64], NDArray[np.float64]]], pts: NDArray[np.float64], rho: float, limit: float
+) -> dict[int, NDArray[np.float64]]:
+    """Repair points that a turn can pass over for at most ``limit`` more (Dubins) length, at
+    most one per turn: each point is costed on the ``NEAR_TURNS`` turns whose straight-line
+    detour is least, and the cheapest point-turn pairs are taken first."""
+    if not joins or len(pts) == 0:
+        return {}
+    e = np.array([j[0] for j in joins])
+    s = np.array([j[1] for j in joins])
+    detour = cdist(pts, e[:, :2]) + cdist(pts, s[:, :2]) - np.hypot(*(s[:, :2] - e[:, :2]).T)[None, :]
+    pairs = []
+    for i, js in enumerate(np.argsort(detour, axis=1)[:, :NEAR_TURNS]):
+        for j in js:
+            if detour[i, j] <= limit:
+                extra = via_headings(e[j], pts[i], s[j], rho)[0][0] - shortest_length(tuple(e[j]), tuple(s[j]), rho)
+                if extra <= limit:
+                    pairs.append((extra, i, int(j)))
+    out: dict[int, NDArray[np.float64]] = {}
+    used = np.zeros(len(pts), dtype=bool)
+    for _, i, j in sorted(pairs):
+        if not used[i] and j not in out:
+            out[j] = pts[i]
+            used[i] = True
+    return out
 
 
 def plan_lines_path(

@@ -21,13 +21,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.dubins import all_paths
+from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
 TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)  # line-end pull-backs tried for a turn, in turning radii
+TRIM_COST = 0.1  # a turn's cost counts this share of the line its pull-backs drop (their ends need repair)
 LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
 # parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
 # onto the next, transits (from the start, between cells, wherever a turn had to follow the water
@@ -113,6 +114,7 @@ class Driver:
         self.nav = survey.station_water if navigable is None else navigable
         self.drive = Drive(step)
         self.part = 'transit'  # what go_to's connections count as (see PARTS)
+        self.joins: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []  # (line end, next start) of each turn
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -212,8 +214,11 @@ def drive_lines(
     turn_radius: float,
     step: float,
     closed: bool = False,
+    via: dict[int, NDArray[np.float64]] | None = None,
 ) -> Driver:
-    """Order every cell's lines into one route from ``start`` and join them (see the module text)."""
+    """Order every cell's lines into one route from ``start`` and join them (see the module text);
+    ``via`` maps a turn's number (0: the one after the first line) to a point it is to pass over
+    (a repair point). The driver's ``joins`` are the poses each turn joins."""
     drv = Driver(survey, turn_radius, step)
     nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
@@ -234,7 +239,9 @@ def drive_lines(
                 drv.go_to(_start_pose(line))
             pending = line
         else:
-            pending = _join(drv, pending, line)
+            here = None if via is None else via.get(len(drv.joins))
+            drv.joins.append((_end_pose(pending), _start_pose(line)))
+            pending = _join(drv, pending, line, here)
     assert pending is not None
     drv.add_line(pending)
     if closed and start is not None:
@@ -265,9 +272,12 @@ def _moves(poly: NDArray[np.float64]) -> bool:
     return len(poly) > 1 and bool(np.any(poly[-1] != poly[0]) or len(poly) > 2)
 
 
-def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Drive the pending line and turn onto the next one, pulling both ends back if the turn
-    needs it; returns the next line as it will be driven (its start possibly moved in)."""
+def _join(
+    drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64], via: NDArray[np.float64] | None = None
+) -> NDArray[np.float64]:
+    """Drive the pending line and turn onto the next one (over the point ``via`` if given),
+    pulling both ends back if the turn needs it; returns the next line as it will be driven
+    (its start possibly moved in)."""
     l0, l1 = polyline.length(pending), polyline.length(nxt)
     best: tuple[float, NDArray[np.float64], NDArray[np.float64], tuple[NDArray[np.float64], float]] | None = None
     for trim in TRIMS:
@@ -276,9 +286,10 @@ def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -
             break
         end = polyline.cut(pending, 0.0, t) if t > 0 else pending
         begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
-        got = drv.dubins(_end_pose(end), _start_pose(begin))
-        if got is not None and (best is None or polyline.length(got[0][:, :2]) < best[0]):
-            best = (polyline.length(got[0][:, :2]), end, begin, got)
+        got = drv.dubins(_end_pose(end), _start_pose(begin)) if via is None else _turn_via(drv, end, via, begin)
+        cost = polyline.length(got[0][:, :2]) + TRIM_COST * 2 * t if got is not None else math.inf
+        if got is not None and (best is None or cost < best[0]):
+            best = (cost, end, begin, got)
     if best is not None:
         _, end, begin, got = best
         drv.add_line(end)
@@ -287,3 +298,33 @@ def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -
     drv.add_line(pending)
     drv.go_to(_start_pose(nxt))
     return nxt
+
+
+def _turn_via(
+    drv: Driver, end: NDArray[np.float64], via: NDArray[np.float64], begin: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], float] | None:
+    """The shortest turn from the end of one line over the point ``via`` onto the start of the
+    next whose two Dubins pieces stay on water (headings at the point as :func:`via_headings`)."""
+    p, q = _end_pose(end), _start_pose(begin)
+    for _, yaw in via_headings(p, via, q, drv.radius):
+        here = np.array([via[0], via[1], yaw])
+        first = drv.dubins(p, here)
+        second = drv.dubins(here, q) if first is not None else None
+        if first is not None and second is not None:
+            return np.vstack([first[0], second[0][1:]]), first[1] + second[1]
+    return None
+
+
+def via_headings(
+    p: NDArray[np.float64], via: NDArray[np.float64], q: NDArray[np.float64], radius: float
+) -> list[tuple[float, float]]:
+    """(Dubins length P → via → Q, heading at via), shortest first, for the headings tried at a
+    point passed on the way: ``HEADINGS`` directions, the one from P and the one on to Q."""
+    yaws = [2 * math.pi * k / HEADINGS for k in range(HEADINGS)]
+    yaws += [math.atan2(q[1] - via[1], q[0] - via[0]), math.atan2(via[1] - p[1], via[0] - p[0])]
+    a, b = (float(p[0]), float(p[1]), float(p[2])), (float(q[0]), float(q[1]), float(q[2]))
+    out = []
+    for y in yaws:
+        v = (float(via[0]), float(via[1]), y)
+        out.append((shortest_length(a, v, radius) + shortest_length(v, b, radius), y))
+    return sorted(out)

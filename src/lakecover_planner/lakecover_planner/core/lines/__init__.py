@@ -3,6 +3,7 @@
 ``decomposition`` (boustrophedon cells on a raster turned to the line direction), ``spacing``
 (line offsets whose swath edges meet), ``pattern`` (cells, a direction per cell, straight
 lines), ``rings`` (shore-following lines), ``dubins`` (turning-radius-limited connections),
-``order`` (the driving order), ``tour`` (lines joined into the drivable path), ``sweep``
+``order`` (the driving order), ``tour`` (lines joined into the drivable path), ``nudge``
+(lines bent toward small holidays), ``sweep``
 (coverage of the continuous sweep, holidays), ``polyline`` (helpers), ``plan`` (the pipeline).
 """

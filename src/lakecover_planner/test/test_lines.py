@@ -302,8 +302,8 @@ def test_a_nudge_bends_the_line_toward_a_cell_just_beyond_its_swath():
     xy = np.column_stack([np.arange(2.0, 58.01, 0.5), np.full(113, 10.0)])
     kind = np.full(len(xy), LINE, dtype=np.int8)
     assert not swept(survey, xy)[7, 30] and swept(survey, xy)[8:10, 2:58].all()
-    bent, bumps = nudge(survey, survey.station_water, xy, kind, 2.0, 0.5)
-    assert bumps == 1 and swept(survey, bent.xy)[want].all()
+    bent, bumps, seen = nudge(survey, survey.station_water, xy, kind, 2.0, 0.5)
+    assert bumps == 1 and swept(survey, bent.xy)[want].all() and np.array_equal(seen, swept(survey, bent.xy))
     lift = bent.xy[:, 1] - 10.0
     assert lift.max() == pytest.approx(0.6) and bent.xy[np.argmax(lift), 0] == pytest.approx(30.5)
     w = math.pi * math.sqrt(1.0 * 2.0 / (2 * 0.5))  # half width π·√(max(miss, 1 cell)·ρ / (2·½)) = π√2

@@ -21,7 +21,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.sweep import swept
+from lakecover_planner.core.lines.sweep import SAMPLES_PER_CELL, swept
 from lakecover_planner.core.lines.tour import LINE, chords_on_water
 from lakecover_planner.core.survey import Survey
 
@@ -52,24 +52,26 @@ def nudge(
     kind: NDArray[np.int8],
     radius: float,
     step: float,
-) -> tuple[Samples, int]:
+    seen: NDArray[np.bool_] | None = None,
+) -> tuple[Samples, int, NDArray[np.bool_]]:
     """The path (N×2, samples of ``kind`` at most ``step`` apart) with bumps on its survey lines
-    toward the small holidays it leaves, and how many bumps were made. Only samples on lines
-    move; where a bump stretches a chord beyond ``step`` a sample is added on the bump."""
+    toward the small holidays it leaves, how many bumps were made, and the cells the bent path
+    sees (``seen``: those the path sees now, if known). Only samples on lines move; where a bump
+    stretches a chord beyond ``step`` a sample is added on the bump."""
     path = Samples(np.array(xy, dtype=np.float64), np.asarray(kind).copy(), np.arange(len(xy)))
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    seen = swept(survey, path.xy) if seen is None else seen.copy()
     made = 0
     for _ in range(ROUNDS):
-        seen = swept(survey, path.xy)
         labels, n = ndimage.label(survey.surveyed & ~seen, structure=np.ones((3, 3), dtype=bool))
         if n == 0:
             break
-        dense, owner = polyline.densify(path.xy, cell / 4.0)
+        dense, owner = polyline.densify(path.xy, cell / SAMPLES_PER_CELL)
         at = polyline.arc_lengths(path.xy)[owner] + np.hypot(*(dense - path.xy[owner]).T)
         k = path.kind
         on_line = (k[owner] == LINE) & (k[np.minimum(owner + 1, len(k) - 1)] == LINE)
         trees = (_Near(dense, at), _Near(dense[on_line], at[on_line]))  # of the path as the round began
-        before = made
+        moved: list[NDArray[np.float64]] = []  # the bumped stretches, before and after
         for label, sl in enumerate(ndimage.find_objects(labels), start=1):
             rows, cols = np.nonzero(labels[sl] == label)
             if len(rows) > MAX_CELLS:
@@ -84,12 +86,20 @@ def nudge(
                     got = got or _bump(survey, nav, path, radius, cell, step, rows[left], cols[left], near)
                 if got is None:
                     break
-                path, a, b = got
-                seen |= swept(survey, path.xy[a:b], _box(survey, path.xy[a:b]))
+                old, (path, a, b) = path, got
+                moved += [old.xy[a : b - (len(path.xy) - len(old.xy))], path.xy[a:b]]
+                seen[tuple(_cells_seen(survey, path.xy[a:b], path.xy[a:b]))] = True
                 made += 1
-        if made == before:
+        if not moved:
             break
-    return path, made
+        # a bump can also take the line away from cells on its other side: judge those again
+        shape = survey.surveyed.shape
+        near = [np.ravel_multi_index(_cells_seen(survey, m, m, every=True), shape) for m in moved]
+        rows, cols = np.unravel_index(np.unique(np.concatenate(near)), shape)
+        seen[rows, cols] = False
+        hit = _cells_seen(survey, path.xy, path.xy, among=(rows, cols))
+        seen[tuple(hit)] = True
+    return path, made, seen
 
 
 class _Near:
@@ -113,14 +123,41 @@ def _subdivided(xy: NDArray[np.float64], part: NDArray[np.intp], halves: NDArray
     return pts[np.argsort(pos, kind='stable')]
 
 
-def _box(survey: Survey, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
-    """The grid cells within the largest footprint radius of the points' bounding box."""
+def _cells_seen(
+    survey: Survey,
+    near: NDArray[np.float64],
+    pts: NDArray[np.float64],
+    every: bool = False,
+    among: tuple[NDArray[np.intp], NDArray[np.intp]] | None = None,
+) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Rows and columns of the surveyed cells (``among`` them, else of those within the largest
+    footprint radius of the bounding box of ``near``) that the polyline ``pts`` sees, judged as
+    :func:`.sweep.swept` judges them (densified to a quarter cell); with ``every``, all the
+    candidate cells."""
     b = survey.bathy
-    lo, hi = pts.min(axis=0) - survey.r_max, pts.max(axis=0) + survey.r_max
-    r, c = b.cell_of(np.array([lo[0], hi[0]]), np.array([lo[1], hi[1]]))
-    out = np.zeros(survey.surveyed.shape, dtype=bool)
-    out[min(r) : max(r) + 1, min(c) : max(c) + 1] = True
-    return out
+    if among is None:
+        lo, hi = near.min(axis=0) - survey.r_max, near.max(axis=0) + survey.r_max
+        r, c = b.cell_of(np.array([lo[0], hi[0]]), np.array([lo[1], hi[1]]))
+        r0, c0 = int(min(r)), int(min(c))
+        rows, cols = np.nonzero(survey.surveyed[r0 : int(max(r)) + 1, c0 : int(max(c)) + 1])
+        rows, cols = rows + r0, cols + c0
+    else:
+        rows, cols = among
+    if every or len(rows) == 0:
+        return rows, cols
+    hit = _sees(survey, pts, rows, cols)
+    return rows[hit], cols[hit]
+
+
+def _sees(
+    survey: Survey, pts: NDArray[np.float64], rows: NDArray[np.intp], cols: NDArray[np.intp]
+) -> NDArray[np.bool_]:
+    """Which of the cells the polyline ``pts`` sees, judged as :func:`.sweep.swept` judges them
+    (the polyline densified to a quarter cell), without a grid-sized mask."""
+    b = survey.bathy
+    dense = polyline.densify(pts, min(abs(b.dx), abs(b.dy)) / SAMPLES_PER_CELL)[0]
+    d, _ = cKDTree(dense).query(b.centres(rows, cols), distance_upper_bound=survey.r_max * (1 + 1e-9))
+    return d <= survey.radius[rows, cols] * (1.0 + 1e-9)
 
 
 def _bump(
@@ -156,8 +193,6 @@ def _bump(
     k = int(np.searchsorted(lines, i, side='right')) - 1  # the run of line samples [lines[k], lines[k + 1])
     first, last = int(lines[k]), int(lines[k + 1]) - 1
     target, r_cell = centres[worst], float(survey.radius[rows[worst], cols[worst]])
-    mask = np.zeros(survey.surveyed.shape, dtype=bool)
-    mask[rows[worst], cols[worst]] = True
     spacing = float(np.median(np.diff(s)))
     for widen in WIDEN:
         miss_here = float(dist[worst]) - r_cell
@@ -190,7 +225,7 @@ def _bump(
             continue
         if not chords_on_water(survey, nav, new_xy[a:b]).all():
             continue
-        if not swept(survey, new_xy[a:b], mask)[rows[worst], cols[worst]]:
+        if not _sees(survey, new_xy[a:b], rows[worst : worst + 1], cols[worst : worst + 1])[0]:
             continue
         whole = pos == np.floor(pos)
         src = np.full(len(pos), -1, dtype=np.intp)

@@ -218,8 +218,9 @@ def _drive_and_repair(
     """The drivable path through the lines, with repair runs to any holiday it leaves."""
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
-    before = holidays(survey, swept(survey, drv.drive.arrays()[0]))
-    seen = _nudged(survey, drv, rho, step, say)
+    seen = swept(survey, drv.drive.arrays()[0])
+    before = holidays(survey, seen)
+    seen = _nudged(survey, drv, seen, rho, step, say)
     tries = [(drv, seen)]
     if survey.surveyed.sum() <= LARGE_PLAN_CELLS:
         limit = INSERT_TURN_RADII * rho + INSERT_FOOTPRINTS * survey.r_max
@@ -227,7 +228,7 @@ def _drive_and_repair(
         if via:
             say(f'{len(via)} repair points passed over in turns')
             again = drive_lines(survey, cells, start, rho, step, closed=False, via=via)
-            tries.append((again, _nudged(survey, again, rho, step, say)))
+            tries.append((again, _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)))
     best: tuple[Driver, NDArray[np.bool_]] | None = None
     for got, got_seen in tries:
         got_seen = _repair_runs(survey, got, got_seen, say)
@@ -238,15 +239,18 @@ def _drive_and_repair(
     return drv, seen, before
 
 
-def _nudged(survey: Survey, drv: Driver, rho: float, step: float, say: Callable[[str], None]) -> NDArray[np.bool_]:
-    """Nudge the drive's lines toward the small holidays it leaves (:mod:`.nudge`); the cells seen then."""
+def _nudged(
+    survey: Survey, drv: Driver, seen: NDArray[np.bool_], rho: float, step: float, say: Callable[[str], None]
+) -> NDArray[np.bool_]:
+    """Nudge the drive's lines toward the small holidays it leaves (:mod:`.nudge`); ``seen``: the
+    cells the drive sees. Returns the cells seen then."""
+    if not (survey.surveyed & ~seen).any():
+        return seen
     xy, _, kind, _ = drv.drive.arrays()
-    if not holidays(survey, swept(survey, xy)):
-        return swept(survey, xy)
-    bent, bumps = nudge(survey, drv.nav, xy, kind, rho, step)
+    bent, bumps, seen = nudge(survey, drv.nav, xy, kind, rho, step, seen)
     say(f'{bumps} nudges of lines toward holidays')
     drv.drive.bend(bent.xy, bent.source, 'nudge')
-    return swept(survey, bent.xy)
+    return seen
 
 
 def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Callable[[str], None]) -> NDArray[np.bool_]:

@@ -145,6 +145,17 @@ def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(
     assert rep['survey_time_s'] == pytest.approx(rep['path_length'] / 1.5)
     # every bend of the path is at least the turning radius, except at the corners it counts as sharp
     assert rep['min_turn_radius_away_from_sharp_corners'] >= 3.0 * (1 - 1e-6)
+    # the lines reported are the ones driven: the ends of each, and every vertex of one bent by a
+    # nudge, are samples of the path (whose waypoints include every line end)
+    from scipy.spatial import cKDTree
+
+    on_path = cKDTree(plan.path)
+    for poly in plan.lines:
+        assert on_path.query(poly if len(poly) > 2 else poly[[0, -1]])[0].max() < 1e-9
+    assert on_path.query(np.array([p[-1] for p in plan.lines]))[1].tolist() == sorted(
+        on_path.query(np.array([p[-1] for p in plan.lines]))[1].tolist()
+    )
+    assert np.all(plan.waypoint[on_path.query(np.array([p[-1] for p in plan.lines]))[1]])
 
 
 def test_sweep_evaluator_agrees_with_a_hand_computed_sweep():

@@ -249,7 +249,7 @@ def _nudged(
     xy, _, kind, _ = drv.drive.arrays()
     bent, bumps, seen = nudge(survey, drv.nav, xy, kind, rho, step, seen)
     say(f'{bumps} nudges of lines toward holidays')
-    drv.drive.bend(bent.xy, bent.source, 'nudge')
+    drv.drive.bend(bent.xy, bent.source, 'nudge', max(1, round(0.5 * rho / step)))
     return seen
 
 

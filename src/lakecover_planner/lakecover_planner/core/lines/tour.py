@@ -5,10 +5,10 @@ The order and direction of the lines comes from :mod:`.order`. Each turn is trie
 line ends pulled back by each of ``TRIMS`` turning radii (a pulled-back end lets a sharp
 bend become a fillet, and a turn at a shore stay on water), keeping the shortest turn that
 stays on navigable water, trying every Dubins word, not just the shortest, so a turn may go
-the other way round (the line length a pull-back drops is not counted as saved: the end it
-leaves unseen costs a repair run); failing all of them the boat follows the shortest water path
-(passage), with Dubins pieces between its pass points where they stay on water and straight
-legs, whose corners are counted as sharp, where not.
+the other way round (a pull-back costs ``TRIM_COST`` of the line it drops rather than saving
+it: the end it leaves unseen costs a nudge or a repair run); failing all of them the boat
+follows the shortest water path (passage), with Dubins pieces between its pass points where
+they stay on water and straight legs, whose corners are counted as sharp, where not.
 """
 
 from __future__ import annotations
@@ -62,11 +62,12 @@ class Drive:
             self.kind.append(np.full(len(poses), kind, dtype=np.int8))
             self.waypoint.append(waypoints)
 
-    def bend(self, xy: NDArray[np.float64], source: NDArray[np.intp], part: str) -> None:
+    def bend(self, xy: NDArray[np.float64], source: NDArray[np.intp], part: str, every: int) -> None:
         """Take the path samples ``xy`` for the ones driven so far (``source``: for each, the index
         in :meth:`arrays` of the sample it moved from, −1 for one added, which joins the next
         sample's piece): headings follow the new chords, a survey line whose samples moved is that
-        polyline now, and the length gained counts as ``part``."""
+        polyline now, with a waypoint every ``every`` samples as a bent line has (so a mission
+        follows the bend), and the length gained counts as ``part``."""
         gained = polyline.length(xy) - polyline.length(np.vstack(self.xy))
         sizes = [len(c) for c in self.xy]
         piece = np.repeat(np.arange(len(sizes)), sizes)
@@ -90,6 +91,8 @@ class Drive:
             self.waypoint[j] = np.where(src[at] >= 0, wp[np.maximum(src[at], 0)], False)
             if self.kind[j][0] == LINE:
                 self.lines[line] = whole
+                self.waypoint[j][::every] = True
+                self.waypoint[j][-1] = True
         self.parts[part] = self.parts.get(part, 0.0) + gained
 
     def length(self) -> float:

@@ -3,10 +3,12 @@ turns that keep to navigable water, sampled at a set spacing.
 
 The order and direction of the lines comes from :mod:`.order`. Each turn is tried with both
 line ends pulled back by each of ``TRIMS`` turning radii (a pulled-back end lets a sharp
-bend become a fillet, and a turn at a shore stay on water), keeping the shortest that stays
-on navigable water; failing all of them the boat follows the shortest water path
-(passage), with Dubins pieces between its pass points where they stay on water and straight
-legs, whose corners are counted as sharp, where not.
+bend become a fillet, and a turn at a shore stay on water), keeping the shortest turn that
+stays on navigable water, trying every Dubins word, not just the shortest, so a turn may go
+the other way round (a pull-back costs ``TRIM_COST`` of the line it drops rather than saving
+it: the end it leaves unseen costs a nudge or a repair run); failing all of them the boat
+follows the shortest water path (passage), with Dubins pieces between its pass points where
+they stay on water and straight legs, whose corners are counted as sharp, where not.
 """
 
 from __future__ import annotations
@@ -19,14 +21,19 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.dubins import shortest_path
+from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
-TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0)  # line-end pull-backs tried for a turn, in turning radii (shortest kept)
+TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)  # line-end pull-backs tried for a turn, in turning radii
+TRIM_COST = 0.1  # a turn's cost counts this share of the line its pull-backs drop (their ends need repair)
 LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
+# parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
+# onto the next, transits (from the start, between cells, wherever a turn had to follow the water
+# path), repair runs to holidays and the length nudges add (see nudge)
+PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
 
 
@@ -42,15 +49,51 @@ class Drive:
     turning_length: float = 0.0  # on the turning circles
     sharp_corners: int = 0  # corners where no Dubins piece stayed on water
     lines: list[NDArray[np.float64]] = field(default_factory=list)  # survey lines as driven (polylines)
+    parts: dict[str, float] = field(default_factory=dict)  # path length by part (see PARTS)
 
-    def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_]) -> None:
+    def add(self, poses: NDArray[np.float64], kind: int, waypoints: NDArray[np.bool_], part: str = 'turn') -> None:
         if self.xy:
             poses, waypoints = poses[1:], waypoints[1:]  # the first pose repeats the last one added
         if len(poses):
+            gap = float(np.hypot(*(poses[0, :2] - self.xy[-1][-1]))) if self.xy else 0.0
+            self.parts[part] = self.parts.get(part, 0.0) + gap + polyline.length(poses[:, :2])
             self.xy.append(poses[:, :2])
             self.yaw.append(poses[:, 2])
             self.kind.append(np.full(len(poses), kind, dtype=np.int8))
             self.waypoint.append(waypoints)
+
+    def bend(self, xy: NDArray[np.float64], source: NDArray[np.intp], part: str, every: int) -> None:
+        """Take the path samples ``xy`` for the ones driven so far (``source``: for each, the index
+        in :meth:`arrays` of the sample it moved from, −1 for one added, which joins the next
+        sample's piece): headings follow the new chords, a survey line whose samples moved is that
+        polyline now, with a waypoint every ``every`` samples as a bent line has (so a mission
+        follows the bend), and the length gained counts as ``part``."""
+        gained = polyline.length(xy) - polyline.length(np.vstack(self.xy))
+        sizes = [len(c) for c in self.xy]
+        piece = np.repeat(np.arange(len(sizes)), sizes)
+        wp = np.concatenate(self.waypoint)
+        src = np.asarray(source)
+        nxt = np.minimum.accumulate(np.where(src >= 0, src, len(piece))[::-1])[::-1]  # the next kept sample
+        owner = piece[np.minimum(nxt, len(piece) - 1)]
+        line = -1
+        for j in range(len(sizes)):
+            line += int(self.kind[j][0] == LINE)
+            at = np.flatnonzero(owner == j)
+            new = xy[at]
+            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+                continue
+            whole = np.vstack([self.xy[j - 1][-1:], new]) if j else new
+            d = np.diff(whole, axis=0)
+            yaw = np.arctan2(d[:, 1], d[:, 0])
+            self.yaw[j] = yaw if j else np.concatenate([yaw[:1], yaw])
+            self.xy[j] = new
+            self.kind[j] = np.full(len(new), self.kind[j][0], dtype=np.int8)
+            self.waypoint[j] = np.where(src[at] >= 0, wp[np.maximum(src[at], 0)], False)
+            if self.kind[j][0] == LINE:
+                self.lines[line] = whole
+                self.waypoint[j][::every] = True
+                self.waypoint[j][-1] = True
+        self.parts[part] = self.parts.get(part, 0.0) + gained
 
     def length(self) -> float:
         """Length of the path so far (grid units)."""
@@ -73,18 +116,21 @@ class Driver:
         self.radius = turn_radius
         self.nav = survey.station_water if navigable is None else navigable
         self.drive = Drive(step)
+        self.part = 'transit'  # what go_to's connections count as (see PARTS)
+        self.joins: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []  # (line end, next start) of each turn
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
         return bool(chords_on_water(self.survey, self.nav, poses[:, :2]).all())
 
     def dubins(self, p: NDArray[np.float64], q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
-        """Sampled Dubins poses P→Q and their turning length, or None if they leave the water."""
-        path = shortest_path(tuple(p), tuple(q), self.radius)
-        poses = path.sample(self.drive.step)
-        if not self.clear(poses):
-            return None
-        return poses, path.turning_length
+        """Sampled Dubins poses P→Q and their turning length: the shortest word that stays on
+        water (the others turn the other way or loop), or None if every one leaves it."""
+        for path in all_paths(tuple(p), tuple(q), self.radius):
+            poses = path.sample(self.drive.step)
+            if self.clear(poses):
+                return poses, path.turning_length
+        return None
 
     def straight(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> NDArray[np.float64]:
         """Poses along A→B every step, facing along it."""
@@ -94,12 +140,12 @@ class Driver:
         xy = a[None, :2] + t * (b[:2] - a[:2])[None, :]
         return np.column_stack([xy, np.full(n + 1, yaw)])
 
-    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN) -> None:
+    def add_turn(self, poses: NDArray[np.float64], turning: float, kind: int = TURN, part: str | None = None) -> None:
         every = max(1, round(0.5 * self.radius / self.drive.step))
         wp = np.zeros(len(poses), dtype=bool)
         wp[::every] = True
         wp[-1] = True
-        self.drive.add(poses, kind, wp)
+        self.drive.add(poses, kind, wp, part or self.part)
         self.drive.turning_length += turning
 
     def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
@@ -146,7 +192,7 @@ class Driver:
         if len(poly) > 2:
             wp[:: max(1, round(0.5 * self.radius / self.drive.step))] = True
         wp[[0, -1]] = True
-        self.drive.add(np.column_stack([pts, yaw]), LINE, wp)
+        self.drive.add(np.column_stack([pts, yaw]), LINE, wp, 'ring' if len(poly) > 2 else 'line')
         self.drive.lines.append(np.asarray(poly, dtype=np.float64))
 
 
@@ -171,8 +217,11 @@ def drive_lines(
     turn_radius: float,
     step: float,
     closed: bool = False,
+    via: dict[int, NDArray[np.float64]] | None = None,
 ) -> Driver:
-    """Order every cell's lines into one route from ``start`` and join them (see the module text)."""
+    """Order every cell's lines into one route from ``start`` and join them (see the module text);
+    ``via`` maps a turn's number (0: the one after the first line) to a point it is to pass over
+    (a repair point). The driver's ``joins`` are the poses each turn joins."""
     drv = Driver(survey, turn_radius, step)
     nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
@@ -189,11 +238,13 @@ def drive_lines(
             if start is not None:
                 here = np.asarray(start, dtype=np.float64)
                 first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
-                drv.drive.add(first[None, :], TURN, np.array([True]))
+                drv.drive.add(first[None, :], TURN, np.array([True]), 'transit')
                 drv.go_to(_start_pose(line))
             pending = line
         else:
-            pending = _join(drv, pending, line)
+            here = None if via is None else via.get(len(drv.joins))
+            drv.joins.append((_end_pose(pending), _start_pose(line)))
+            pending = _join(drv, pending, line, here)
     assert pending is not None
     drv.add_line(pending)
     if closed and start is not None:
@@ -224,9 +275,12 @@ def _moves(poly: NDArray[np.float64]) -> bool:
     return len(poly) > 1 and bool(np.any(poly[-1] != poly[0]) or len(poly) > 2)
 
 
-def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Drive the pending line and turn onto the next one, pulling both ends back if the turn
-    needs it; returns the next line as it will be driven (its start possibly moved in)."""
+def _join(
+    drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64], via: NDArray[np.float64] | None = None
+) -> NDArray[np.float64]:
+    """Drive the pending line and turn onto the next one (over the point ``via`` if given),
+    pulling both ends back if the turn needs it; returns the next line as it will be driven
+    (its start possibly moved in)."""
     l0, l1 = polyline.length(pending), polyline.length(nxt)
     best: tuple[float, NDArray[np.float64], NDArray[np.float64], tuple[NDArray[np.float64], float]] | None = None
     for trim in TRIMS:
@@ -235,14 +289,45 @@ def _join(drv: Driver, pending: NDArray[np.float64], nxt: NDArray[np.float64]) -
             break
         end = polyline.cut(pending, 0.0, t) if t > 0 else pending
         begin = polyline.cut(nxt, t, 0.0) if t > 0 else nxt
-        got = drv.dubins(_end_pose(end), _start_pose(begin))
-        if got is not None and (best is None or polyline.length(got[0][:, :2]) - 2 * t < best[0]):
-            best = (polyline.length(got[0][:, :2]) - 2 * t, end, begin, got)
+        got = drv.dubins(_end_pose(end), _start_pose(begin)) if via is None else _turn_via(drv, end, via, begin)
+        cost = polyline.length(got[0][:, :2]) + TRIM_COST * 2 * t if got is not None else math.inf
+        if got is not None and (best is None or cost < best[0]):
+            best = (cost, end, begin, got)
     if best is not None:
         _, end, begin, got = best
         drv.add_line(end)
-        drv.add_turn(*got)
+        drv.add_turn(*got, part='turn')
         return begin
     drv.add_line(pending)
     drv.go_to(_start_pose(nxt))
     return nxt
+
+
+def _turn_via(
+    drv: Driver, end: NDArray[np.float64], via: NDArray[np.float64], begin: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], float] | None:
+    """The shortest turn from the end of one line over the point ``via`` onto the start of the
+    next whose two Dubins pieces stay on water (headings at the point as :func:`via_headings`)."""
+    p, q = _end_pose(end), _start_pose(begin)
+    for _, yaw in via_headings(p, via, q, drv.radius):
+        here = np.array([via[0], via[1], yaw])
+        first = drv.dubins(p, here)
+        second = drv.dubins(here, q) if first is not None else None
+        if first is not None and second is not None:
+            return np.vstack([first[0], second[0][1:]]), first[1] + second[1]
+    return None
+
+
+def via_headings(
+    p: NDArray[np.float64], via: NDArray[np.float64], q: NDArray[np.float64], radius: float
+) -> list[tuple[float, float]]:
+    """(Dubins length P → via → Q, heading at via), shortest first, for the headings tried at a
+    point passed on the way: ``HEADINGS`` directions, the one from P and the one on to Q."""
+    yaws = [2 * math.pi * k / HEADINGS for k in range(HEADINGS)]
+    yaws += [math.atan2(q[1] - via[1], q[0] - via[0]), math.atan2(via[1] - p[1], via[0] - p[0])]
+    a, b = (float(p[0]), float(p[1]), float(p[2])), (float(q[0]), float(q[1]), float(q[2]))
+    out = []
+    for y in yaws:
+        v = (float(via[0]), float(via[1]), y)
+        out.append((shortest_length(a, v, radius) + shortest_length(v, b, radius), y))
+    return sorted(out)

@@ -233,3 +233,15 @@ def test_a_transit_past_a_later_station_skips_nothing(flat_lake):
     s = p.summary()
     assert (s.visited, s.passed, s.skipped, s.pending) == (4, 0, 0, 0)
     assert seen_cells(p) == disc(*a) | disc(*b) | disc(*c) | disc(*d)
+
+
+def test_a_scattered_rest_in_lines_mode_is_run_to_from_the_boat(flat_lake):
+    path, datum, _ = flat_lake
+    p, _ = start(path, datum, [(2.5, 2.5), (37.5, 2.5)], mode='lines', turn_radius=2.0)
+    p.counts[:] = 1
+    for row, col in ((5, 5), (20, 30), (35, 12)):  # three lone cells: no survey line fits
+        p.counts[row, col] = 0
+    p.position = (ORIGIN[0] + 20.0, ORIGIN[1] + 20.0)
+    plan = p.replan()
+    assert len(plan.lines) == 0 and plan.coverage.unseen_cells == 0
+    assert plan.grid_route[0] == pytest.approx(p.position)

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
@@ -245,7 +246,11 @@ def drive_lines(
             here = None if via is None else via.get(len(drv.joins))
             drv.joins.append((_end_pose(pending), _start_pose(line)))
             pending = _join(drv, pending, line, here)
-    assert pending is not None
+    if pending is None:  # nothing wide enough for a line (a replan's scattered rest): repair runs see it
+        if start is None:
+            raise LakecoverError('no survey line fits the area and there is no start to run to it from: give a start')
+        drv.drive.add(np.array([[*start, 0.0]]), TURN, np.array([True]), 'transit')
+        return drv
     drv.add_line(pending)
     if closed and start is not None:
         home = np.asarray(start, dtype=np.float64)

@@ -72,7 +72,8 @@ def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
         assert got['fraction_seen'] == pytest.approx(want.fraction_seen, abs=1e-6)
         grid = np.asarray(seen[-1].data, dtype=np.int8)
         assert int((grid > 0).sum()) > 0 and int((grid == -1).sum()) > 0  # seen cells; no lakebed elsewhere
-        assert path_poses(remaining[-1]) == pytest.approx(offline.remaining())
+        live = [(p.x, p.y, p.yaw) for p in path_poses(remaining[-1])]
+        assert live == [pytest.approx((p.x, p.y, p.yaw), abs=1e-9) for p in offline.remaining()]
 
 
 def test_trigger_replans_the_unseen_rest(offline):

@@ -8,8 +8,9 @@
    current, GPS dropout and outage) in closed loop with both drivers and the monitor; its
    progress; the rest replanned and driven (the buoy still moored, kept out of) until every
    surveyed cell of the area is seen, only cells under the buoy's keep-out are left, or four
-   replans have been tried. In station mode and in lines mode. Prints boat time against the
-   plan's estimate.
+   replans have been tried. In station mode, in lines mode, and in lines mode cut short after
+   60 s (a flat battery: the rest replanned as lines). Prints boat time against the plan's
+   estimate.
 
     .venv/bin/python bench/bench_progress.py
 """
@@ -99,7 +100,9 @@ def lake_progress() -> None:
     print(f'seen + the rest covers {100 * float((p.seen() | planned)[p.survey.surveyed].mean()):.2f} % of the lakebed')
 
 
-def drive_to_the_end(mode: str) -> None:
+def drive_to_the_end(mode: str, cut: float | None = None) -> None:
+    """Drive the sample drive in ``mode`` (cut short after ``cut`` s if given: the battery), then
+    replan and drive the rest until it is all seen."""
     sample = DRIVES[mode]
     progress = Progress({**sample.plan_options, 'dwell_tolerance': 2.0})
 
@@ -108,11 +111,12 @@ def drive_to_the_end(mode: str) -> None:
             apply(progress, BagMessage(out.topic, out.msg.__msgtype__, out.stamp, out.msg))
 
     t = time.perf_counter()
-    first = simulate(sample, on_output=on_output)
+    first = simulate(sample, on_output=on_output, **({} if cut is None else {'max_time': cut}))
     boat, estimate = first.track.duration, first.plan.survey_time_s
     s = progress.summary()
     print(
-        f'\nsimulated drive in {mode} mode ({first.plan.summary()}; buoy on leg {sample.buoy_leg}): '
+        f'\nsimulated drive in {mode} mode ({first.plan.summary()}; buoy on leg {sample.buoy_leg}'
+        f'{"" if cut is None else f"; cut short after {cut:.0f} s"}): '
         f"{boat:.0f} s of boat time against the plan's {estimate:.0f} s; {100 * s.fraction_seen:.2f} % seen, "
         f'{s.skipped} waypoints skipped ({time.perf_counter() - t:.0f} s to simulate)'
     )
@@ -153,3 +157,4 @@ if __name__ == '__main__':
     lake_progress()
     drive_to_the_end('stations')
     drive_to_the_end('lines')
+    drive_to_the_end('lines', cut=60.0)

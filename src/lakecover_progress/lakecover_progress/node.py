@@ -27,7 +27,7 @@ from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import Pose2D, fix_fields, path_poses
 from lakecover_progress.core.mapgrid import MapGrid
-from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress, replan_rest
+from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
 from lakecover_progress.messages import (
     DATUM_TOPIC,
     FIX_TOPIC,
@@ -122,11 +122,8 @@ class ProgressNode(Node):
             self._replanning = True
         try:
             with self._lock:
-                p = self._progress
-                if p.position is None or p.frames is None:
-                    raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-                args = (p.survey, p.replan_options(), p.frames, p.position, p.seen(), None, p.pending_stations())
-            plan = replan_rest(*args)
+                request = self._progress.replan_request()
+            plan = request.run()
         except LakecoverError as exc:
             return False, str(exc)
         finally:
@@ -135,10 +132,8 @@ class ProgressNode(Node):
         poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
         with self._lock:
             self._progress.on_path(poses)
-        rep = plan.report()
-        text = (
-            f'replanned {rep["surveyed_cells"]} unseen cells: {rep["stations"]} stations, {rep["survey_time_s"]:.0f} s'
-        )
+        text = f'replanned {plan.coverage.surveyed_cells} unseen cells: {plan.summary()}, {plan.survey_time_s:.0f} s'
+
         self.get_logger().info(text)
         self._publish()
         return True, text

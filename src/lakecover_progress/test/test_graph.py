@@ -93,3 +93,30 @@ def test_trigger_replans_the_unseen_rest(offline):
         stations = frames.map_to_grid([p.x for p in poses[1:]], [p.y for p in poses[1:]])
         covered = offline.seen() | (seen_counts(offline.survey, stations) > 0)
         assert covered[offline.survey.surveyed].all()
+
+
+def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
+    from lakecover_planner.core.lines.sweep import swept
+
+    params = {**PARAMS, 'mode': 'lines', 'turn_radius': 4.0}
+    offline = Progress(params)
+    t0 = None
+    for m in read_bag(DECODED, TOPICS):
+        t0 = m.stamp if t0 is None and m.topic == '/gps/fix' else t0
+        if t0 is None or m.stamp - t0 <= SECONDS * 1e9:
+            apply(offline, m)
+    node_params = {**params, 'replan_on_skip': False, 'publish_period': 0.2}
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=node_params) as node:
+        remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
+        progress = play_drive(probe, node)
+        assert json.loads(progress[-1].data)['seen_cells'] == offline.summary().seen_cells
+        before = len(remaining)
+        answer = probe.call(Trigger, '/lakecover_progress/replan', Trigger.Request(), timeout=60.0)
+        assert answer.success and 'survey lines' in answer.message, answer.message
+        assert probe.spin_until(lambda: len(remaining) > before), node.output
+        poses = path_poses(remaining[-1])
+        frames = offline.frames
+        assert math.dist((poses[0].x, poses[0].y), frames.grid_to_map(*offline.position)[0]) < 0.01
+        path = frames.map_to_grid([p.x for p in poses], [p.y for p in poses])
+        covered = offline.seen() | swept(offline.survey, path)
+        assert covered[offline.survey.surveyed].all()

@@ -317,24 +317,24 @@ class Progress:
 
     # replanning ---------------------------------------------------------------------------------
 
-    def replan(self, say: Callable[[str], None] | None = None) -> Plan:
-        """Plan the still-unseen cells from the boat's position (see :func:`replan_rest`)."""
+    def replan(self, say: Callable[[str], None] | None = None) -> Plan | LinesPlan:
+        """Plan the still-unseen cells from the boat's position (see :class:`ReplanRequest`)."""
+        return self.replan_request().run(say)
+
+    def replan_request(self) -> ReplanRequest:
+        """What a replan needs, taken now (a node takes it under its lock and plans outside it)."""
         if self.position is None or self.frames is None:
             raise LakecoverError('no valid fix yet: the boat position to replan from is unknown')
-        reuse, keep_out, seen = self.pending_stations(), self.keep_out(), self.seen()
-        unseen = int((self.survey.surveyed & ~seen).sum())
-        try:
-            return replan_rest(
-                self.survey, self.replan_options(), self.frames, self.position, seen, say, reuse, keep_out
-            )
-        except NothingReachable as e:
-            if keep_out is None:
-                raise
-            raise ObstructedRest(
-                f'the {unseen} unseen cells lie within {self.options["keep_out"]} m of obstacles the monitor '
-                'skipped, or out of reach: nothing left to plan',
-                unseen,
-            ) from e
+        return ReplanRequest(
+            self.survey,
+            self.replan_options(),
+            self.frames,
+            self.position,
+            self.seen(),
+            self.pending_stations(),
+            self.keep_out(),
+            self.options['keep_out'],
+        )
 
     def keep_out(self) -> NDArray[np.bool_] | None:
         """Cells within ``keep_out`` of a waypoint skipped for an obstacle, or left out of the
@@ -366,6 +366,37 @@ class Progress:
             return None
         pending = [i for i in range(self.cursor, len(self.poses)) if self.state[i] == PENDING]
         return self.grid_xy[pending]
+
+
+@dataclass(frozen=True)
+class ReplanRequest:
+    """A replan of the unseen cells from the boat's position, with what it keeps out of."""
+
+    survey: Survey
+    plan_options: Mapping[str, Any]
+    frames: GridFrames
+    position: tuple[float, float]  # grid units
+    seen: NDArray[np.bool_]
+    reuse: NDArray[np.float64] | None
+    keep_out: NDArray[np.bool_] | None
+    keep_out_m: float
+
+    def run(self, say: Callable[[str], None] | None = None) -> Plan | LinesPlan:
+        """The plan of the rest (:func:`replan_rest`); when only cells within the keep-out of
+        obstacles are left, :class:`ObstructedRest` says so."""
+        try:
+            return replan_rest(
+                self.survey, self.plan_options, self.frames, self.position, self.seen, say, self.reuse, self.keep_out
+            )
+        except NothingReachable as e:
+            if self.keep_out is None:
+                raise
+            unseen = int((self.survey.surveyed & ~self.seen).sum())
+            raise ObstructedRest(
+                f'the {unseen} unseen cells lie within {self.keep_out_m} m of obstacles the monitor '
+                'skipped, or out of reach: nothing left to plan',
+                unseen,
+            ) from e
 
 
 def replan_rest(

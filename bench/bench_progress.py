@@ -26,15 +26,13 @@ from lakecover_common.messages import Pose2D
 from lakecover_planner.core.coverage import seen_counts
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.samples import SAMPLES
-from lakecover_progress.bagfeed import apply
+from lakecover_progress.bagfeed import INPUTS, apply
 from lakecover_progress.core.progress import ObstructedRest, Progress
-from lakecover_progress.messages import DATUM_TOPIC, FIX_TOPIC, PATH_TOPIC, SAFE_TOPIC
 from lakecover_sim.core.radar import Scene
 from lakecover_sim.core.scenario import DRIVES
 from lakecover_sim.run import simulate
 
 S = 1_000_000_000
-INPUTS = (FIX_TOPIC, PATH_TOPIC, DATUM_TOPIC, SAFE_TOPIC)
 
 
 def lake_progress() -> None:

@@ -118,6 +118,15 @@ def fix_fields(msg: Any) -> tuple[int, float, float, bool]:
     return stamp_ns(msg.header.stamp), float(msg.latitude), float(msg.longitude), int(msg.status.status) >= 0
 
 
+def imu_orientation(msg: Any) -> tuple[int, tuple[float, float, float, float] | None]:
+    """(stamp ns, orientation quaternion x, y, z, w) of an Imu of either runtime; None for the
+    orientation when the IMU gives none (REP 145: orientation_covariance[0] = −1)."""
+    if float(msg.orientation_covariance[0]) == -1.0:
+        return stamp_ns(msg.header.stamp), None
+    o = msg.orientation
+    return stamp_ns(msg.header.stamp), (float(o.x), float(o.y), float(o.z), float(o.w))
+
+
 def diagnostic_array_msg(
     backend: MessageBackend,
     stamp: int,

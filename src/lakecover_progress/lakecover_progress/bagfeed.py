@@ -1,7 +1,7 @@
 """A recorded drive, fed to :class:`Progress` in time order.
 
-A bag with decoded topics (``/gps/fix``, the planner's path and datum, the monitor's safe
-path) is read as it is; a bag of raw sensor data (``/gps/raw``, ``/radar/can_frames``, as the
+A bag with decoded topics (``/gps/fix``, ``/imu/data``, the planner's path and datum, the
+monitor's safe path) is read as it is; a bag of raw sensor data (``/gps/raw``, ``/radar/can_frames``, as the
 simulator and the boat's recorder write it) goes through ``lakecover-replay``'s pipeline first.
 """
 
@@ -12,13 +12,13 @@ from pathlib import Path
 from typing import Any
 
 from lakecover_common.bag import BagMessage, bag_topics, read_bag
-from lakecover_common.messages import fix_fields, path_poses
+from lakecover_common.messages import fix_fields, imu_orientation, path_poses
 from lakecover_progress.core.progress import Progress
-from lakecover_progress.messages import DATUM_TOPIC, FIX_TOPIC, PATH_TOPIC, SAFE_TOPIC
+from lakecover_progress.messages import DATUM_TOPIC, FIX_TOPIC, IMU_TOPIC, PATH_TOPIC, SAFE_TOPIC
 from lakecover_sim.replay import PipelineReplay
 from wit_gps_driver.messages import RAW_TOPIC
 
-INPUTS = (FIX_TOPIC, PATH_TOPIC, DATUM_TOPIC, SAFE_TOPIC)
+INPUTS = (FIX_TOPIC, IMU_TOPIC, PATH_TOPIC, DATUM_TOPIC, SAFE_TOPIC)
 
 
 def drive_messages(bag: Path, replay_params: dict[str, dict[str, Any]] | None = None) -> Iterator[BagMessage]:
@@ -36,6 +36,8 @@ def apply(progress: Progress, m: BagMessage) -> None:
     """Feed one input message to the progress."""
     if m.topic == FIX_TOPIC:
         progress.on_fix(*fix_fields(m.msg))
+    elif m.topic == IMU_TOPIC:
+        progress.on_imu(*imu_orientation(m.msg))
     elif m.topic == DATUM_TOPIC:
         progress.on_datum(m.msg.latitude, m.msg.longitude, m.msg.altitude)
     elif m.topic == PATH_TOPIC:

@@ -1,7 +1,7 @@
 """``ros2 run lakecover_progress progress``: coverage progress along the real track, and replanning.
 
-Subscribes gps/fix (sensor-data QoS), lakecover/path, lakecover/datum and
-lakecover/path_safe (transient-local). Publishes, transient-local, lakecover/seen
+Subscribes gps/fix and imu/data (sensor-data QoS; the IMU tilts the footprint),
+lakecover/path, lakecover/datum and lakecover/path_safe (transient-local). Publishes, transient-local, lakecover/seen
 (nav_msgs/OccupancyGrid in map: times each cell was seen, −1 where there is no lakebed to
 survey), lakecover/progress (std_msgs/String, one JSON line) and lakecover/path_remaining
 (nav_msgs/Path), and /diagnostics, at most every ``publish_period`` s and only when they
@@ -25,12 +25,13 @@ from rclpy.qos import QoSProfile, ReliabilityPolicy
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
-from lakecover_common.messages import Pose2D, fix_fields, path_poses
+from lakecover_common.messages import Pose2D, fix_fields, imu_orientation, path_poses
 from lakecover_progress.core.mapgrid import MapGrid
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
 from lakecover_progress.messages import (
     DATUM_TOPIC,
     FIX_TOPIC,
+    IMU_TOPIC,
     PATH_TOPIC,
     PROGRESS_TOPIC,
     REMAINING_TOPIC,
@@ -70,6 +71,7 @@ class ProgressNode(Node):
         self._skips_seen = 0
         cls = self._b.msg_class
         self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, FIX_QOS)
+        self.create_subscription(cls('sensor_msgs/msg/Imu'), _topic(IMU_TOPIC), self._on_imu, FIX_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(SAFE_TOPIC), self._on_safe, ros.LATCHED_QOS)
         self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(DATUM_TOPIC), self._on_datum, ros.LATCHED_QOS)
@@ -101,6 +103,10 @@ class ProgressNode(Node):
     def _on_safe(self, msg: Any) -> None:
         with self._lock:
             self._progress.on_safe_path(path_poses(msg))
+
+    def _on_imu(self, msg: Any) -> None:
+        with self._lock:
+            self._progress.on_imu(*imu_orientation(msg))
 
     def _on_fix(self, msg: Any) -> None:
         with self._lock:

@@ -245,3 +245,57 @@ def test_a_scattered_rest_in_lines_mode_is_run_to_from_the_boat(flat_lake):
     plan = p.replan()
     assert len(plan.lines) == 0 and plan.coverage.unseen_cells == 0
     assert plan.grid_route[0] == pytest.approx(p.position)
+
+
+def quaternion(roll=0.0, pitch=0.0, yaw=0.0):
+    """(x, y, z, w) of R = Rz(yaw)·Ry(pitch)·Rx(roll)."""
+    cr, sr, cp, sp, cy, sy = (f(a / 2) for a in (roll, pitch, yaw) for f in (math.cos, math.sin))
+    return (
+        sr * cp * cy - cr * sp * sy,
+        cr * sp * cy + sr * cp * sy,
+        cr * cp * sy - sr * sp * cy,
+        cr * cp * cy + sr * sp * sy,
+    )
+
+
+@pytest.mark.parametrize(
+    ('roll', 'pitch', 'yaw', 'shift'),
+    [
+        (math.atan(0.4), 0.0, 0.0, (0.0, 1.0)),  # facing east, rolled left side up: looks 2.5·0.4 m north
+        (0.0, math.atan(0.4), 0.0, (-1.0, 0.0)),  # bow down (+pitch, y left): the down axis tips aft, west
+        (0.0, math.atan(0.8), math.pi / 2, (0.0, -2.0)),  # facing north, bow down: looks south
+    ],
+)
+def test_the_imu_tilts_the_footprint_by_depth_times_tan_tilt(flat_lake, roll, pitch, yaw, shift):
+    path, datum, _ = flat_lake
+    p, feed = start(path, datum, [(5.5, 5.5), (35.5, 5.5)], mode='lines')
+    p.on_imu(feed.t, quaternion(roll, pitch, yaw))
+    feed.at(20.5, 20.5, 0.1)  # one fix, 2.5 m over the bed
+    assert seen_cells(p) == disc(20.5 + shift[0], 20.5 + shift[1])
+
+
+def test_an_old_or_missing_orientation_leaves_the_footprint_under_the_boat(flat_lake):
+    path, datum, _ = flat_lake
+    p, feed = start(path, datum, [(5.5, 5.5), (35.5, 5.5)], mode='lines')
+    p.on_imu(feed.t - 600_000_000, quaternion(roll=0.3))  # 0.6 s before the fix
+    feed.at(20.5, 20.5, 0.1)
+    assert seen_cells(p) == disc(20.5, 20.5)
+    p, feed = start(path, datum, [(5.5, 5.5), (35.5, 5.5)], mode='lines', imu_tilt=False)
+    p.on_imu(feed.t, quaternion(roll=0.3))
+    feed.at(20.5, 20.5, 0.1)
+    assert seen_cells(p) == disc(20.5, 20.5)
+    p.on_imu(feed.t, quaternion(roll=math.radians(50.0)))  # past 45°: the cone grazes the bed
+    p.options['imu_tilt'] = True
+    feed.at(10.5, 10.5, 0.1)
+    assert seen_cells(p) == disc(20.5, 20.5)
+
+
+def test_a_dwell_sees_from_the_mean_of_its_tilted_footprints(flat_lake):
+    path, datum, _ = flat_lake
+    p, feed = start(path, datum, [(20.5, 20.5)])
+    p.on_imu(feed.t, quaternion(roll=math.atan(0.4)))  # steady list to port: 1 m north
+    for _ in range(45):
+        p.on_imu(feed.t, quaternion(roll=math.atan(0.4)))
+        feed.at(20.5, 20.5, 0.1)
+    assert p.summary().visited == 1
+    assert seen_cells(p) == disc(20.5, 21.5)

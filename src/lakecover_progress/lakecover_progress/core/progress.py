@@ -17,6 +17,10 @@ same bathymetry grid, so "seen" means what the planner means by it.
 * ``lines`` mode: every valid fix sees its footprint; a cell's count goes up once per pass
   (fixes in a row that see it count once).
 
+With ``imu_tilt`` the footprint of each fix is shifted by the boat's roll and pitch from the
+latest IMU orientation (at most 0.5 s old; :mod:`.tilt`): the sensor looks along the boat's
+down axis, so a list moves what it sees sideways by depth · tan(tilt).
+
 Waypoints are the path's poses in order; what is left is the pending waypoints from the
 first one not yet done, and the time it takes at survey ``speed`` with ``dwell`` at each.
 """
@@ -44,10 +48,12 @@ from lakecover_planner.core.planner import METHODS, Plan, load_input, make_plan,
 from lakecover_planner.core.planner import PARAMS as PLAN_PARAMS
 from lakecover_planner.core.survey import NothingReachable, Survey
 from lakecover_progress.core.frames import GridFrames
+from lakecover_progress.core.tilt import footprint_shift
 
 MODES = ('stations', 'lines')
 REUSE = 'reuse'
 PENDING, VISITED, PASSED, SKIPPED = 0, 1, 2, 3
+IMU_MAX_AGE_NS = 500_000_000  # an orientation older than this (from the fix) is not used
 MAX_FIX_GAP_NS = 1_000_000_000  # a dwell survives fixes outside the tolerance, or none, this long
 NEAREST = 8  # waypoints looked at around each fix
 
@@ -63,6 +69,12 @@ PARAMS: tuple[ParamSpec, ...] = (
         "the holes and drops the redundant ones (seconds); a station method plans the rest anew ('': the "
         "planner's method)",
         choices=(REUSE, '', *METHODS),
+    ),
+    ParamSpec(
+        'imu_tilt',
+        True,
+        "shift each footprint by the boat's roll and pitch from imu/data (the sensor looks along the "
+        "boat's down axis); without a recent orientation the footprint is under the boat",
     ),
     ParamSpec(
         'keep_out',
@@ -142,6 +154,7 @@ class Progress:
         self.position: tuple[float, float] | None = None  # grid units
         self.track: list[tuple[float, float]] = []  # every valid fix, grid units
         self._tree: cKDTree | None = None
+        self._orientation: tuple[int, tuple[float, float, float, float]] | None = None  # (stamp, x y z w)
         self._dwell: _Dwell | None = None
         self._first: int | None = None
         self._last: int | None = None
@@ -175,6 +188,24 @@ class Progress:
         self.dropped = {i for i, p in enumerate(self.poses) if (round(p.x, 3), round(p.y, 3)) not in kept}
         self.ever_dropped |= self.dropped
 
+    def on_imu(self, stamp: int, orientation: tuple[float, float, float, float] | None) -> None:
+        """The boat's orientation (quaternion x, y, z, w of base_link in ENU; None: the IMU gives none)."""
+        self._orientation = None if orientation is None else (stamp, orientation)
+
+    def footprint(self, x: float, y: float, stamp: int) -> tuple[float, float] | None:
+        """The middle of the footprint (grid units) seen from the boat at (x, y) at ``stamp``:
+        under the boat, or shifted by its tilt (``imu_tilt``, :mod:`.tilt`; the grid's axes are
+        taken as east and north); None when it is tilted too far to count."""
+        o = self._orientation
+        if not self.options['imu_tilt'] or o is None or abs(stamp - o[0]) > IMU_MAX_AGE_NS:
+            return x, y
+        r, c = self.survey.bathy.cell_of(np.array([x]), np.array([y]))
+        height = float(self.survey.bathy.depth[r[0], c[0]]) - self.plan_options['draft']
+        if not (math.isfinite(height) and height > 0.0):
+            return x, y
+        shift = footprint_shift(o[1], height)
+        return None if shift is None else (x + shift[0], y + shift[1])
+
     def on_fix(self, stamp: int, latitude: float, longitude: float, valid: bool) -> None:
         """One GPS fix (ns, deg); fixes without a valid position only break a dwell."""
         if not valid or self.frames is None:
@@ -188,14 +219,15 @@ class Progress:
         self._first = stamp if self._first is None else self._first
         self._last = stamp
         self._fix_index += 1
-        if self.options['mode'] == 'lines':
-            self._see_along(x, y)
+        foot = self.footprint(x, y, stamp)
+        if self.options['mode'] == 'lines' and foot is not None:
+            self._see_along(*foot)
         near = self._near(x, y)
         if self.options['mode'] == 'lines':
             if near is not None:
                 self._finish(near, VISITED)
             return
-        self._dwell_at(near, x, y, stamp)
+        self._dwell_at(near, stamp, foot)
 
     # the two modes ------------------------------------------------------------------------------
 
@@ -216,7 +248,7 @@ class Progress:
         pending = sorted(i for i in found if self.state[i] == PENDING)
         return pending[0] if pending else None
 
-    def _dwell_at(self, near: int | None, x: float, y: float, stamp: int) -> None:
+    def _dwell_at(self, near: int | None, stamp: int, foot: tuple[float, float] | None) -> None:
         d = self._dwell
         if d is not None and near != d.index:
             if near is None and stamp - d.last <= MAX_FIX_GAP_NS:
@@ -231,10 +263,11 @@ class Progress:
         if d is None:
             d = self._dwell = _Dwell(near, stamp, stamp)
         d.last = stamp
-        d.sx, d.sy, d.n = d.sx + x, d.sy + y, d.n + 1
+        if foot is not None:
+            d.sx, d.sy, d.n = d.sx + foot[0], d.sy + foot[1], d.n + 1
         if (stamp - d.start) / 1e9 >= self.options['dwell']:
-            cells = seen_by(self.survey, d.sx / d.n, d.sy / d.n)
-            self.counts.ravel()[cells] += 1
+            if d.n:
+                self.counts.ravel()[seen_by(self.survey, d.sx / d.n, d.sy / d.n)] += 1
             self._dwell = None
             self._finish(d.index, VISITED)
 

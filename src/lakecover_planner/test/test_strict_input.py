@@ -165,3 +165,62 @@ def test_uncertainty_k_needs_an_uncertainty_band(tmp_path):
     write_depth_geotiff(tmp_path / 'd.tif', np.array([[0.0, 2.0]]), 'EPSG:32617', (500000.0, 3770000.0), 2.0)
     with pytest.raises(LakecoverError, match='no uncertainty band'):
         load_bathymetry(tmp_path / 'd.tif', uncertainty_k=1.0)
+
+
+def write_s102(path, depth, sigma, origin, step):
+    """A minimal S-102 2.2 grid (HDF5, as the product specification lays it out): ``depth`` and
+    ``sigma`` rows from south to north, ``origin`` the south-west point (UTM 17N), 1e6 for no data."""
+    import h5py
+
+    rows, cols = depth.shape
+    with h5py.File(path, 'w') as f:
+        f.attrs.update(
+            productSpecification='INT.IHO.S-102.2.2', issueDate='2026-12-14', horizontalCRS=np.int32(32617),
+            verticalCS=np.int32(6498), verticalCoordinateBase=np.int32(2), verticalDatumReference=np.int32(1),
+            verticalDatum=np.int16(12),
+        )  # fmt: skip
+        cov = f.create_group('BathymetryCoverage').create_group('BathymetryCoverage.01')
+        cov.attrs.update(
+            gridOriginLongitude=float(origin[0]), gridOriginLatitude=float(origin[1]),
+            gridSpacingLongitudinal=float(step), gridSpacingLatitudinal=float(step),
+            numPointsLongitudinal=np.uint32(cols), numPointsLatitudinal=np.uint32(rows),
+        )  # fmt: skip
+        fields = ['depth', 'uncertainty']
+        values = np.zeros((rows, cols), dtype=np.dtype([(k, 'f4') for k in fields]))
+        values['depth'], values['uncertainty'] = depth, sigma
+        cov.create_group('Group_001').create_dataset('values', data=values)
+        columns = ('code', 'name', 'uom.name', 'fillValue', 'datatype', 'lower', 'upper', 'closure')
+        kind = np.dtype([(k, 'S16') for k in columns])
+        info = f.create_group('Group_F').create_dataset('BathymetryCoverage', (len(fields),), dtype=kind)
+        info[...] = np.array(
+            [(k, '', '', '1000000', 'H5T_FLOAT', '', '', 'geSemiInterval') for k in fields], dtype=kind
+        )
+
+
+def has_s102_driver():
+    import rasterio
+
+    with rasterio.Env() as env:
+        return 'S102' in env.drivers()
+
+
+def test_s102_depths_water_level_and_uncertainty(tmp_path):
+    import rasterio
+
+    depth = np.array([[2.0, 4.0, 1e6], [6.0, 8.0, 10.0]])  # positive down; south row first; 1e6: no data
+    sigma = np.array([[0.5, 0.5, 1e6], [1.0, 1.0, 0.2]])
+    f = tmp_path / 'survey.h5'
+    write_s102(f, depth, sigma, (481501.0, 3767601.0), 2.0)
+    if not has_s102_driver():  # GDAL before 3.8 (the rasterio 1.3.9 wheel has 3.6): one clear line
+        with pytest.raises(LakecoverError, match=rf'GDAL \({rasterio.__gdal_version__}\) has no S102 driver.*3\.8'):
+            load_bathymetry(f)
+        return
+    b = load_bathymetry(f)
+    assert b.crs is not None and b.dx == 2.0 and b.dy == -2.0
+    assert (b.x0, b.y0) == (481501.0, 3767603.0)  # the north-west cell centre: north up
+    assert b.depth[0].tolist() == [6.0, 8.0, 10.0] and b.depth[1, :2].tolist() == [2.0, 4.0]
+    assert np.isnan(b.depth[1, 2])
+    raised = load_bathymetry(f, water_level=1.5)  # the surface 1.5 m above the datum
+    assert raised.depth[0].tolist() == [7.5, 9.5, 11.5]
+    shallow = load_bathymetry(f, uncertainty_k=2.0)  # depth − 2σ
+    assert shallow.depth[0].tolist() == pytest.approx([4.0, 6.0, 9.6]) and shallow.depth[1, 0] == 1.0

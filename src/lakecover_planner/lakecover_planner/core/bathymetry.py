@@ -301,17 +301,24 @@ def _check_ascii_grid(path: Path, marker: float | None = None) -> NDArray[np.flo
     return values.reshape(nrows, ncols)
 
 
-def _read_hydrographic(path: Path) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64]]:
-    """A BAG (elevations) or S-102 (depths) grid and its uncertainty band (σ, m; NaN where none)."""
+def _read_hydrographic(path: Path) -> tuple[NDArray[np.float64], Bathymetry, NDArray[np.float64] | None]:
+    """A BAG (elevations) or S-102 (depths) grid and its uncertainty band (σ, m; NaN where none;
+    None if the file has none: S-102 3.0 allows that)."""
+    import rasterio
+
     head = path.read_bytes()[:8]
     if head.startswith(b'#ROSBAG'):
         raise LakecoverError(f'{path.name} is a ROS 1 bag, not a BAG bathymetry grid')
     if head != HDF5_SIGNATURE:
         raise LakecoverError(f'{path.name} is not an HDF5 file, so it is neither a BAG nor an S-102 grid')
-    values, bathy, sigma = _read_raster(path, driver='BAG' if path.suffix.lower() == '.bag' else 'S102')
-    if sigma is None:
-        raise LakecoverError(f'{path.name} has no uncertainty band')
-    return values, bathy, sigma
+    driver = 'BAG' if path.suffix.lower() == '.bag' else 'S102'
+    with rasterio.Env() as env:
+        if driver not in env.drivers():
+            raise LakecoverError(
+                f'{path.name}: this GDAL ({rasterio.__gdal_version__}) has no {driver} driver'
+                + ('; S-102 grids need GDAL 3.8 or later' if driver == 'S102' else '')
+            )
+    return _read_raster(path, driver=driver)
 
 
 def _horizontal_wkt(crs: object) -> str:

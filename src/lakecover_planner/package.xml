@@ -24,6 +24,7 @@
   <exec_depend>python3-fast-tsp-pip</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-h5py</test_depend>
   <test_depend>launch_testing</test_depend>
 
   <export>

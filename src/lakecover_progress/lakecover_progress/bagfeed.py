@@ -1,8 +1,9 @@
 """A recorded drive, fed to :class:`Progress` in time order.
 
 A bag with decoded topics (``/gps/fix``, ``/imu/data``, the planner's path and datum, the
-monitor's safe path) is read as it is; a bag of raw sensor data (``/gps/raw``, ``/radar/can_frames``, as the
-simulator and the boat's recorder write it) goes through ``lakecover-replay``'s pipeline first.
+monitor's safe path) is read as it is; a bag of raw sensor data (``/gps/raw``,
+``/radar/can_frames``, as the simulator and the boat's recorder write it) goes through
+``lakecover-replay``'s pipeline first.
 """
 
 from __future__ import annotations

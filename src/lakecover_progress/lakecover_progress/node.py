@@ -1,9 +1,9 @@
 """``ros2 run lakecover_progress progress``: coverage progress along the real track, and replanning.
 
 Subscribes gps/fix and imu/data (sensor-data QoS; the IMU tilts the footprint),
-lakecover/path, lakecover/datum and lakecover/path_safe (transient-local). Publishes, transient-local, lakecover/seen
-(nav_msgs/OccupancyGrid in map: times each cell was seen, −1 where there is no lakebed to
-survey), lakecover/progress (std_msgs/String, one JSON line) and lakecover/path_remaining
+lakecover/path, lakecover/datum and lakecover/path_safe (transient-local). Publishes,
+transient-local, lakecover/seen (nav_msgs/OccupancyGrid in map: times each cell was seen, −1
+where there is no lakebed to survey), lakecover/progress (std_msgs/String, one JSON line) and lakecover/path_remaining
 (nav_msgs/Path), and /diagnostics, at most every ``publish_period`` s and only when they
 changed. The service ``~/replan`` (std_srvs/Trigger) plans the still-unseen cells from the
 boat's position with the planner core and the planner's options (this node declares the
@@ -139,7 +139,6 @@ class ProgressNode(Node):
         with self._lock:
             self._progress.on_path(poses)
         text = f'replanned {plan.coverage.surveyed_cells} unseen cells: {plan.summary()}, {plan.survey_time_s:.0f} s'
-
         self.get_logger().info(text)
         self._publish()
         return True, text

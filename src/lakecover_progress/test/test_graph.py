@@ -45,16 +45,20 @@ def play_drive(probe, node):
     return progress
 
 
-@pytest.fixture(scope='module')
-def offline():
-    """The core's progress over the same messages (the node gets no safe path here either)."""
-    p = Progress(PARAMS)
+def offline_progress(params):
+    """The core's progress over the messages play_drive sends (the node gets no safe path here either)."""
+    p = Progress(params)
     t0 = None
     for m in read_bag(DECODED, TOPICS):
         t0 = m.stamp if t0 is None and m.topic == '/gps/fix' else t0
         if t0 is None or m.stamp - t0 <= SECONDS * 1e9:
             apply(p, m)
     return p
+
+
+@pytest.fixture(scope='module')
+def offline():
+    return offline_progress(PARAMS)
 
 
 def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
@@ -99,12 +103,7 @@ def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
     from lakecover_planner.core.lines.sweep import swept
 
     params = {**PARAMS, 'mode': 'lines', 'turn_radius': 4.0}
-    offline = Progress(params)
-    t0 = None
-    for m in read_bag(DECODED, TOPICS):
-        t0 = m.stamp if t0 is None and m.topic == '/gps/fix' else t0
-        if t0 is None or m.stamp - t0 <= SECONDS * 1e9:
-            apply(offline, m)
+    offline = offline_progress(params)
     node_params = {**params, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=node_params) as node:
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)

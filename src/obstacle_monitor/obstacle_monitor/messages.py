@@ -6,7 +6,16 @@ from collections.abc import Sequence
 from typing import Any
 
 from lakecover_common.backend import MessageBackend
-from lakecover_common.messages import Pose2D, fix_fields, header, path_msg, quaternion_yaw, stamp_ns, yaw_quaternion
+from lakecover_common.messages import (
+    Pose2D,
+    fix_fields,
+    header,
+    imu_orientation,
+    path_msg,
+    quaternion_yaw,
+    stamp_ns,
+    yaw_quaternion,
+)
 from obstacle_monitor.core.monitor import Monitor, ScanData, Update
 from obstacle_monitor.core.obstacles import Obstacle
 
@@ -38,9 +47,8 @@ def scan_data(msg: Any) -> ScanData:
 
 def imu_yaw(msg: Any) -> tuple[int, float] | None:
     """(stamp, ENU yaw) of an Imu, None when it carries no orientation (REP 145: cov[0] = −1)."""
-    if float(msg.orientation_covariance[0]) == -1.0:
-        return None
-    return stamp_ns(msg.header.stamp), quaternion_yaw(msg.orientation)
+    stamp, orientation = imu_orientation(msg)
+    return None if orientation is None else (stamp, quaternion_yaw(msg.orientation))
 
 
 def velocity(msg: Any) -> tuple[int, float, float]:

@@ -1,8 +1,8 @@
 """A survey drive: a planner plan on the sample lake, the boat driving it, and what it meets.
 
 The plan comes from the planner core, in either mode: a path of waypoints, dwelling ``dwell``
-s at every station (a lines plan has none: the boat logs while it drives). The scene puts a moored
-buoy on one leg, sends a boat across the route, and lets the radar see the shoreline.
+s at every station (a lines plan has none: the boat logs while it drives). The scene puts a
+moored buoy on one leg, sends a boat across the route, and lets the radar see the shoreline.
 """
 
 from __future__ import annotations

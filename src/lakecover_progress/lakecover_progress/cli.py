@@ -8,6 +8,9 @@ DIR gets progress.json (fraction seen, stations visited and skipped and why, boa
 against the plan's estimate), seen.png, holes.geojson (the unseen cells) and seen.tif, which
 ``lakecover-plan --seen DIR/seen.tif`` takes as the area already covered. Options are the
 planner's (the same sensor model, from the same parameters file) and the progress node's.
+With ``--state FILE`` the replay carries on from FILE when it holds the progress of the same
+plan and survey (the node's state file, or a replay of the drive's earlier bags), and writes
+its own progress there at the end: a drive replayed bag by bag ends as one replay of it all.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from lakecover_planner.cli import add_param_flags, options_from_args
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply, drive_messages
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
+from lakecover_progress.core.state import StateFile, state_path
 from lakecover_progress.export import write_outputs
 from lakecover_sim.replay import node_params
 
@@ -39,6 +43,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument('--out', type=Path, required=True, metavar='DIR', help='output directory')
     p.add_argument('--params-file', type=Path, metavar='YAML', help=f'ROS 2 parameters file (node {NODE_NAME})')
     p.add_argument('--no-plot', action='store_true', help='skip seen.png')
+    p.add_argument(
+        '--state',
+        type=Path,
+        metavar='FILE',
+        help='carry on from this state file if it is of the same plan, and write the progress to it at the end',
+    )
     add_param_flags(p, PARAMS, _SPECIAL)
     return p
 
@@ -55,16 +65,22 @@ def _main(argv: Sequence[str] | None) -> int:
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
     progress = Progress(options(args))
+    path = state_path(str(args.state or ''))
+    state = None if path is None else StateFile(path, print, lambda text: print(f'warning: {text}', file=sys.stderr))
     estimate = None
     replay = node_params(args.params_file) if args.params_file else None
     for m in drive_messages(args.bag, replay):
         apply(progress, m)
         if estimate is None and progress.poses and progress.frames is not None:
-            estimate = progress.remaining_time()
+            estimate = progress.remaining_time()  # of the whole plan (before a resume)
+        if state is not None:
+            state.resume(progress)
     if progress.frames is None:
         raise LakecoverError(f'{args.bag} has no datum (/lakecover/datum): the track cannot be placed on the map')
     if not progress.track:
         raise LakecoverError(f'{args.bag} has no valid GPS fix')
+    if state is not None and not state.save(progress):
+        print(f'warning: {args.bag} has no plan: {state.path} is left as it was', file=sys.stderr)
     written = write_outputs(args.out, progress, estimate, plot=not args.no_plot)
     s = progress.summary()
     print(

@@ -10,6 +10,10 @@ boat's position with the planner core and the planner's options (this node decla
 planner's parameters too), and publishes the new remainder; with ``replan_on_skip`` the same
 happens once the boat has left behind a station the obstacle monitor dropped. Remap the
 monitor's ``lakecover/path`` to ``lakecover/path_remaining`` and it follows the remainder.
+
+With ``state_file`` the progress is written there every ``state_period`` s (when it changed)
+and on shutdown, and a node that restarts carries on from it once it has the same plan, datum
+and survey again (core/state.py); the same plan again from a restarted planner changes nothing.
 """
 
 from __future__ import annotations
@@ -28,6 +32,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import Pose2D, fix_fields, imu_orientation, path_poses
 from lakecover_progress.core.mapgrid import MapGrid
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
+from lakecover_progress.core.state import StateFile, capture, state_path, write
 from lakecover_progress.messages import (
     DATUM_TOPIC,
     FIX_TOPIC,
@@ -69,6 +74,11 @@ class ProgressNode(Node):
         self._published: tuple[Any, ...] | None = None
         self._seen_version = self._published_seen = -1
         self._skips_seen = 0
+        path = state_path(self._node_opts['state_file'])
+        log = self.get_logger()
+        self._state = None if path is None else StateFile(path, log.info, log.warning)
+        self._dirty = False  # something changed since the state file was written
+        self._write_failed = False  # the last write failed (said once, until one succeeds)
         cls = self._b.msg_class
         self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, FIX_QOS)
         self.create_subscription(cls('sensor_msgs/msg/Imu'), _topic(IMU_TOPIC), self._on_imu, FIX_QOS)
@@ -85,6 +95,9 @@ class ProgressNode(Node):
 
         self.create_service(Trigger, '~/replan', self._on_replan, callback_group=MutuallyExclusiveCallbackGroup())
         self.create_timer(self._node_opts['publish_period'], self._publish)
+        if self._state is not None:
+            group = MutuallyExclusiveCallbackGroup()  # a write does not hold up the fixes
+            self.create_timer(self._node_opts['state_period'], self._save, callback_group=group)
 
     def _on_datum(self, msg: Any) -> None:
         try:
@@ -92,6 +105,7 @@ class ProgressNode(Node):
                 self._progress.on_datum(msg.latitude, msg.longitude, msg.altitude)
                 self._grid = MapGrid.of(self._progress.frames)
                 self._seen_version += 1
+                self._changed()
         except LakecoverError as exc:
             self.get_logger().error(f'datum ignored: {exc}')
 
@@ -99,10 +113,12 @@ class ProgressNode(Node):
         with self._lock:
             self._frame = msg.header.frame_id or self._frame
             self._progress.on_path(path_poses(msg))
+            self._changed()
 
     def _on_safe(self, msg: Any) -> None:
         with self._lock:
             self._progress.on_safe_path(path_poses(msg))
+            self._dirty = True
 
     def _on_imu(self, msg: Any) -> None:
         with self._lock:
@@ -116,6 +132,7 @@ class ProgressNode(Node):
             if p.options['mode'] == 'lines' or p.totals['visited'] != before:
                 self._seen_version += 1
             dropped = p.totals['dropped']
+            self._dirty = True
         if dropped > self._skips_seen and self._node_opts['replan_on_skip']:
             self._skips_seen = dropped
             threading.Thread(target=self._replan, name='replan', daemon=True).start()
@@ -137,7 +154,8 @@ class ProgressNode(Node):
                 self._replanning = False
         poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
         with self._lock:
-            self._progress.on_path(poses)
+            self._progress.follow(poses)
+            self._dirty = True
         text = f'replanned {plan.coverage.surveyed_cells} unseen cells: {plan.summary()}, {plan.survey_time_s:.0f} s'
         self.get_logger().info(text)
         self._publish()
@@ -146,6 +164,38 @@ class ProgressNode(Node):
     def _on_replan(self, _request: Any, response: Any) -> Any:
         response.success, response.message = self._replan()
         return response
+
+    def _changed(self) -> None:
+        """After the plan or datum changed (under the lock): carry on from the state file the
+        first time both are known; the skips done before then are not replanned again."""
+        self._dirty = True
+        if self._state is not None and self._state.resume(self._progress):
+            self._skips_seen = self._progress.totals['dropped']
+            self._seen_version += 1
+
+    def _save(self, final: bool = False) -> None:
+        """Write the state file if something changed (taken under the lock, written outside it);
+        never before the file was looked at for a resume (it would be lost)."""
+        with self._lock:
+            if self._state is None or not self._state.tried or not (self._dirty or final):
+                return
+            snap = capture(self._progress)
+            self._dirty = False
+        try:
+            write(self._state.path, snap)
+        except LakecoverError as exc:
+            self._dirty = True
+            if not self._write_failed:
+                self.get_logger().warning(f'{exc} (the progress goes on; tried again every state_period)')
+            self._write_failed = True
+            return
+        if self._write_failed or final:
+            self.get_logger().info(f'progress state written to {self._state.path}')
+        self._write_failed = False
+
+    def destroy_node(self) -> None:
+        self._save(final=True)
+        super().destroy_node()
 
     def _publish(self) -> None:
         with self._lock:

@@ -88,6 +88,19 @@ PARAMS: tuple[ParamSpec, ...] = (
 NODE_PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('publish_period', 1.0, 'seconds between publications of what changed', low=0.05, high=60.0),
     ParamSpec('replan_on_skip', True, 'replan once the boat has left a station the monitor dropped'),
+    ParamSpec(
+        'state_file',
+        '',
+        'file the seen counts and waypoint progress are kept in, to carry on from after a restart with the same '
+        "plan (~: the home directory; '': not kept)",
+    ),
+    ParamSpec(
+        'state_period',
+        5.0,
+        'seconds between writes of the state file, when something changed (also written on shutdown)',
+        low=0.1,
+        high=3600.0,
+    ),
 )
 
 
@@ -141,6 +154,7 @@ class Progress:
         self._last_pass = np.full(self.counts.size, -2, dtype=np.int64)
         self._fix_index = 0
         self.frames: GridFrames | None = None
+        self.plan: list[Pose2D] = []  # the planner's path, as received (poses may be a replan of it)
         self.poses: list[Pose2D] = []
         self.grid_xy = np.zeros((0, 2))
         self.state = np.zeros(0, dtype=np.int8)
@@ -163,12 +177,26 @@ class Progress:
     # inputs -------------------------------------------------------------------------------------
 
     def on_datum(self, latitude: float, longitude: float, altitude: float = 0.0) -> None:
-        self.frames = GridFrames(self.survey.bathy, Datum(float(latitude), float(longitude), float(altitude)))
+        """The map frame's datum; the same one again (a planner that restarted) changes nothing."""
+        datum = Datum(float(latitude), float(longitude), float(altitude))
+        if self.frames is not None and self.frames.datum == datum:
+            return
+        self.frames = GridFrames(self.survey.bathy, datum)
         if self.poses:
-            self.on_path(self.poses)
+            self.follow(self.poses)
 
     def on_path(self, poses: Sequence[Pose2D]) -> None:
-        """A new path to follow (the plan, or a replanned remainder): its waypoints start pending."""
+        """The planner's plan: its waypoints start pending. The same plan again (a planner that
+        restarted, or a bag split that starts with it) changes nothing: a replan of it being
+        followed and the waypoints done are kept."""
+        poses = list(poses)
+        if poses == self.plan:
+            return
+        self.plan = poses
+        self.follow(poses)
+
+    def follow(self, poses: Sequence[Pose2D]) -> None:
+        """A path to follow (the plan, or a replanned remainder): its waypoints start pending."""
         self.poses = list(poses)
         n = len(self.poses)
         self.state = np.zeros(n, dtype=np.int8)
@@ -348,6 +376,85 @@ class Progress:
             self.distance,
         )
 
+    # carrying on after a restart (core/state.py writes these to the state file) -----------------
+
+    def snapshot(self) -> tuple[dict[str, Any], dict[str, NDArray[Any]]]:
+        """Everything a restarted progress needs to carry on as if it had never stopped: (values
+        JSON can hold, arrays), copies taken now. Of the per-pass marks of lines mode only the
+        cells the latest fix saw matter (a pass goes on only from one fix to the next)."""
+        d = self._dwell
+        values = {
+            'fix_index': self._fix_index,
+            'first': self._first,
+            'last': self._last,
+            'distance': self.distance,
+            'position': self.position,
+            'cursor': self.cursor,
+            'reasons': {str(i): why for i, why in self.reasons.items()},
+            'dropped': sorted(self.dropped),
+            'ever_dropped': sorted(self.ever_dropped),
+            'totals': dict(self.totals),
+            'history': [{**h, 'pose': [h['pose'].x, h['pose'].y, h['pose'].yaw]} for h in self.history],
+            'obstacles': [list(o) for o in self.obstacles],
+            'dwell': None if d is None else dataclasses.asdict(d),
+            'orientation': None if self._orientation is None else [self._orientation[0], *self._orientation[1]],
+        }
+        arrays = {
+            'counts': self.counts.copy(),
+            'last_cells': np.flatnonzero(self._last_pass == self._fix_index),
+            'track': np.array(self.track, dtype=np.float64).reshape(-1, 2),
+            'plan': _pose_array(self.plan),
+            'poses': _pose_array(self.poses),
+            'state': self.state.copy(),
+        }
+        return values, arrays
+
+    def restore(self, values: Mapping[str, Any], arrays: Mapping[str, NDArray[Any]]) -> None:
+        """Carry on from a :meth:`snapshot` taken on this survey and datum (core/state.py checks
+        that); ValueError, before anything changes, when the pieces do not fit together."""
+        counts = np.asarray(arrays['counts'])
+        plan, poses = _poses_of(arrays['plan']), _poses_of(arrays['poses'])
+        state = np.asarray(arrays['state'])
+        last = np.asarray(arrays['last_cells'])
+        track = np.asarray(arrays['track'], dtype=np.float64)
+        if counts.shape != self.counts.shape or counts.dtype.kind != 'i' or (counts < 0).any():
+            raise ValueError(f"seen counts of shape {counts.shape}, not the grid's {self.counts.shape}")
+        if state.shape != (len(poses),) or not np.isin(state, (PENDING, VISITED, PASSED, SKIPPED)).all():
+            raise ValueError('waypoint states do not match the path')
+        if last.ndim != 1 or (last.size and (last.min() < 0 or last.max() >= counts.size)):
+            raise ValueError('per-pass marks outside the grid')
+        if track.ndim != 2 or track.shape[1] != 2:
+            raise ValueError('the track is not a list of points')
+        d, o = values['dwell'], values['orientation']
+        dwell = None if d is None else _Dwell(**d)
+        if dwell is not None and not 0 <= dwell.index < len(poses):
+            raise ValueError('the dwell is at a waypoint the path does not have')
+        position = values['position']
+        fields = {
+            'plan': plan,
+            'counts': counts.astype(np.int32),
+            '_fix_index': int(values['fix_index']),
+            'track': [(float(x), float(y)) for x, y in track],
+            '_first': None if values['first'] is None else int(values['first']),
+            '_last': None if values['last'] is None else int(values['last']),
+            'distance': float(values['distance']),
+            'position': None if position is None else (float(position[0]), float(position[1])),
+            'cursor': int(values['cursor']),
+            'reasons': {int(i): str(why) for i, why in values['reasons'].items()},
+            'dropped': {int(i) for i in values['dropped']},
+            'ever_dropped': {int(i) for i in values['ever_dropped']},
+            'totals': {k: int(values['totals'][k]) for k in self.totals},
+            'history': [{**h, 'pose': Pose2D(*map(float, h['pose']))} for h in values['history']],
+            'obstacles': [(float(x), float(y)) for x, y in values['obstacles']],
+            '_dwell': dwell,
+            '_orientation': None if o is None else (int(o[0]), tuple(float(q) for q in o[1:5])),
+        }
+        self.follow(poses)  # the followed path placed on the grid, then its progress
+        vars(self).update(fields)
+        self.state = state.astype(np.int8)
+        self._last_pass = np.full(self.counts.size, -2, dtype=np.int64)
+        self._last_pass[last] = self._fix_index
+
     # replanning ---------------------------------------------------------------------------------
 
     def replan(self, say: Callable[[str], None] | None = None) -> Plan | LinesPlan:
@@ -451,6 +558,17 @@ def replan_rest(
     plan = make_plan(opts, say, seen=seen, reuse=reuse, keep_out=keep_out)
     xy = frames.grid_to_map(plan.grid_route[:, 0], plan.grid_route[:, 1])
     return dataclasses.replace(plan, datum=frames.datum, map_route=xy)
+
+
+def _pose_array(poses: Sequence[Pose2D]) -> NDArray[np.float64]:
+    return np.array([(p.x, p.y, p.yaw) for p in poses], dtype=np.float64).reshape(-1, 3)
+
+
+def _poses_of(a: NDArray[Any]) -> list[Pose2D]:
+    a = np.asarray(a, dtype=np.float64)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ValueError('a path is not a list of (x, y, yaw)')
+    return [Pose2D(float(x), float(y), float(yaw)) for x, y, yaw in a]
 
 
 def survey_of(plan_options: Mapping[str, Any]) -> Survey:

@@ -79,6 +79,8 @@ def _main(argv: Sequence[str] | None) -> int:
         raise LakecoverError(f'{args.bag} has no datum (/lakecover/datum): the track cannot be placed on the map')
     if not progress.track:
         raise LakecoverError(f'{args.bag} has no valid GPS fix')
+    if progress.repeated:
+        print(f'{progress.repeated} fixes the state file held already were not counted again')
     if state is not None and not state.save(progress):
         print(f'warning: {args.bag} has no plan: {state.path} is left as it was', file=sys.stderr)
     written = write_outputs(args.out, progress, estimate, plot=not args.no_plot)

@@ -84,3 +84,55 @@ def test_the_live_nodes_own_parameters_in_a_parameters_file_are_left_out():
     opts = options(build_parser().parse_args(['bag', '--out', 'o', '--params-file', str(shipped)]))
     assert {s.name for s in NODE_PARAMS}.isdisjoint(opts)
     assert validate(PARAMS, opts)['half_angle_deg'] == 30.0  # the file's own value, accepted
+
+
+def test_a_drive_replayed_in_two_bags_with_a_state_file_ends_as_one_replay(tmp_path):
+    """The drive's decoded inputs split at a moment mid-dwell into two bags, the second starting
+    with the latest plan, datum and safe path as the recorder starts each split: replayed one
+    after the other with --state, the second carries on from the first and ends with the seen
+    counts and report of one replay of the whole drive."""
+    from lakecover_common.bag import BagWriter, read_bag
+    from lakecover_progress.bagfeed import INPUTS
+
+    decoded = ROOT / 'bags' / 'drive_sample_expected'
+    msgs = list(read_bag(decoded, INPUTS))
+    cut = next(m.stamp for m in msgs if m.topic == '/gps/fix') + 44_050_000_000  # dwelling at a station
+    before = [m for m in msgs if m.stamp <= cut]
+    latest = {m.topic: m for m in before if m.topic not in ('/gps/fix', '/imu/data')}
+    halves = {'a': before, 'b': [*latest.values(), *(m for m in msgs if m.stamp > cut)]}
+    for name, part in halves.items():
+        with BagWriter(tmp_path / name) as bag:
+            for m in part:
+                bag.write(m.topic, m.msg, m.stamp, 'latched' if m.topic in latest else 'sensor')
+    state = tmp_path / 'state' / 'progress_state.npz'
+    common = [*ARGS, '--no-plot']
+    assert main([str(decoded), '--out', str(tmp_path / 'whole'), *common]) == 0
+    assert main([str(tmp_path / 'a'), '--out', str(tmp_path / 'a_out'), '--state', str(state), *common]) == 0
+    assert main([str(tmp_path / 'b'), '--out', str(tmp_path / 'b_out'), '--state', str(state), *common]) == 0
+    counts = {}
+    for out in ('whole', 'a_out', 'b_out'):
+        with rasterio.open(tmp_path / out / 'seen.tif') as ds:
+            counts[out] = ds.read(1)
+    assert np.array_equal(counts['b_out'], counts['whole'])
+    assert counts['a_out'].sum() < counts['whole'].sum()
+    whole, b = (json.loads((tmp_path / o / 'progress.json').read_text()) for o in ('whole', 'b_out'))
+    assert b == whole
+
+
+def test_replay_says_when_it_resumes_counts_no_fix_twice_and_starts_fresh_for_another_survey(tmp_path, capsys):
+    state = tmp_path / 'progress_state.npz'
+    decoded = str(ROOT / 'bags' / 'drive_sample_expected')
+    assert main([decoded, '--out', str(tmp_path / 'o1'), '--state', str(state), *ARGS, '--no-plot']) == 0
+    assert f'no state in {state} yet: starting fresh' in capsys.readouterr().out
+    assert main([decoded, '--out', str(tmp_path / 'o2'), '--state', str(state), *ARGS, '--no-plot']) == 0
+    out = capsys.readouterr().out
+    assert f'resumed from {state} (saved ' in out
+    assert '1763 fixes the state file held already were not counted again' in out  # every one of the drive
+    once, twice = (json.loads((tmp_path / o / 'progress.json').read_text()) for o in ('o1', 'o2'))
+    assert twice == once  # the same bag replayed again sees nothing more
+    other = [*ARGS, '--half-angle-deg', '20', '--no-plot']
+    assert main([decoded, '--out', str(tmp_path / 'o3'), '--state', str(state), *other]) == 0
+    out = capsys.readouterr()
+    aside = tmp_path / 'progress_state.other.npz'
+    assert f'{state} holds the progress of other survey parameters: starting fresh, kept as {aside}' in out.out
+    assert aside.exists() and state.exists() and out.err == ''

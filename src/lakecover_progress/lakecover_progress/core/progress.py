@@ -173,6 +173,8 @@ class Progress:
         self._first: int | None = None
         self._last: int | None = None
         self.distance = 0.0
+        self._carried_to: int | None = None  # after a restore: the last fix the state held (ns)
+        self.repeated = 0  # fixes not counted again: the state held them already
 
     # inputs -------------------------------------------------------------------------------------
 
@@ -235,7 +237,12 @@ class Progress:
         return None if shift is None else (x + shift[0], y + shift[1])
 
     def on_fix(self, stamp: int, latitude: float, longitude: float, valid: bool) -> None:
-        """One GPS fix (ns, deg); fixes without a valid position only break a dwell."""
+        """One GPS fix (ns, deg); fixes without a valid position only break a dwell. After a
+        :meth:`restore`, fixes no later than the last one it held are not counted again (a bag
+        replayed twice)."""
+        if self._carried_to is not None and stamp <= self._carried_to:
+            self.repeated += 1
+            return
         if not valid or self.frames is None:
             return
         x, y = self.frames.fix_to_grid(longitude, latitude)[0]
@@ -454,6 +461,7 @@ class Progress:
         self.state = state.astype(np.int8)
         self._last_pass = np.full(self.counts.size, -2, dtype=np.int64)
         self._last_pass[last] = self._fix_index
+        self._carried_to = self._last
 
     # replanning ---------------------------------------------------------------------------------
 

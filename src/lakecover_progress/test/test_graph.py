@@ -2,7 +2,9 @@
 
 Its latched outputs reach a subscriber that comes late and agree with the offline progress
 over the same fixes; the Trigger service replans the unseen rest from the boat's position,
-and the remainder with what was seen covers every surveyed cell; SIGINT ends it cleanly.
+and the remainder with what was seen covers every surveyed cell; SIGINT ends it cleanly. A
+node stopped mid-drive and started again with its state file carries on where it stopped;
+with another plan it starts fresh and says so.
 """
 
 import json
@@ -17,14 +19,17 @@ from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
 from lakecover_common import ros
+from lakecover_common.backend import RclpyBackend
 from lakecover_common.bag import read_bag
 from lakecover_common.graph_testing import NodeProcess, Probe
-from lakecover_common.messages import path_poses
+from lakecover_common.messages import path_msg, path_poses
 from lakecover_common.params import load_ros_params
 from lakecover_common.play import BagPlayer
 from lakecover_planner.core.coverage import seen_counts
 from lakecover_progress.bagfeed import apply
+from lakecover_progress.core.mapgrid import MapGrid
 from lakecover_progress.core.progress import Progress
+from lakecover_progress.core.state import StateFile
 
 ROOT = Path(__file__).resolve().parents[3]
 DECODED = ROOT / 'bags' / 'drive_sample_expected'  # the drive's replay: fixes, path, datum
@@ -35,12 +40,13 @@ SECONDS = 60.0  # of the drive played, at RATE × its speed
 RATE = 4.0
 
 
-def play_drive(probe, node):
-    """The plan and datum first (latched), once the node has them the fixes, RATE × their speed."""
+def play_drive(probe, node, start=0.0, seconds=SECONDS):
+    """The plan and datum first (latched), once the node has them the fixes from ``start`` s
+    into the drive for ``seconds`` s, RATE × their speed."""
     progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
     BagPlayer(probe.node, DECODED, TOPICS[:2]).play(probe.spin_for)
     assert probe.spin_until(lambda: progress), node.output  # it publishes once it has both
-    BagPlayer(probe.node, DECODED, TOPICS[2:], duration=SECONDS, rate=RATE).play(probe.spin_for)
+    BagPlayer(probe.node, DECODED, TOPICS[2:], start=start, duration=seconds, rate=RATE).play(probe.spin_for)
     probe.spin_for(1.5)  # a few publish periods after the last fix
     return progress
 
@@ -119,3 +125,59 @@ def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
         path = frames.map_to_grid([p.x for p in poses], [p.y for p in poses])
         covered = offline.seen() | swept(offline.survey, path)
         assert covered[offline.survey.surveyed].all()
+
+
+CUT = 30.05  # s into the drive: the node is stopped here (between two fixes)
+
+
+def test_a_node_stopped_mid_drive_carries_on_from_its_state_file(offline, tmp_path):
+    """Stopped with SIGINT after CUT s of fixes and started again, the node resumes from its
+    state file, and after the rest of the fixes its seen grid and remainder are those of one
+    uninterrupted run (the offline progress over the same fixes)."""
+    state = tmp_path / 'state' / 'progress_state.npz'
+    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2, 'state_file': str(state), 'state_period': 0.5}
+    with Probe() as probe:
+        with NodeProcess('lakecover_progress', 'progress', params=params) as node:
+            progress = play_drive(probe, node, seconds=CUT)
+            assert 0 < json.loads(progress[-1].data)['seen_cells'] < offline.summary().seen_cells
+            assert f'no state in {state} yet: starting fresh' in node.output
+            node.stop()
+            node.check_clean_exit()  # SIGINT: exit 0, no traceback
+            assert f'progress state written to {state}' in node.output and state.exists()
+        with NodeProcess('lakecover_progress', 'progress', params=params) as node:
+            seen = probe.subscribe('lakecover/seen', OccupancyGrid, ros.LATCHED_QOS)
+            remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
+            progress = play_drive(probe, node, start=CUT, seconds=SECONDS - CUT)
+            assert f'resumed from {state} (saved ' in node.output, node.output
+            assert probe.spin_until(lambda: seen and remaining), node.output
+            got = json.loads(progress[-1].data)
+            want = offline.summary()
+            assert (got['seen_cells'], got['visited'], got['passed']) == (want.seen_cells, want.visited, want.passed)
+            grid = MapGrid.of(offline.frames).values(offline.counts, offline.survey.surveyed)
+            assert np.array_equal(np.asarray(seen[-1].data, dtype=np.int8), grid.ravel())
+            live = [(p.x, p.y, p.yaw) for p in path_poses(remaining[-1])]
+            assert live == [pytest.approx((p.x, p.y, p.yaw), abs=1e-9) for p in offline.remaining()]
+
+
+def test_a_node_started_with_the_state_of_another_plan_starts_fresh_and_says_so(offline, tmp_path):
+    """The state file holds the committed drive's progress; the node is given that plan backwards:
+    it says so in one line, keeps the file aside, and its remainder is the whole new plan."""
+    state = tmp_path / 'progress_state.npz'
+    keeper = StateFile(state, lambda _: None, lambda _: None)
+    keeper.resume(offline)
+    assert keeper.save(offline) and offline.summary().seen_cells > 0
+    backwards = offline.plan[::-1]
+    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2, 'state_file': str(state)}
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
+        remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
+        progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
+        plan = probe.publisher('lakecover/path', PathMsg, ros.LATCHED_QOS)
+        plan.publish(path_msg(RclpyBackend(), 0, 'map', backwards))
+        BagPlayer(probe.node, DECODED, TOPICS[1:2]).play(probe.spin_for)  # the datum
+        assert probe.spin_until(lambda: remaining and progress), node.output
+        aside = tmp_path / 'progress_state.other.npz'
+        line = f'{state} holds the progress of another plan: starting fresh, kept as {aside}'
+        assert node.output.count(line) == 1, node.output
+        assert aside.exists() and 'resumed' not in node.output
+        assert [(p.x, p.y) for p in path_poses(remaining[-1])] == [(p.x, p.y) for p in backwards]
+        assert json.loads(progress[-1].data)['seen_cells'] == 0

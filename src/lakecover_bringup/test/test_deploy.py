@@ -11,6 +11,7 @@ from pathlib import Path
 
 import pytest
 
+from lakecover_bringup.core.boat import FOLLOW_REMAINING, remappings
 from lakecover_common.params import load_ros_params
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -177,6 +178,13 @@ def test_jetyak_env_starts_the_launch_with_the_device_arguments(installed, tmp_p
     assert out.stdout.strip() == (
         'ros2 launch lakecover_bringup jetyak.launch.py gps_port:=/dev/jetyak/gps can_interface:=socketcan domain=42'
     )
+    # FOLLOW_REMAINING (empty above: the launch's default) is passed as the launch argument
+    assert 'FOLLOW_REMAINING=\n' in text
+    env_file.write_text(text.replace('FOLLOW_REMAINING=\n', 'FOLLOW_REMAINING=true\n'))
+    out = subprocess.run(['bash', str(tmp_path / 'jetyak-env')], capture_output=True, text=True, env=env, timeout=30)
+    assert out.returncode == 0, out.stderr
+    argument = out.stdout.split()[-2]
+    assert argument == f'{FOLLOW_REMAINING.name}:=true' and remappings(FOLLOW_REMAINING.node, 'true')
 
 
 def test_network_file_brings_up_can0_at_the_radar_bit_rate(tmp_path):

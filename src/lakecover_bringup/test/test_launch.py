@@ -5,6 +5,7 @@ and QoS (checked against the live publishers in test_graph.py)."""
 import importlib.util
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from dragonfly_radar_driver.messages import SCAN_TOPIC
@@ -14,6 +15,7 @@ from lakecover_common.bag import read_bag
 from lakecover_common.params import load_ros_params, validate
 from lakecover_progress.bagfeed import apply
 from lakecover_progress.core.progress import Progress
+from lakecover_progress.core.state import StateFile
 from lakecover_progress.messages import REMAINING_TOPIC, SEEN_TOPIC
 from obstacle_monitor.messages import MARKERS_TOPIC, NAVIGABLE_TOPIC, PATH_TOPIC, SAFE_TOPIC
 
@@ -53,27 +55,40 @@ def test_follow_remaining_points_only_the_monitor_at_the_progress_remainder():
         remappings('obstacle_monitor', 'yes')
 
 
-def test_a_restarted_progress_node_offers_the_whole_plan_again():
-    """Why follow_remaining is off by default. Over the committed drive, the progress after 100 s
-    has stations done and a shorter remainder; a progress node started afresh at that moment gets
-    the plan, datum and safe path (latched) and a second of fixes, and its remainder, the first it
-    publishes, is the whole plan again with nothing seen: a monitor following it sends the boat
-    back to the first station."""
+def test_a_restarted_progress_node_carries_on_only_with_its_state_file(tmp_path):
+    """What follow_remaining depends on. Over the committed drive, the progress after 100 s has
+    stations done and a shorter remainder. A progress node started afresh at that moment gets the
+    plan, datum and safe path (latched) and a second of fixes: without a state file its remainder,
+    the first it publishes, is the whole plan again with nothing seen (a monitor following it would
+    send the boat back to the first station); with the state file written at the cut, it carries
+    on exactly as the progress that never stopped. The boat's jetyak.yaml keeps one."""
     data = ROOT / 'src/lakecover_sim/lakecover_sim/data'
     params = load_ros_params(data / 'drive.yaml', 'lakecover_progress') | {'boundary': str(data / 'drive_area.geojson')}
     messages = list(read_bag(ROOT / 'bags/drive_sample_expected'))
     fixes = [m.stamp for m in messages if m.topic == '/gps/fix']
     cut = fixes[0] + 100_000_000_000
-    before, after = Progress(params), Progress(params)
+    before, after, resumed = Progress(params), Progress(params), Progress(params)
+    kept = StateFile(tmp_path / 'progress_state.npz', lambda _: None, lambda _: None)
     for m in messages:
         if m.stamp <= cut:
             apply(before, m)
+            kept.resume(before)
+    assert kept.save(before)
     latched = {m.topic: m for m in messages if m.stamp <= cut and m.topic != '/gps/fix'}  # what a restart gets
-    for m in [*latched.values(), *(m for m in messages if m.topic == '/gps/fix' and cut < m.stamp <= cut + 10**9)]:
+    second = [m for m in messages if m.topic == '/gps/fix' and cut < m.stamp <= cut + 10**9]
+    kept = StateFile(tmp_path / 'progress_state.npz', lambda _: None, lambda _: None)
+    for m in [*latched.values(), *second]:
         apply(after, m)
+        apply(resumed, m)
+        kept.resume(resumed)
     plan = [(q.x, q.y) for q in after.poses]
     assert before.totals['visited'] >= 3 and len(before.remaining()) < len(plan)
     assert [(q.x, q.y) for q in after.remaining()] == plan and not after.seen().any()
+    for m in second:
+        apply(before, m)
+    assert kept.resumed and resumed.remaining() == before.remaining()
+    assert np.array_equal(resumed.counts, before.counts)
+    assert load_ros_params(ROOT / 'config/jetyak.yaml', 'lakecover_progress')['state_file']
 
 
 def test_launch_file_builds_its_description():

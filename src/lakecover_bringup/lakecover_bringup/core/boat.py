@@ -70,8 +70,10 @@ class RemapSwitch:
     description: str
 
 
-# Off by default: a progress node that restarts has lost its seen counts and republishes the
-# whole plan as the remainder, and a monitor following it would send the boat round it again.
+# Off by default: a replan is shown, not driven, unless the operator chose it. A restarted
+# progress node carries on from its state_file (jetyak.yaml sets one) with the same plan, but a
+# boat that waits near a later station on its way to the start still has the ones before it
+# skipped and dropped from the remainder, and the preflight judges the plan, not the remainder.
 FOLLOW_REMAINING = RemapSwitch(
     'follow_remaining',
     'obstacle_monitor',

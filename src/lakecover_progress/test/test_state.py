@@ -214,7 +214,7 @@ def test_a_damaged_file_is_one_warning_starts_fresh_and_is_kept(messages, tmp_pa
     assert not p.counts.any() and p.remaining() == p.poses  # fresh: the whole plan
 
 
-def test_a_failed_write_leaves_the_old_file_whole_and_no_temporary(messages, tmp_path, monkeypatch):
+def test_a_failed_write_leaves_the_old_file_whole_and_no_temporary_file(messages, tmp_path, monkeypatch):
     path = tmp_path / 'progress_state.npz'
     p = a_saved_file(messages, path)
     old = path.read_bytes()
@@ -227,6 +227,13 @@ def test_a_failed_write_leaves_the_old_file_whole_and_no_temporary(messages, tmp
     with pytest.raises(LakecoverError, match=f'cannot write the state file {path}: No space left on device'):
         state_mod.write(path, state_mod.capture(p))
     assert path.read_bytes() == old and sorted(tmp_path.iterdir()) == [path]
+    # a write that a crash cut short leaves its temporary file: the next start removes it
+    (tmp_path / '.progress_state.npz.k3j2.tmp').write_bytes(b'PK partial')
+    monkeypatch.undo()
+    said = Said()
+    again = fed(PARAMS, latched(messages), said.file(path))
+    assert sorted(tmp_path.iterdir()) == [path] and said.lines[0].startswith('resumed from')
+    assert np.array_equal(again.counts, p.counts)
 
 
 def test_state_file_parameter(tmp_path, monkeypatch):

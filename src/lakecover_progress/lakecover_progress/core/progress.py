@@ -167,6 +167,7 @@ class Progress:
         self.obstacles: list[tuple[float, float]] = []  # waypoints skipped for an obstacle there (grid units)
         self.position: tuple[float, float] | None = None  # grid units
         self.track: list[tuple[float, float]] = []  # every valid fix, grid units
+        self._track_array = np.zeros((0, 2))  # the track as of the latest snapshot (grown, not rebuilt)
         self._tree: cKDTree | None = None
         self._orientation: tuple[int, tuple[float, float, float, float]] | None = None  # (stamp, x y z w)
         self._dwell: _Dwell | None = None
@@ -390,6 +391,8 @@ class Progress:
         JSON can hold, arrays), copies taken now. Of the per-pass marks of lines mode only the
         cells the latest fix saw matter (a pass goes on only from one fix to the next)."""
         d = self._dwell
+        new = np.array(self.track[len(self._track_array) :], dtype=np.float64).reshape(-1, 2)
+        self._track_array = np.concatenate([self._track_array, new])
         values = {
             'fix_index': self._fix_index,
             'first': self._first,
@@ -409,7 +412,7 @@ class Progress:
         arrays = {
             'counts': self.counts.copy(),
             'last_cells': np.flatnonzero(self._last_pass == self._fix_index),
-            'track': np.array(self.track, dtype=np.float64).reshape(-1, 2),
+            'track': self._track_array,
             'plan': _pose_array(self.plan),
             'poses': _pose_array(self.poses),
             'state': self.state.copy(),
@@ -442,6 +445,7 @@ class Progress:
             'counts': counts.astype(np.int32),
             '_fix_index': int(values['fix_index']),
             'track': [(float(x), float(y)) for x, y in track],
+            '_track_array': track.copy(),
             '_first': None if values['first'] is None else int(values['first']),
             '_last': None if values['last'] is None else int(values['last']),
             'distance': float(values['distance']),

@@ -162,6 +162,9 @@ class StateFile:
         if self.tried or not progress.plan or progress.frames is None:
             return False
         self.tried = True
+        for tmp in self.path.parent.glob(f'.{self.path.name}.*.tmp'):  # of a write a crash cut short
+            with contextlib.suppress(OSError):
+                tmp.unlink()
         if not self.path.exists():
             self.say(f'no state in {self.path} yet: starting fresh')
             return False

@@ -16,3 +16,5 @@ lakecover_progress:
     publish_period: 1.0     # s
     replan_on_skip: true    # replan once a station the monitor dropped is left behind
     replan_method: ''       # '' = method above; uniform replans a large remainder in seconds
+    state_file: ''          # e.g. ~/.ros/lakecover/progress_state.npz: a restarted node carries on (same plan only)
+    state_period: 5.0       # s between writes of the state file (and one on shutdown)

@@ -181,3 +181,20 @@ def test_a_node_started_with_the_state_of_another_plan_starts_fresh_and_says_so(
         assert aside.exists() and 'resumed' not in node.output
         assert [(p.x, p.y) for p in path_poses(remaining[-1])] == [(p.x, p.y) for p in backwards]
         assert json.loads(progress[-1].data)['seen_cells'] == 0
+
+
+def test_a_state_file_that_is_a_directory_is_one_line_and_exit_2(tmp_path):
+    node = NodeProcess('lakecover_progress', 'progress', params={**PARAMS, 'state_file': str(tmp_path)}).start()
+    assert node.wait(timeout=30) == 2, node.output
+    node.check_clean_exit(code=2)
+    assert f'state_file {tmp_path} is a directory' in node.output
+
+
+def test_a_state_file_that_cannot_be_written_is_one_warning_and_the_node_goes_on(tmp_path):
+    (tmp_path / 'not_a_dir').write_text('')
+    state = tmp_path / 'not_a_dir' / 'progress_state.npz'
+    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2, 'state_file': str(state), 'state_period': 0.2}
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
+        progress = play_drive(probe, node, seconds=20.0)  # a station visited at 13.8 s
+        assert json.loads(progress[-1].data)['seen_cells'] > 0  # it went on counting
+        assert node.output.count(f'cannot write the state file {state}') == 1, node.output

@@ -54,7 +54,7 @@ lakecover_progress:            # coverage progress; it declares the planner's pa
     keep_out: 10.0             # m a replan keeps from stations the monitor skipped for an obstacle
     publish_period: 1.0        # s
     replan_on_skip: true       # replan (lakecover/path_remaining) once a station the monitor dropped is left behind
-    state_file: ~/.ros/lakecover/progress_state.npz  # seen counts and waypoints kept: a restarted node carries on (same plan only)
+    state_file: ~/.ros/lakecover/progress_state.npz  # kept: a restarted node carries on (same plan only)
     state_period: 5.0          # s between writes of the state file (and one on shutdown)
 
 lakecover_recorder:

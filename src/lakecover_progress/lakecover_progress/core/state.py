@@ -197,7 +197,11 @@ class StateFile:
             kept = f'kept as {aside}'
         except OSError as exc:
             kept = f'could not move it aside ({exc.strerror or exc}): it will be overwritten'
-        (self.warn if warn else self.say)(f'{self.path} {why}: starting fresh, {kept}')
+        line = f'{self.path} {why}: starting fresh, {kept}'
+        if warn:  # one call site per severity: rclpy refuses a site that changes it
+            self.warn(line)
+        else:
+            self.say(line)
 
     def save(self, progress: Progress) -> bool:
         """Write the progress now (:func:`capture` then :func:`write`), but not before the file was

@@ -1,5 +1,5 @@
 # rosdep keys for dependencies that Ubuntu 24.04 does not package (installed with pip), and
-# for rasterio in case the rosdistro database lacks it. See README "Building and running".
+# for rasterio and shapely in case the rosdistro database lacks them. See README "Building and running".
 python3-rosbags-pip:
   ubuntu:
     pip:
@@ -18,3 +18,5 @@ python3-fast-tsp-pip:
       packages: [fast-tsp]
 python3-rasterio:
   ubuntu: [python3-rasterio]
+python3-shapely:
+  ubuntu: [python3-shapely]

@@ -22,6 +22,7 @@
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-python-tsp-pip</exec_depend>
   <exec_depend>python3-fast-tsp-pip</exec_depend>
+  <exec_depend>python3-shapely</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-h5py</test_depend>

@@ -30,6 +30,7 @@ setup(
         'contourpy',  # shore rings (core/lines/rings.py); matplotlib needs it too
         'python-tsp',
         'fast-tsp>=0.2',
+        'shapely>=2.0',  # lines-mode swath polygons (export_lines.py)
     ],
     extras_require={'test': ['pytest']},
     zip_safe=False,

@@ -8,14 +8,19 @@ from dataclasses import asdict
 from typing import Any
 
 import numpy as np
+import shapely
 from numpy.typing import NDArray
+from shapely import MultiPolygon, Polygon
+from shapely.geometry.polygon import orient
 
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.plan import LinesPlan
+from lakecover_planner.core.survey import Survey
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
-SWATH_SAMPLES = 200  # most samples along one line's swath edge
+OUTLINE_TOLERANCE = 0.25  # cells: a swath's outline lies this close to the union of its footprints
+Rings = list[list[NDArray[np.float64]]]  # an area's polygons, each [exterior (CCW), *holes (CW)], closed rings
 
 
 def lines_document(plan: LinesPlan) -> dict[str, Any]:
@@ -38,20 +43,44 @@ def lines_document(plan: LinesPlan) -> dict[str, Any]:
     return doc
 
 
-def swath_ring(plan: LinesPlan, poly: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Closed outline (K×2) of the lakebed a line sees: its samples offset both ways by the
-    footprint radius of the lakebed below them."""
-    s = plan.survey
-    n = max(2, min(SWATH_SAMPLES, math.ceil(polyline.length(poly) / abs(s.bathy.dx)) + 1))
-    pts = polyline.at(poly, np.linspace(0.0, polyline.length(poly), n))
-    rows, cols = s.bathy.cell_of(pts[:, 0], pts[:, 1])
-    r = np.nan_to_num(s.radius[rows, cols], nan=s.r_min)
-    d = np.gradient(pts, axis=0)
-    norm = np.hypot(d[:, 0], d[:, 1])
-    d = np.where(norm[:, None] > 0, d / np.where(norm > 0, norm, 1.0)[:, None], np.array([1.0, 0.0]))
-    normal = np.column_stack([-d[:, 1], d[:, 0]])
-    left, right = pts + r[:, None] * normal, pts - r[:, None] * normal
-    return np.vstack([left, right[::-1], left[:1]])
+def swath_polygons(survey: Survey, poly: NDArray[np.float64]) -> Rings:
+    """The lakebed the line ``poly`` (K×2, grid units) sees, as :func:`polygon_rings`: the union of
+    its footprint discs, sampled at its vertices and at least once a cell, each as wide as the
+    footprint radius of the lakebed below it (see :func:`footprint_union`)."""
+    cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
+    pts = polyline.densify(np.asarray(poly, dtype=np.float64).reshape(-1, 2), cell)[0]
+    rows, cols = survey.bathy.cell_of(pts[:, 0], pts[:, 1])
+    r = np.nan_to_num(survey.radius[rows, cols], nan=survey.r_min)
+    return polygon_rings(footprint_union(pts, r, OUTLINE_TOLERANCE * cell))
+
+
+def footprint_union(pts: NDArray[np.float64], r: NDArray[np.float64], tolerance: float) -> Polygon | MultiPolygon:
+    """The union of the discs of radius ``r`` (K) at the samples ``pts`` (K×2) of a line and of the
+    discs between each two samples (centre and radius linearly between theirs: the convex hull
+    of the two discs), as one valid (Multi)Polygon, exterior rings counter-clockwise and holes
+    clockwise. A line bent tighter than its footprint radius gives no fold, a closed ring a
+    hole.
+
+    The outline lies within ``tolerance`` of the true union: the discs are polygons whose sides
+    sag at most half of it (inward), and the union is simplified (Douglas-Peucker, topology kept)
+    by the other half. Output sizes: a straight line of constant radius r keeps about
+    (π/2)·sqrt(r / tolerance) vertices on each round end and none between (9 at r = 20
+    tolerances, 17 at 80)."""
+    sag = tolerance / 2
+    quad_segs = max(2, math.ceil(math.pi / (4 * math.acos(max(-1.0, 1 - sag / float(np.max(r)))))))
+    discs = shapely.buffer(shapely.points(pts), r, quad_segs=quad_segs)
+    parts = shapely.convex_hull(shapely.union(discs[:-1], discs[1:])) if len(pts) > 1 else discs
+    area = shapely.simplify(shapely.union_all(parts), sag, preserve_topology=True)
+    oriented = [orient(p, 1.0) for p in shapely.get_parts(area)]
+    return oriented[0] if len(oriented) == 1 else MultiPolygon(oriented)
+
+
+def polygon_rings(area: Polygon | MultiPolygon) -> Rings:
+    """The polygons of ``area``, each as its closed rings (K×2 arrays): the exterior, then the holes."""
+    return [
+        [np.asarray(p.exterior.coords), *(np.asarray(hole.coords) for hole in p.interiors)]
+        for p in shapely.get_parts(area)
+    ]
 
 
 def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
@@ -73,13 +102,11 @@ def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
                 'properties': {'kind': 'line', 'order': i, 'length': polyline.length(poly)},
             }
         )
-        features.append(
-            {
-                'type': 'Feature',
-                'geometry': {'type': 'Polygon', 'coordinates': [coords(swath_ring(plan, poly))]},
-                'properties': {'kind': 'swath', 'order': i},
-            }
-        )
+        polygons = [[coords(ring) for ring in rings] for rings in swath_polygons(plan.survey, poly)]
+        swath = {'type': 'Polygon', 'coordinates': polygons[0]}
+        if len(polygons) > 1:  # RFC 7946: an area in several parts is a MultiPolygon
+            swath = {'type': 'MultiPolygon', 'coordinates': polygons}
+        features.append({'type': 'Feature', 'geometry': swath, 'properties': {'kind': 'swath', 'order': i}})
     features.append(
         {
             'type': 'Feature',

@@ -19,7 +19,7 @@ from lakecover_planner.core.lines.sweep import Holiday
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.core.survey import Survey
 from lakecover_planner.export import station_radii
-from lakecover_planner.export_lines import swath_ring
+from lakecover_planner.export_lines import Rings, swath_polygons
 
 
 @dataclass(frozen=True)
@@ -63,7 +63,7 @@ class LinesLayers(AreaLayers):
 
     path: NDArray[np.float64]  # N×2, the drivable path as sampled (plan.json's ``path``)
     lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
-    swaths: list[NDArray[np.float64]]  # closed outline of the lakebed each line sees
+    swaths: list[Rings]  # the lakebed each line sees: its polygons' rings (export_lines.swath_polygons)
     waypoints: NDArray[np.float64]  # K×2, the mission's points: line ends and points along the turns
     repaired: list[Holiday]  # holidays the sweep left, visited by repair runs
 
@@ -119,7 +119,7 @@ def lines_layers(plan: LinesPlan, *, unreachable: NDArray[np.bool_] | None = Non
         unseen=survey.surveyed & ~plan.seen,
         path=plan.path,
         lines=list(plan.lines),
-        swaths=[swath_ring(plan, poly) for poly in plan.lines],
+        swaths=[swath_polygons(survey, poly) for poly in plan.lines],
         waypoints=plan.path[plan.waypoint],
         repaired=list(plan.holidays_before_repair),
         start=plan.start if plan.start is not None else (float(plan.path[0, 0]), float(plan.path[0, 1])),

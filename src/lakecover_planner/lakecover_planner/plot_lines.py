@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_planner.export_lines import Rings
 from lakecover_planner.layers import LinesLayers
 from lakecover_planner.plot import PT_PER_PX, TOUR, area_frame, draw_markers, finish_map, save_map
 
@@ -20,7 +21,6 @@ if TYPE_CHECKING:
 SWATH = 'gold'  # the lakebed a line sees
 TURN = 'darkorange'  # the path off the survey lines: turns and connections
 REPAIRED = '#c51b7d'  # circles where the sweep left a holiday that a repair run then saw
-DISC_SIDES = 16  # sides of the polygon that stands for a footprint disc
 
 
 def plot_lines(layers: LinesLayers, path: str | Path) -> None:
@@ -37,7 +37,7 @@ def lines_figure(layers: LinesLayers) -> Figure:
 
     frame = area_frame(layers)
     ax = frame.ax
-    swept = [swept_area(ring) for ring in layers.swaths]
+    swept = [swath_path(polygons) for polygons in layers.swaths]
     ax.add_collection(PathCollection(swept, facecolor=SWATH, edgecolor='none', alpha=0.25))
     ax.add_collection(LineCollection([layers.path], colors=TURN, linewidths=0.9))
     ax.add_collection(LineCollection(layers.lines, colors=TOUR, linewidths=0.6))
@@ -59,31 +59,13 @@ def lines_figure(layers: LinesLayers) -> Figure:
     return frame.fig
 
 
-def swept_area(ring: NDArray[np.float64]) -> MplPath:
-    """The lakebed a line sees as one matplotlib Path: the union of its footprint discs and of
-    the band between each two samples, from a swath ring (``export_lines.swath_ring``: the left
-    edge, then the right edge back, closed; the samples halfway, the radius half the width).
-
-    The ring folds over itself where the line bends tighter than its footprint radius. These
-    parts are all clockwise, and one Path fills by the nonzero rule, so their overlaps fill
-    once: no folds, no holes, one shade per line."""
+def swath_path(polygons: Rings) -> MplPath:
+    """A swath (``export_lines.swath_polygons``: valid polygons, exteriors counter-clockwise,
+    holes clockwise) as one matplotlib Path, the same geometry as the GeoJSON and the HTML."""
     from matplotlib.path import Path as MplPath
 
-    n = (len(ring) - 1) // 2
-    left, right = ring[:n], ring[n : 2 * n][::-1]
-    pts, r = (left + right) / 2, np.hypot(*(left - right).T) / 2
-    step = np.diff(pts, axis=0)
-    length = np.hypot(*step.T)
-    keep = length > 0
-    normal = np.column_stack([-step[keep, 1], step[keep, 0]]) / length[keep, None]
-    a, b = pts[:-1][keep], pts[1:][keep]
-    ra, rb = r[:-1][keep, None], r[1:][keep, None]
-    bands = np.stack([a + ra * normal, b + rb * normal, b - rb * normal, a - ra * normal, a + ra * normal], axis=1)
-    turn = -2 * np.pi * np.arange(DISC_SIDES + 1) / DISC_SIDES  # clockwise, closed
-    discs = pts[:, None, :] + r[:, None, None] * np.stack([np.cos(turn), np.sin(turn)], axis=-1)[None]
-    parts = [bands, discs]  # each K×V×2: K closed polygons of V vertices
-    codes = [np.tile(_closed_codes(part.shape[1]), len(part)) for part in parts]
-    return MplPath(np.concatenate([part.reshape(-1, 2) for part in parts]), np.concatenate(codes))
+    rings = [ring for rings in polygons for ring in rings]
+    return MplPath(np.concatenate(rings), np.concatenate([_closed_codes(len(ring)) for ring in rings]))
 
 
 def _closed_codes(vertices: int) -> NDArray[np.uint8]:

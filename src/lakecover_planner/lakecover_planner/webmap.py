@@ -27,6 +27,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.export_lines import Rings
 from lakecover_planner.layers import AreaLayers, LinesLayers, MapLayers, area_text
 from lakecover_planner.plot import FOOTPRINT, NAV_LINE, OUTSIDE, SHALLOWS, START, TOUR, UNREACHABLE, UNSEEN
 from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN
@@ -118,6 +119,13 @@ def _parts(latlng: LatLng, parts: list[NDArray[np.float64]]) -> list[list[list[f
     return [points[i:j] for i, j in zip([0, *ends[:-1]], ends, strict=True)]
 
 
+def _polygons(latlng: LatLng, areas: list[Rings]) -> list[list[list[list[list[float]]]]]:
+    """Each area's polygons, each its rings (what Leaflet draws as one multi-polygon with holes),
+    all in one transform."""
+    flat = iter(_parts(latlng, [ring for polygons in areas for rings in polygons for ring in rings]))
+    return [[[next(flat) for _ in rings] for rings in polygons] for polygons in areas]
+
+
 def _overlay(name: str, kind: str, count: int, show: bool = True, **fields: Any) -> dict[str, Any]:
     """One overlay of the page: ``kind`` is how the page draws it (image, polylines, polygons,
     circles, dots), ``count`` the features it holds (what the page records once drawn); one not
@@ -185,8 +193,8 @@ def _lines_overlays(layers: LinesLayers, latlng: LatLng) -> list[dict[str, Any]]
     ]
     return [
         _overlay(
-            'swaths', 'polygons', len(layers.swaths), parts=_parts(latlng, layers.swaths),
-            style={'stroke': False, 'fillColor': SWATH, 'fillOpacity': 0.25, 'fillRule': 'nonzero'},
+            'swaths', 'polygons', len(layers.swaths), parts=_polygons(latlng, layers.swaths),
+            style={'stroke': False, 'fillColor': SWATH, 'fillOpacity': 0.25},
         ),
         _overlay(
             'path', 'polylines', len(layers.path), parts=[latlng(layers.path)],
@@ -261,7 +269,7 @@ function dot(o, p, i) { const m = L.circleMarker(p, o.style); const t = tip(o, i
 const make = {
   image: o => L.imageOverlay(o.url, D.bounds, {className: 'raster'}),
   polylines: o => L.polyline(o.parts, o.style),
-  polygons: o => L.layerGroup(o.parts.map(ring => L.polygon(ring, o.style))),
+  polygons: o => L.layerGroup(o.parts.map(area => L.polygon(area, o.style))),  // [[exterior, ...holes], ...]
   circles: o => L.layerGroup(o.points.map((p, i) => L.circle(p, Object.assign({radius: o.radii[i]}, o.style)))),
   dots: o => L.layerGroup(o.points.map((p, i) => dot(o, p, i))),
 };

@@ -15,7 +15,7 @@ from importlib import resources
 import matplotlib.pyplot as plt
 import numpy as np
 import pytest
-from matplotlib.collections import LineCollection, PathCollection, PolyCollection
+from matplotlib.collections import LineCollection, PathCollection
 from matplotlib.colors import to_rgb
 from matplotlib.image import imread
 from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
@@ -23,9 +23,10 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 from lakecover_planner.cli import main
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from lakecover_planner.core.planner import make_plan
+from lakecover_planner.export_lines import footprint_union, polygon_rings
 from lakecover_planner.layers import length_text, lines_layers, plan_layers
 from lakecover_planner.plot import START, UNREACHABLE, UNSEEN, axis_names, nice_length, plot_map
-from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN, lines_figure, plot_lines, swept_area
+from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN, lines_figure, plot_lines, swath_path
 from lakecover_planner.webmap import LAYER_NAMES, LINES_LAYER_NAMES, write_html_map
 
 CHROMIUM_FLAGS = (
@@ -183,20 +184,20 @@ def _distance_to(line, points):
 
 
 def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_sees():
-    """A U-turn of radius 1 under a footprint of radius 3: the swath ring folds over itself,
-    the drawn swath is still every point within 3 of the line (pixels against distances)."""
+    """A U-turn of radius 1 under a footprint of radius 3, then round a circle of radius 5: the
+    drawn swath is every point within 3 of the line (pixels against distances), the hole of the
+    ring (radius 2) left empty."""
     t = np.linspace(-np.pi / 2, np.pi / 2, 20)[1:-1]
     out, back = np.linspace(0.0, 10.0, 11), np.linspace(10.0, 0.0, 11)
-    line = np.vstack([np.column_stack([out, out * 0 - 1]), np.column_stack([10 + np.cos(t), np.sin(t)]),
+    turn = np.vstack([np.column_stack([out, out * 0 - 1]), np.column_stack([10 + np.cos(t), np.sin(t)]),
                       np.column_stack([back, back * 0 + 1])])  # fmt: skip
-    tangent = np.gradient(line, axis=0)
-    normal = np.column_stack([-tangent[:, 1], tangent[:, 0]]) / np.hypot(*tangent.T)[:, None]
-    left, right = line + 3 * normal, line - 3 * normal
-    ring = np.vstack([left, right[::-1], left[:1]])  # as export_lines.swath_ring lays it out
+    t = np.linspace(-np.pi / 2, 3 * np.pi / 2, 91)
+    ring = np.column_stack([-5 + 5 * np.cos(t), 5 * np.sin(t) + 6])  # from (−5, 1) round (−5, 6)
+    line = np.vstack([ring, turn])
 
-    def drawn(collection):  # 400×200 px over x in [-4, 16], y in [-5, 5]: 20 px per unit
-        fig = plt.figure(figsize=(4, 2), dpi=100)
-        ax = fig.add_axes((0, 0, 1, 1), xlim=(-4, 16), ylim=(-5, 5))
+    def drawn(collection):  # 600×400 px over x in [−12, 18], y in [−5, 15]: 20 px per unit
+        fig = plt.figure(figsize=(6, 4), dpi=100)
+        ax = fig.add_axes((0, 0, 1, 1), xlim=(-12, 18), ylim=(-5, 15))
         ax.axis('off')
         ax.add_collection(collection)
         fig.canvas.draw()
@@ -204,12 +205,14 @@ def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_s
         plt.close(fig)
         return image
 
-    x, y = np.meshgrid(-4 + (np.arange(400) + 0.5) / 20, 5 - (np.arange(200) + 0.5) / 20)
+    x, y = np.meshgrid(-12 + (np.arange(600) + 0.5) / 20, 15 - (np.arange(400) + 0.5) / 20)
     seen = _distance_to(line, np.stack([x, y], axis=-1)) <= 3.0
-    swath = drawn(PathCollection([swept_area(ring)], facecolor='black', edgecolor='none'))
-    assert np.sum(swath != seen) < 0.015 * seen.sum()  # edge pixels and the 16-gon discs
-    folded = drawn(PolyCollection([ring], facecolor='black', edgecolor='none'))
-    assert np.sum(folded != seen) > 0.1 * seen.sum()  # the ring alone leaves the inside of the turn out
+    area = polygon_rings(footprint_union(line, np.full(len(line), 3.0), 0.05))
+    assert [len(rings) for rings in area] == [2]  # one polygon, one hole
+    swath = drawn(PathCollection([swath_path(area)], facecolor='black', edgecolor='none'))
+    assert np.sum(swath != seen) < 0.01 * seen.sum()  # edge pixels
+    hole = np.hypot(x + 5, y - 6) < 1.9
+    assert hole.sum() > 4000 and not swath[hole].any()
 
 
 def _chromium() -> str:
@@ -335,10 +338,11 @@ def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, 
     assert overlays['swaths']['count'] == rep['lines']
     if crs:  # the lines and swaths as plan.geojson has them (the same transform and rounding)
         features = json.loads((out / 'plan.geojson').read_text())['features']
-        for kind, name in (('line', 'survey lines'), ('swath', 'swaths')):
-            geometry = [f['geometry']['coordinates'] for f in features if f['properties']['kind'] == kind]
-            rings = [g[0] if kind == 'swath' else g for g in geometry]
-            assert overlays[name]['parts'] == [drawn_as(g) for g in rings]
+        lines = [f['geometry']['coordinates'] for f in features if f['properties']['kind'] == 'line']
+        assert overlays['survey lines']['parts'] == [drawn_as(g) for g in lines]
+        swaths = [f['geometry'] for f in features if f['properties']['kind'] == 'swath']
+        polygons = [[g['coordinates']] if g['type'] == 'Polygon' else g['coordinates'] for g in swaths]
+        assert overlays['swaths']['parts'] == [[[drawn_as(ring) for ring in rings] for rings in p] for p in polygons]
     else:
         assert overlays['survey lines']['parts'] == [drawn_as(line) for line in doc['lines']]
 

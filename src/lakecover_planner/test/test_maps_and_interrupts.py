@@ -23,10 +23,9 @@ from mpl_toolkits.axes_grid1.anchored_artists import AnchoredSizeBar
 from lakecover_planner.cli import main
 from lakecover_planner.core.bathymetry import write_depth_geotiff
 from lakecover_planner.core.planner import make_plan
-from lakecover_planner.export_lines import footprint_union, polygon_rings
 from lakecover_planner.layers import length_text, lines_layers, plan_layers
 from lakecover_planner.plot import START, UNREACHABLE, UNSEEN, axis_names, nice_length, plot_map
-from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN, lines_figure, plot_lines, swath_path
+from lakecover_planner.plot_lines import REPAIRED, SWATH, TURN, lines_figure, plot_lines
 from lakecover_planner.webmap import LAYER_NAMES, LINES_LAYER_NAMES, write_html_map
 
 CHROMIUM_FLAGS = (
@@ -181,38 +180,6 @@ def _distance_to(line, points):
     p = np.asarray(points)[..., None, :]
     along = np.clip(((p - a) * ab).sum(-1) / (ab**2).sum(-1), 0.0, 1.0)
     return np.linalg.norm(p - (a + along[..., None] * ab), axis=-1).min(-1)
-
-
-def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_sees():
-    """A U-turn of radius 1 under a footprint of radius 3, then round a circle of radius 5: the
-    drawn swath is every point within 3 of the line (pixels against distances), the hole of the
-    ring (radius 2) left empty."""
-    t = np.linspace(-np.pi / 2, np.pi / 2, 20)[1:-1]
-    out, back = np.linspace(0.0, 10.0, 11), np.linspace(10.0, 0.0, 11)
-    turn = np.vstack([np.column_stack([out, out * 0 - 1]), np.column_stack([10 + np.cos(t), np.sin(t)]),
-                      np.column_stack([back, back * 0 + 1])])  # fmt: skip
-    t = np.linspace(-np.pi / 2, 3 * np.pi / 2, 91)
-    ring = np.column_stack([-5 + 5 * np.cos(t), 5 * np.sin(t) + 6])  # from (−5, 1) round (−5, 6)
-    line = np.vstack([ring, turn])
-
-    def drawn(collection):  # 600×400 px over x in [−12, 18], y in [−5, 15]: 20 px per unit
-        fig = plt.figure(figsize=(6, 4), dpi=100)
-        ax = fig.add_axes((0, 0, 1, 1), xlim=(-12, 18), ylim=(-5, 15))
-        ax.axis('off')
-        ax.add_collection(collection)
-        fig.canvas.draw()
-        image = np.asarray(fig.canvas.buffer_rgba())[..., 0] < 128
-        plt.close(fig)
-        return image
-
-    x, y = np.meshgrid(-12 + (np.arange(600) + 0.5) / 20, 15 - (np.arange(400) + 0.5) / 20)
-    seen = _distance_to(line, np.stack([x, y], axis=-1)) <= 3.0
-    area = polygon_rings(footprint_union(line, np.full(len(line), 3.0), 0.05))
-    assert [len(rings) for rings in area] == [2]  # one polygon, one hole
-    swath = drawn(PathCollection([swath_path(area)], facecolor='black', edgecolor='none'))
-    assert np.sum(swath != seen) < 0.01 * seen.sum()  # edge pixels
-    hole = np.hypot(x + 5, y - 6) < 1.9
-    assert hole.sum() > 4000 and not swath[hole].any()
 
 
 def _chromium() -> str:

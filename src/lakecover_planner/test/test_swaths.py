@@ -1,27 +1,35 @@
 """Swath polygons of survey lines (export_lines): the union of a line's footprint discs, valid
 and oriented as RFC 7946 asks, against hand-worked areas, a brute-force raster count and the
-coverage evaluator."""
+coverage evaluator; the PNG draws them (plot_lines.swath_path)."""
 
 import math
 
+import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 import shapely
+from matplotlib.collections import PathCollection
 from shapely.geometry import Polygon, shape
 
-from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.bathymetry import Bathymetry, write_depth_geotiff
 from lakecover_planner.core.lines.sweep import swept
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
-from lakecover_planner.export_lines import OUTLINE_TOLERANCE, footprint_union, lines_geojson, swath_polygons
+from lakecover_planner.export_lines import (
+    OUTLINE_TOLERANCE,
+    footprint_union,
+    lines_geojson,
+    polygon_rings,
+    swath_polygons,
+)
+from lakecover_planner.plot_lines import swath_path
 
 
 def _distance_to(line, points):
-    """Distance from each of ``points`` (…×2) to the polyline ``line`` (K×2)."""
-    a, ab = line[:-1], np.diff(line, axis=0)
-    p = np.asarray(points)[..., None, :]
-    along = np.clip(((p - a) * ab).sum(-1) / (ab**2).sum(-1), 0.0, 1.0)
-    return np.linalg.norm(p - (a + along[..., None] * ab), axis=-1).min(-1)
+    """Distance from each of ``points`` (…×2) to the polyline ``line`` (K×2), by GEOS."""
+    points = np.asarray(points)
+    flat = shapely.points(points.reshape(-1, 2))
+    return shapely.distance(shapely.LineString(line), flat).reshape(points.shape[:-1])
 
 
 def _u_turn():
@@ -100,14 +108,14 @@ def test_swath_radius_follows_the_lakebed_below_each_sample():
 
 @pytest.fixture(scope='module')
 def flat_pond_plan(tmp_path_factory):
-    """A lines plan of a flat 4 m pond (1 m cells) with a square island, θ = 30° (r = 2.31 m)."""
+    """A lines plan of a flat 4 m pond (1 m cells, UTM 17N) with a square island, θ = 30°
+    (r = 2.31 m everywhere)."""
     depth = np.full((40, 60), 4.0)
-    depth[15:25, 25:35] = -1.0
-    depth[0, :] = -1.0
-    where = tmp_path_factory.mktemp('flat-pond') / 'pond.npy'
-    np.save(where, depth)
-    options = {'bathymetry': str(where), 'cell_size': 1.0, 'nodata': '-1', 'half_angle_deg': 30.0}
-    return make_plan(options | {'mode': 'lines', 'turn_radius': 2.0, 'start_x': 5.0, 'start_y': 5.0})
+    depth[15:25, 25:35] = depth[0, :] = -1.0
+    where = tmp_path_factory.mktemp('flat-pond') / 'pond.tif'
+    write_depth_geotiff(where, depth, 'EPSG:32617', (481500.0, 3767640.0), 1.0, nodata=-1.0)
+    options = {'bathymetry': str(where), 'half_angle_deg': 30.0, 'mode': 'lines', 'turn_radius': 2.0}
+    return make_plan(options | {'start_x': 481505.0, 'start_y': 3767605.0})
 
 
 def test_swaths_are_the_cells_the_coverage_evaluator_counts_where_the_lakebed_is_flat(flat_pond_plan):
@@ -132,7 +140,7 @@ def test_swaths_are_the_cells_the_coverage_evaluator_counts_where_the_lakebed_is
 
 
 def test_geojson_swaths_are_valid_rfc_7946_polygons(flat_pond_plan):
-    """Closed rings, exteriors counter-clockwise, holes clockwise, valid, one per line."""
+    """In lon/lat: closed rings, exteriors counter-clockwise, holes clockwise, valid, one per line."""
     features = lines_geojson(flat_pond_plan)['features']
     swaths = [f['geometry'] for f in features if f['properties']['kind'] == 'swath']
     assert len(swaths) == len(flat_pond_plan.lines)
@@ -141,5 +149,34 @@ def test_geojson_swaths_are_valid_rfc_7946_polygons(flat_pond_plan):
         assert geometry['type'] in ('Polygon', 'MultiPolygon')
         for rings in polygons:
             assert all(ring[0] == ring[-1] and len(ring) >= 4 for ring in rings)
+            assert -81.21 < rings[0][0][0] < -81.19 and 34.0 < rings[0][0][1] < 34.1
             assert shapely.LinearRing(rings[0]).is_ccw and not any(shapely.LinearRing(h).is_ccw for h in rings[1:])
         assert shape(geometry).is_valid
+
+
+def test_png_swath_of_a_line_bending_tighter_than_its_footprint_is_the_area_it_sees():
+    """A U-turn of radius 1 under a footprint of radius 3, then round a circle of radius 5: the
+    drawn swath is every point within 3 of the line (pixels against distances), the hole of the
+    ring (radius 2) left empty."""
+    t = np.linspace(-np.pi / 2, 3 * np.pi / 2, 91)
+    ring = np.column_stack([-5 + 5 * np.cos(t), 5 * np.sin(t) + 6])  # from (−5, 1) round (−5, 6)
+    line = np.vstack([ring, _u_turn()])
+
+    def drawn(collection):  # 600×400 px over x in [−12, 18], y in [−5, 15]: 20 px per unit
+        fig = plt.figure(figsize=(6, 4), dpi=100)
+        ax = fig.add_axes((0, 0, 1, 1), xlim=(-12, 18), ylim=(-5, 15))
+        ax.axis('off')
+        ax.add_collection(collection)
+        fig.canvas.draw()
+        image = np.asarray(fig.canvas.buffer_rgba())[..., 0] < 128
+        plt.close(fig)
+        return image
+
+    x, y = np.meshgrid(-12 + (np.arange(600) + 0.5) / 20, 15 - (np.arange(400) + 0.5) / 20)
+    seen = _distance_to(line, np.stack([x, y], axis=-1)) <= 3.0
+    area = polygon_rings(footprint_union(line, np.full(len(line), 3.0), 0.05))
+    assert [len(rings) for rings in area] == [2]  # one polygon, one hole
+    swath = drawn(PathCollection([swath_path(area)], facecolor='black', edgecolor='none'))
+    assert np.sum(swath != seen) < 0.01 * seen.sum()  # edge pixels
+    hole = np.hypot(x + 5, y - 6) < 1.9
+    assert hole.sum() > 4000 and not swath[hole].any()

@@ -46,7 +46,13 @@ def lines_document(plan: LinesPlan) -> dict[str, Any]:
 def swath_polygons(survey: Survey, poly: NDArray[np.float64]) -> Rings:
     """The lakebed the line ``poly`` (K×2, grid units) sees, as :func:`polygon_rings`: the union of
     its footprint discs, sampled at its vertices and at least once a cell, each as wide as the
-    footprint radius of the lakebed below it (see :func:`footprint_union`)."""
+    footprint radius of the lakebed below it (see :func:`footprint_union`).
+
+    Over a flat lakebed these are the cells the coverage evaluator (``sweep.swept``) counts as
+    seen from the line, but for centres within the outline tolerance of the rim. On a slope the
+    evaluator takes the radius of the cell seen, not of the cell under the boat, so the two differ
+    near the rim (the sample lake: 7 % of the cells the lines see, 95 % of those within 1 m of the
+    outline, at footprint radii of 1.7 to 13 m)."""
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
     pts = polyline.densify(np.asarray(poly, dtype=np.float64).reshape(-1, 2), cell)[0]
     rows, cols = survey.bathy.cell_of(pts[:, 0], pts[:, 1])

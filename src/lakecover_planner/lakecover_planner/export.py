@@ -28,7 +28,7 @@ from lakecover_common.types import typestore
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
-from lakecover_planner.export_lines import lines_document, lines_geojson, lines_waypoints
+from lakecover_planner.export_lines import Rings, lines_document, lines_geojson, lines_waypoints
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
 
 PATH_TOPIC = '/lakecover/path'
@@ -83,13 +83,14 @@ def mask_rectangles(bathy: Bathymetry, mask: NDArray[np.bool_]) -> list[NDArray[
     return rings
 
 
-def geojson_document(plan: Plan | LinesPlan) -> dict[str, Any]:
+def geojson_document(plan: Plan | LinesPlan, swaths: list[Rings] | None = None) -> dict[str, Any]:
     """Stations, footprints and the tour as a GeoJSON FeatureCollection in WGS 84 lon/lat.
 
-    The plan needs a CRS: RFC 7946 GeoJSON has no other coordinates.
+    The plan needs a CRS: RFC 7946 GeoJSON has no other coordinates. ``swaths``: a lines
+    plan's swath polygons, if the maps made them already (``LinesLayers.swaths``).
     """
     if isinstance(plan, LinesPlan):
-        return lines_geojson(plan)
+        return lines_geojson(plan, swaths)
     bathy = plan.survey.bathy
     if bathy.crs is None:
         raise LakecoverError(f'{bathy.name} has no CRS, so the plan has no GeoJSON (WGS 84 only)')
@@ -211,16 +212,20 @@ def write_outputs(
     scratch = Path(tempfile.mkdtemp(prefix=f'.{out.name}.new-', dir=out.parent))
     try:
         (scratch / 'plan.json').write_text(json.dumps(plan_document(plan), indent=1) + '\n')
-        if plan.lonlat is not None:
-            (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan)) + '\n')
-            (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
-        write_bag(plan, scratch / 'plan_bag', stamp)
+        lines = None
         if plot and isinstance(plan, LinesPlan):
             from lakecover_planner.layers import lines_layers
+
+            lines = lines_layers(plan, unreachable=unreachable)  # the swaths once, for GeoJSON, PNG and HTML
+        if plan.lonlat is not None:
+            swaths = None if lines is None else lines.swaths
+            (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan, swaths)) + '\n')
+            (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
+        write_bag(plan, scratch / 'plan_bag', stamp)
+        if lines is not None:
             from lakecover_planner.plot_lines import plot_lines
             from lakecover_planner.webmap import write_html_map
 
-            lines = lines_layers(plan, unreachable=unreachable)
             plot_lines(lines, scratch / 'plan.png')
             write_html_map(lines, scratch / 'plan.html')
         elif plot:

@@ -89,9 +89,12 @@ def polygon_rings(area: Polygon | MultiPolygon) -> Rings:
     ]
 
 
-def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
-    """Survey lines, their swath polygons and the drivable path as a GeoJSON FeatureCollection."""
+def lines_geojson(plan: LinesPlan, swaths: list[Rings] | None = None) -> dict[str, Any]:
+    """Survey lines, their swath polygons (``swaths``, one per line, made here if not given) and
+    the drivable path as a GeoJSON FeatureCollection."""
     bathy = plan.survey.bathy
+    if swaths is None:
+        swaths = [swath_polygons(plan.survey, poly) for poly in plan.lines]
 
     def coords(xy: NDArray[np.float64]) -> list[list[float]]:
         if bathy.crs is not None:
@@ -100,7 +103,7 @@ def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
         return np.asarray(xy).round(6).tolist()
 
     features: list[dict[str, Any]] = []
-    for i, poly in enumerate(plan.lines):
+    for i, (poly, area) in enumerate(zip(plan.lines, swaths, strict=True)):
         features.append(
             {
                 'type': 'Feature',
@@ -108,7 +111,7 @@ def lines_geojson(plan: LinesPlan) -> dict[str, Any]:
                 'properties': {'kind': 'line', 'order': i, 'length': polyline.length(poly)},
             }
         )
-        polygons = [[coords(ring) for ring in rings] for rings in swath_polygons(plan.survey, poly)]
+        polygons = [[coords(ring) for ring in rings] for rings in area]
         swath = {'type': 'Polygon', 'coordinates': polygons[0]}
         if len(polygons) > 1:  # RFC 7946: an area in several parts is a MultiPolygon
             swath = {'type': 'MultiPolygon', 'coordinates': polygons}

@@ -10,13 +10,14 @@ import pytest
 from lakecover_planner.core.bathymetry import Bathymetry, load_bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.decomposition import decompose, raster
+from lakecover_planner.core.lines.detour import detours
 from lakecover_planner.core.lines.dubins import all_paths, shortest_path
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import plan_lines, plan_region
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.lines.sweep import holidays, l_star, sweep_report, swept
-from lakecover_planner.core.lines.tour import LINE, drive_lines
+from lakecover_planner.core.lines.tour import LINE, TURN, Drive, drive_lines
 from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
@@ -326,3 +327,69 @@ def test_a_nudge_bends_the_line_toward_a_cell_just_beyond_its_swath():
         bent.xy[bent.source >= 0][far[bent.source >= 0]], xy[bent.source[bent.source >= 0]][far[bent.source >= 0]]
     )
     assert polyline.bend_radii(bent.xy).min() >= 2.0 and np.hypot(*np.diff(bent.xy, axis=0).T).max() <= 0.5
+
+
+def test_a_detour_is_spliced_toward_a_cell_beyond_the_swath_where_it_costs_least():
+    # r = 2 everywhere, ρ = 2; a path along y = 10 sampled every 0.5 sees rows y 10.5, 11.5 but not
+    # the cell at (30.5, 12.5). The detour aims at P = the cell moved 0.95 r toward the path, (30.5, 10.6),
+    # heading along the path; the longest window tried (6ρ = 12 either side, x 18.5 .. 42.5) costs least.
+    # Each half is LSR from (0, 0, 0) to (12, 0.6, 0): circle centres (0, 2) and (12, -1.4), D = √155.56,
+    # straight √(D² − 4²) = √139.56, both arcs turn by θ = atan2(−3.4, 12) + asin(4 / D).
+    depth = np.full((20, 60), 2.0)
+    want = np.zeros(depth.shape, dtype=bool)
+    want[8:10, 2:58] = True
+    want[7, 30] = True
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0, boundary=want)
+    xy = np.column_stack([np.arange(2.0, 58.01, 0.5), np.full(113, 10.0)])
+    seen = swept(survey, xy)
+    assert not seen[7, 30]
+    out, source, turning, made, got = detours(survey, survey.station_water, xy, 2.0, 0.5, seen)
+    theta = math.atan2(-3.4, 12.0) + math.asin(4.0 / math.sqrt(155.56))
+    half = math.sqrt(139.56) + 2 * 2.0 * theta
+    assert made == 1 and swept(survey, out)[want].all() and np.array_equal(got, swept(survey, out))
+    assert turning == pytest.approx(4 * 2.0 * theta)
+    kept = source >= 0
+    assert np.array_equal(out[kept], xy[source[kept]])  # the samples kept did not move ...
+    assert set(range(113)) - set(source[kept]) == set(range(34, 81))  # ... and only x 19 .. 42 were replaced
+    inner = out[~kept]
+    assert inner[:, 0].min() > 18.5 and inner[:, 0].max() < 42.5
+    assert inner[:, 1].max() == pytest.approx(10.6, abs=1e-9)
+    assert polyline.length(out) - polyline.length(xy) == pytest.approx(2 * (half - 12.0), abs=2e-4)
+    assert polyline.bend_radii(out).min() >= 2.0 * (1 - 1e-9) and np.hypot(*np.diff(out, axis=0).T).max() <= 0.5
+
+
+def test_a_detour_that_would_lose_a_cell_the_path_saw_is_not_taken():
+    # the same path and cell, but now the row y = 8.5, 1.5 below the path, is wanted too: every detour
+    # passes a P at y >= 10.6 (0.95, 0.7, 0.4 or 0 of r below the cell), more than r = 2 from the cell
+    # (30.5, 8.5), which nothing else sees: so none is taken
+    depth = np.full((20, 60), 2.0)
+    want = np.zeros(depth.shape, dtype=bool)
+    want[8:12, 2:58] = True  # y 11.5, 10.5, 9.5, 8.5
+    want[7, 30] = True
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0, boundary=want)
+    xy = np.column_stack([np.arange(2.0, 58.01, 0.5), np.full(113, 10.0)])
+    seen = swept(survey, xy)
+    assert seen[11, 2:58].all() and not seen[7, 30]
+    out, source, turning, made, got = detours(survey, survey.station_water, xy, 2.0, 0.5, seen)
+    assert made == 0 and turning == 0.0 and np.array_equal(out, xy) and np.array_equal(source, np.arange(113))
+    assert np.array_equal(got, seen)
+
+
+def test_bending_the_drive_drops_a_piece_whose_samples_were_all_replaced():
+    drive = Drive(1.0)
+    line = np.column_stack([np.arange(0.0, 5.01), np.zeros(6), np.zeros(6)])
+    turn = np.column_stack([np.full(3, 5.0), [0.0, 1.0, 2.0], np.full(3, math.pi / 2)])
+    back = np.column_stack([np.arange(5.0, -0.01, -1.0), np.full(6, 2.0), np.full(6, math.pi)])
+    drive.add(line, LINE, np.array([True, False, False, False, False, True]), 'line')
+    drive.lines.append(line[:, :2])
+    drive.add(turn, TURN, np.ones(3, dtype=bool))
+    drive.add(back, LINE, np.array([True, False, False, False, False, True]), 'line')
+    drive.lines.append(back[:, :2])
+    xy = drive.arrays()[0]  # 6 + 2 + 5 samples: the turn's piece holds (5, 1), (5, 2)
+    source = np.array([0, 1, 2, 3, 4, -1, 8, 9, 10, 11, 12])  # (5, 0) .. (5, 2) replaced by one point
+    new = np.vstack([xy[:5], [[4.5, 1.0]], xy[8:]])
+    drive.bend(new, source, 'repair', 2)
+    assert [len(x) for x in drive.xy] == [5, 6]  # the first line lost its end, the turn is gone
+    assert len(drive.lines) == 2 and np.array_equal(drive.arrays()[0], new)
+    assert np.array_equal(drive.lines[1], np.vstack([[[4.0, 0.0]], new[5:]]))  # the next line starts at the cut
+    assert drive.parts['repair'] == pytest.approx(polyline.length(new) - polyline.length(xy))

@@ -88,16 +88,16 @@ def nudge(
                     break
                 old, (path, a, b) = path, got
                 moved += [old.xy[a : b - (len(path.xy) - len(old.xy))], path.xy[a:b]]
-                seen[tuple(_cells_seen(survey, path.xy[a:b], path.xy[a:b]))] = True
+                seen[tuple(cells_seen(survey, path.xy[a:b], path.xy[a:b]))] = True
                 made += 1
         if not moved:
             break
         # a bump can also take the line away from cells on its other side: judge those again
         shape = survey.surveyed.shape
-        near = [np.ravel_multi_index(_cells_seen(survey, m, m, every=True), shape) for m in moved]
+        near = [np.ravel_multi_index(cells_seen(survey, m, m, every=True), shape) for m in moved]
         rows, cols = np.unravel_index(np.unique(np.concatenate(near)), shape)
         seen[rows, cols] = False
-        hit = _cells_seen(survey, path.xy, path.xy, among=(rows, cols))
+        hit = cells_seen(survey, path.xy, path.xy, among=(rows, cols))
         seen[tuple(hit)] = True
     return path, made, seen
 
@@ -123,7 +123,7 @@ def _subdivided(xy: NDArray[np.float64], part: NDArray[np.intp], halves: NDArray
     return pts[np.argsort(pos, kind='stable')]
 
 
-def _cells_seen(
+def cells_seen(
     survey: Survey,
     near: NDArray[np.float64],
     pts: NDArray[np.float64],
@@ -145,11 +145,11 @@ def _cells_seen(
         rows, cols = among
     if every or len(rows) == 0:
         return rows, cols
-    hit = _sees(survey, pts, rows, cols)
+    hit = sees_cells(survey, pts, rows, cols)
     return rows[hit], cols[hit]
 
 
-def _sees(
+def sees_cells(
     survey: Survey, pts: NDArray[np.float64], rows: NDArray[np.intp], cols: NDArray[np.intp]
 ) -> NDArray[np.bool_]:
     """Which of the cells the polyline ``pts`` sees, judged as :func:`.sweep.swept` judges them
@@ -225,7 +225,7 @@ def _bump(
             continue
         if not chords_on_water(survey, nav, new_xy[a:b]).all():
             continue
-        if not _sees(survey, new_xy[a:b], rows[worst : worst + 1], cols[worst : worst + 1])[0]:
+        if not sees_cells(survey, new_xy[a:b], rows[worst : worst + 1], cols[worst : worst + 1])[0]:
             continue
         whole = pos == np.floor(pos)
         src = np.full(len(pos), -1, dtype=np.intp)

@@ -23,6 +23,7 @@ from scipy.spatial.distance import cdist
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
 from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.detour import detours
 from lakecover_planner.core.lines.dubins import shortest_length
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
@@ -230,7 +231,7 @@ def _drive_and_repair(
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
     seen = swept(survey, drv.drive.arrays()[0])
     before = holidays(survey, seen)
-    seen = _nudged(survey, drv, seen, rho, step, say)
+    seen = _detoured(survey, drv, _nudged(survey, drv, seen, rho, step, say), rho, step, say)
     tries = [(drv, seen)]
     if survey.surveyed.sum() <= LARGE_PLAN_CELLS:
         limit = INSERT_TURN_RADII * rho + INSERT_FOOTPRINTS * survey.r_max
@@ -238,7 +239,8 @@ def _drive_and_repair(
         if via:
             say(f'{len(via)} repair points passed over in turns')
             again = drive_lines(survey, cells, start, rho, step, closed=False, via=via)
-            tries.append((again, _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)))
+            again_seen = _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)
+            tries.append((again, _detoured(survey, again, again_seen, rho, step, say)))
     best: tuple[Driver, NDArray[np.bool_]] | None = None
     for got, got_seen in tries:
         got_seen = _repair_runs(survey, got, got_seen, say)
@@ -260,6 +262,21 @@ def _nudged(
     bent, bumps, seen = nudge(survey, drv.nav, xy, kind, rho, step, seen)
     say(f'{bumps} nudges of lines toward holidays')
     drv.drive.bend(bent.xy, bent.source, 'nudge', max(1, round(0.5 * rho / step)))
+    return seen
+
+
+def _detoured(
+    survey: Survey, drv: Driver, seen: NDArray[np.bool_], rho: float, step: float, say: Callable[[str], None]
+) -> NDArray[np.bool_]:
+    """Splice Dubins detours into the drive toward the holidays it leaves (:mod:`.detour`);
+    ``seen``: the cells the drive sees. Returns the cells seen then."""
+    if not (survey.surveyed & ~seen).any():
+        return seen
+    xy, source, turning, made, seen = detours(survey, drv.nav, drv.drive.arrays()[0], rho, step, seen)
+    say(f'{made} detours to holidays spliced into the path')
+    if made:
+        drv.drive.bend(xy, source, 'repair', max(1, round(0.5 * rho / step)))
+        drv.drive.turning_length += turning
     return seen
 
 

@@ -68,7 +68,8 @@ class Drive:
         in :meth:`arrays` of the sample it moved from, −1 for one added, which joins the next
         sample's piece): headings follow the new chords, a survey line whose samples moved is that
         polyline now, with a waypoint every ``every`` samples as a bent line has (so a mission
-        follows the bend), and the length gained counts as ``part``."""
+        follows the bend), a piece none of whose samples is kept is dropped (with its line), and
+        the length gained counts as ``part``."""
         gained = polyline.length(xy) - polyline.length(np.vstack(self.xy))
         sizes = [len(c) for c in self.xy]
         piece = np.repeat(np.arange(len(sizes)), sizes)
@@ -77,23 +78,37 @@ class Drive:
         nxt = np.minimum.accumulate(np.where(src >= 0, src, len(piece))[::-1])[::-1]  # the next kept sample
         owner = piece[np.minimum(nxt, len(piece) - 1)]
         line = -1
+        gone: list[int] = []  # pieces every sample of which was replaced (by a detour), and their lines
+        gone_lines: list[int] = []
+        last: NDArray[np.float64] | None = None  # the last sample of the pieces before
         for j in range(len(sizes)):
             line += int(self.kind[j][0] == LINE)
             at = np.flatnonzero(owner == j)
             new = xy[at]
-            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+            if len(new) == 0:
+                gone.append(j)
+                if self.kind[j][0] == LINE:
+                    gone_lines.append(line)
                 continue
-            whole = np.vstack([self.xy[j - 1][-1:], new]) if j else new
+            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+                last = new[-1:]
+                continue
+            whole = np.vstack([last, new]) if last is not None else new
             d = np.diff(whole, axis=0)
             yaw = np.arctan2(d[:, 1], d[:, 0])
-            self.yaw[j] = yaw if j else np.concatenate([yaw[:1], yaw])
+            self.yaw[j] = yaw if last is not None else np.concatenate([yaw[:1], yaw])
             self.xy[j] = new
             self.kind[j] = np.full(len(new), self.kind[j][0], dtype=np.int8)
             self.waypoint[j] = np.where(src[at] >= 0, wp[np.maximum(src[at], 0)], False)
+            self.waypoint[j][::every] = True  # a bent piece is followed by waypoints along it
+            self.waypoint[j][-1] = True
             if self.kind[j][0] == LINE:
                 self.lines[line] = whole
-                self.waypoint[j][::every] = True
-                self.waypoint[j][-1] = True
+            last = new[-1:]
+        for j in reversed(gone):
+            del self.xy[j], self.yaw[j], self.kind[j], self.waypoint[j]
+        for k in reversed(gone_lines):
+            del self.lines[k]
         self.parts[part] = self.parts.get(part, 0.0) + gained
 
     def length(self) -> float:

@@ -55,6 +55,7 @@ def survey_of(case: str):
 
 
 def run_lines(case: str, overlap: float) -> dict:
+    from lakecover_planner.core.lines.dubins import shortest_length
     from lakecover_planner.core.lines.plan import min_turn_radius, plan_lines_path
     from lakecover_planner.core.lines.sweep import l_star, sweep_report
 
@@ -67,8 +68,12 @@ def run_lines(case: str, overlap: float) -> dict:
     xy = drv.drive.arrays()[0]
     length = drv.drive.length()
     rep = sweep_report(survey, seen)
+    # the least the kept lines' turns can cost: the shortest Dubins path between each line end and the
+    # next line's start, in the order driven, as planned (no pull-back, water ignored)
+    least_turns = sum(shortest_length(tuple(a), tuple(b), o['turn_radius']) for a, b in drv.joins)
     return {
         'coverage': rep.coverage,
+        'least_turns': least_turns / l_star(survey),
         'parts': {k: v / l_star(survey) for k, v in drv.drive.parts.items()},
         'holidays_before_repair': len(before),
         'lines': len(drv.drive.lines),
@@ -188,12 +193,13 @@ def main() -> None:
         'NOTE: with overlap o the spacing alone gives a sweep of 1/(1 - o) L* (1.111 L* at the default 0.1) before\n'
         'any turn, so "path <= 1.10 L*" can only be met at overlap 0; "/floor" = path / (L* / (1 - o)) judges each\n'
         'run against its own floor. Breakdown: path per L* in survey lines, shore rings, turns from line to line,\n'
-        'transits (start, between cells, water-path detours) and repair runs to holidays.'
+        'transits (start, between cells, water-path detours) and repair (runs to holidays, detours spliced in).'
     )
     head = (
         f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"/floor":>6} {"turn%":>6} {"min R":>7} '
         f'{"R Dub.":>7} '
-        f'{"sharp":>5} {"holid.":>6} {"mower/L*":>8} {"(lines)":>7} {"lines h":>8} {"stations h":>10} {"ratio":>6} '
+        f'{"sharp":>5} {"holid.":>6} {"bound":>6} '
+        f'{"mower/L*":>8} {"(lines)":>7} {"lines h":>8} {"stations h":>10} {"ratio":>6} '
         f'{"time s":>6}'
     )
     print(head)
@@ -207,13 +213,15 @@ def main() -> None:
             m = run('mower', case, overlap)
             speed = 1.5  # the planner's default survey speed (grid units / s)
             hours = r['length'] / speed / 3600
+            bound = 1 / (1 - overlap) + r['least_turns']
             st_hours = stations['time_s'] / 3600
             print(
                 f'{case:8} {overlap:7.1f} {100 * r["coverage"]:7.2f} {r["lines"]:5d} {r["per_l_star"]:7.3f} '
                 f'{r["per_l_star"] * (1 - overlap):6.3f} '
                 f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["min_r_dubins"]:7.3g} '
                 f'{r["sharp_corners"]:5d} '
-                f'{r["holidays_before_repair"]:6d} {m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
+                f'{r["holidays_before_repair"]:6d} {bound:6.3f} '
+                f'{m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
                 f'{hours:8.3f} {st_hours:10.3f} {hours / st_hours:6.3f} {r["time_s"]:6.1f}'
             )
             breakdown.append(f'{case:8} {overlap:7.1f} ' + ' '.join(f'{r["parts"].get(k, 0.0):7.3f}' for k in PARTS))
@@ -221,6 +229,7 @@ def main() -> None:
                 'coverage': r['coverage'] == 1.0,
                 'length': r['per_l_star'] <= 1.10,
                 'length against its overlap floor (<= 1.10)': r['per_l_star'] * (1 - overlap) <= 1.10,
+                f'1.10 L* within reach of these lines (bound {bound:.3f})': bound <= 1.10,
                 'turns': r['min_turn_radius'] >= o['turn_radius'] * (1 - 1e-6),
                 'turns away from sharp corners': r['min_r_dubins'] >= o['turn_radius'] * (1 - 1e-6),
             }
@@ -235,7 +244,11 @@ def main() -> None:
         '(lines): its straight lines alone; lines h / stations h: boat time at 1.5 units/s '
         '(stations: adaptive tour + 10 s dwell each); ratio = lines / stations; min R: smallest radius through three '
         'consecutive path samples, R Dub.: the same away from the sharp corners; sharp: corners where no Dubins piece '
-        'stayed on water; /floor: path / (L* / (1 - overlap))'
+        'stayed on water; /floor: path / (L* / (1 - overlap)); bound: L* / (1 - overlap) plus the least the kept '
+        "lines' turns can cost (the shortest Dubins path from each line end to the next line's start in the order "
+        'driven, no pull-back, water ignored): not a proof that nothing shorter exists (other lines could turn less; '
+        'rings can come out below the spacing floor), but what the turning radius forces on this pattern before any '
+        'pull-back, water detour or repair'
     )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells): < 60 s')

@@ -4,6 +4,6 @@
 (line offsets whose swath edges meet), ``pattern`` (cells, a direction per cell, straight
 lines), ``rings`` (shore-following lines), ``dubins`` (turning-radius-limited connections),
 ``order`` (the driving order), ``tour`` (lines joined into the drivable path), ``nudge``
-(lines bent toward small holidays), ``sweep``
+(lines bent toward small holidays), ``detour`` (Dubins detours spliced in toward the rest), ``sweep``
 (coverage of the continuous sweep, holidays), ``polyline`` (helpers), ``plan`` (the pipeline).
 """

@@ -136,10 +136,13 @@ class _State:
             ],
             dtype=bool,
         )
+        lo, hi = centres.min(axis=0) - survey.r_max, centres.max(axis=0) + survey.r_max
         for sp in self.splices:
             if out.all():
                 break
             piece = np.vstack([self.xy[sp.lo], sp.inner, self.xy[sp.hi]])
+            if np.any(piece.max(axis=0) < lo) or np.any(piece.min(axis=0) > hi):
+                continue  # too far from every cell to see one
             todo = np.flatnonzero(~out)
             out[todo] = sees_cells(survey, piece, rows[todo], cols[todo])
         return out

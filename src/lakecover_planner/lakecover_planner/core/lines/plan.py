@@ -1,8 +1,10 @@
 """The lines pipeline: survey → lines per cell → drivable path → sweep coverage → :class:`LinesPlan`.
 
 After the sweep, small holidays next to a line are closed by nudging the line toward them
-(:mod:`.nudge`); any holiday left (at line ends pulled back for a turn, or where a line had to
-stop short of the shore) is visited by a short repair run: points on the unseen cells, chosen
+(:mod:`.nudge`), then those left by splicing a Dubins detour into the path where it passes
+nearest (:mod:`.detour`: on turns too, and toward any point within a footprint of the cell);
+any holiday left (where no detour stays on water or keeps what the path saw) is visited by a
+short repair run: points on the unseen cells, chosen
 so that each sees its neighbours, ordered from the end of the sweep and driven like any
 other connection, so the plan that is returned sees every surveyed cell.
 """
@@ -38,7 +40,7 @@ INSERT_TURN_RADII = 2.0  # a turn passes over a repair point if that costs at mo
 INSERT_FOOTPRINTS = 1.0  # ... plus this many of the largest footprint radius (the shorter plan is kept)
 NEAR_TURNS = 3  # turns costed for each repair point
 RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
-LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried
+LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried, without detours
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
@@ -269,8 +271,9 @@ def _detoured(
     survey: Survey, drv: Driver, seen: NDArray[np.bool_], rho: float, step: float, say: Callable[[str], None]
 ) -> NDArray[np.bool_]:
     """Splice Dubins detours into the drive toward the holidays it leaves (:mod:`.detour`);
-    ``seen``: the cells the drive sees. Returns the cells seen then."""
-    if not (survey.surveyed & ~seen).any():
+    ``seen``: the cells the drive sees. Returns the cells seen then. Not for plans of more than
+    ``LARGE_PLAN_CELLS`` surveyed cells (for the time: there repair runs fetch every holiday)."""
+    if not (survey.surveyed & ~seen).any() or survey.surveyed.sum() > LARGE_PLAN_CELLS:
         return seen
     xy, source, turning, made, seen = detours(survey, drv.nav, drv.drive.arrays()[0], rho, step, seen)
     say(f'{made} detours to holidays spliced into the path')

@@ -33,7 +33,7 @@ TRIM_COST = 0.1  # a turn's cost counts this share of the line its pull-backs dr
 LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
 # parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
 # onto the next, transits (from the start, between cells, wherever a turn had to follow the water
-# path), repair runs to holidays and the length nudges add (see nudge)
+# path), repair runs to holidays and detours spliced in toward them (see detour), the length nudges add (see nudge)
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
 

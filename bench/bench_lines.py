@@ -213,7 +213,7 @@ def main() -> None:
             m = run('mower', case, overlap)
             speed = 1.5  # the planner's default survey speed (grid units / s)
             hours = r['length'] / speed / 3600
-            bound = 1 / (1 - overlap) + r['least_turns']
+            bound = r['parts'].get('line', 0.0) + r['parts'].get('ring', 0.0) + r['least_turns']
             st_hours = stations['time_s'] / 3600
             print(
                 f'{case:8} {overlap:7.1f} {100 * r["coverage"]:7.2f} {r["lines"]:5d} {r["per_l_star"]:7.3f} '
@@ -244,11 +244,11 @@ def main() -> None:
         '(lines): its straight lines alone; lines h / stations h: boat time at 1.5 units/s '
         '(stations: adaptive tour + 10 s dwell each); ratio = lines / stations; min R: smallest radius through three '
         'consecutive path samples, R Dub.: the same away from the sharp corners; sharp: corners where no Dubins piece '
-        'stayed on water; /floor: path / (L* / (1 - overlap)); bound: L* / (1 - overlap) plus the least the kept '
-        "lines' turns can cost (the shortest Dubins path from each line end to the next line's start in the order "
-        'driven, no pull-back, water ignored): not a proof that nothing shorter exists (other lines could turn less; '
-        'rings can come out below the spacing floor), but what the turning radius forces on this pattern before any '
-        'pull-back, water detour or repair'
+        'stayed on water; /floor: path / (L* / (1 - overlap)); bound: the kept lines as driven plus the least their '
+        "turns can cost (the shortest Dubins path from each line end to the next line's start in the order driven, "
+        'no pull-back, water ignored), per L*: what this pattern costs with ideal turns and no holiday to repair; not '
+        'a proof that no other pattern is shorter (fewer, longer lines turn less), but the turning radius forces it '
+        'on these lines'
     )
     if not args.skip_scale:
         print('\n== scale target: 4 km² on a 2 m grid (~1 M cells): < 60 s')

@@ -15,9 +15,10 @@ from lakecover_planner.core.lines.dubins import all_paths, shortest_path
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import plan_lines, plan_region
+from lakecover_planner.core.lines.plan import free_to_turn, repair_spots
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.lines.sweep import holidays, l_star, sweep_report, swept
-from lakecover_planner.core.lines.tour import LINE, TURN, Drive, drive_lines
+from lakecover_planner.core.lines.tour import LINE, TURN, Drive, Driver, drive_lines
 from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
@@ -393,3 +394,36 @@ def test_bending_the_drive_drops_a_piece_whose_samples_were_all_replaced():
     assert len(drive.lines) == 2 and np.array_equal(drive.arrays()[0], new)
     assert np.array_equal(drive.lines[1], np.vstack([[[4.0, 0.0]], new[5:]]))  # the next line starts at the cut
     assert drive.parts['repair'] == pytest.approx(polyline.length(new) - polyline.length(xy))
+
+
+def test_a_repair_run_may_aim_anywhere_that_sees_the_same_unseen_cells():
+    # r = 2 everywhere; the only unseen cell is (30.5, 10.5), the repair point its centre. Points
+    # 0.3, 0.6 and 0.9 of r = 2 away from it in 8 directions all see it, all 25 are on water,
+    # and the nearest to a boat at (40.5, 10.5) comes first: (30.5 + 1.8, 10.5)
+    depth = np.full((20, 60), 2.0)
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0)
+    seen = survey.surveyed.copy()
+    seen[9, 30] = False
+    drv = Driver(survey, 2.0, 0.5)
+    drv.drive.add(np.array([[40.5, 10.5, 0.0]]), TURN, np.array([True]), 'transit')
+    spots = repair_spots(survey, drv, np.array([30.5, 10.5]), seen)
+    assert len(spots) == 25 and spots[0] == pytest.approx([32.3, 10.5])
+    assert all(math.dist(q, (30.5, 10.5)) <= 2.0 + 1e-9 for q in spots)
+    # a second unseen cell 1 away, (31.5, 10.5), narrows them to those within r of it too: |q − it|² =
+    # 4f² − 4f·cos a + 1 < 4 holds for all 8 directions at f = 0.3, for cos a >= -0.65 (5) at 0.6, for
+    # cos a >= 0.07 (3) at 0.9: with the repair point itself, 17
+    seen[9, 31] = False
+    narrowed = repair_spots(survey, drv, np.array([30.5, 10.5]), seen)
+    assert len(narrowed) == 17 and all(math.dist(q, (31.5, 10.5)) < 2.0 for q in narrowed)
+
+
+def test_free_to_turn_needs_a_whole_turning_circle_on_water():
+    # water is the grid, x 0..60, y 0..20; ρ = 2. Heading east at (30, 1.5) the left circle (centre
+    # (30, 3.5), y 1.5..5.5) is on water; heading north there both circles (centres (28, 1.5) and
+    # (32, 1.5)) dip to y = -0.5, off the grid; in open water either is fine
+    depth = np.full((20, 60), 2.0)
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0)
+    drv = Driver(survey, 2.0, 0.5)
+    assert free_to_turn(drv, np.array([30.0, 1.5, 0.0]))
+    assert not free_to_turn(drv, np.array([30.0, 1.5, math.pi / 2]))
+    assert free_to_turn(drv, np.array([30.0, 10.0, math.pi / 2]))

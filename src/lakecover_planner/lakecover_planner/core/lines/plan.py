@@ -31,7 +31,7 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, via_headings
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
@@ -42,6 +42,10 @@ NEAR_TURNS = 3  # turns costed for each repair point
 RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
 LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried, without detours
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
+NEAR_SPOTS = (0.3, 0.6, 0.9)  # a repair run may aim this share of the smallest footprint away from a repair point ...
+SPOT_DIRECTIONS = 8  # ... in any of this many directions, where it sees the same unseen cells
+CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
+FALLBACK_SPOTS = 4  # where no Dubins piece reaches one, the water path is tried to this many (the nearest)
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
 
@@ -284,8 +288,11 @@ def _detoured(
 
 
 def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Callable[[str], None]) -> NDArray[np.bool_]:
-    """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds);
-    returns the cells seen after them."""
+    """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds):
+    to each repair point, or a point near it that sees the same unseen cells (:func:`repair_spots`),
+    by the shortest Dubins piece on water that leaves the boat free to turn, else along the
+    water path to the first of the nearest spots reached without a sharp corner; returns the
+    cells seen after them."""
     for _ in range(REPAIR_ROUNDS):
         pts = repair_points(survey, seen)
         if len(pts) == 0:
@@ -295,10 +302,84 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
         drv.part = 'repair'
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
+            spots = repair_spots(survey, drv, p, seen)
+            got = _arrival(drv, spots)
+            if got is not None:
+                drv.add_turn(*got)
+                continue
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]), free_heading=True)
+            drv.drive = _smoothest_run(drv, spots[:FALLBACK_SPOTS] or [p], nxt)
         seen = swept(survey, drv.drive.arrays()[0])
     return seen
+
+
+def repair_spots(
+    survey: Survey, drv: Driver, p: NDArray[np.float64], seen: NDArray[np.bool_]
+) -> list[NDArray[np.float64]]:
+    """Points on water that see every unseen cell the repair point P sees, nearest the drive's
+    pose first: P itself and the points ``NEAR_SPOTS`` of the smallest of those footprints away
+    from it in ``SPOT_DIRECTIONS`` directions (a point at the shore is often seen as well from a
+    little further out, where the boat can turn)."""
+    rows, cols = np.nonzero(survey.surveyed & ~seen)
+    xy = survey.bathy.centres(rows, cols)
+    r = survey.radius[rows, cols]
+    near = np.hypot(*(xy - p).T) <= r
+    if not near.any():
+        return []
+    xy, r = xy[near], r[near]
+    reach = float(r.min())
+    spots = [p] + [
+        p + f * reach * np.array([math.cos(a), math.sin(a)])
+        for f in NEAR_SPOTS
+        for a in np.arange(SPOT_DIRECTIONS) * 2 * math.pi / SPOT_DIRECTIONS
+    ]
+    here = drv.drive.pose()[:2]
+    ok = [q for q in spots if survey.over_water(q[None, :], drv.nav)[0] and np.all(np.hypot(*(xy - q).T) <= r)]
+    return sorted(ok, key=lambda q: float(np.hypot(*(q - here))))
+
+
+def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], float] | None:
+    """The shortest Dubins piece on water from the drive's pose to one of ``spots`` (in any of
+    ``HEADINGS`` directions) that leaves the boat free to turn (:func:`free_to_turn`), else the
+    shortest one; None if none stays on water."""
+    here = drv.drive.pose()
+    got = [
+        piece
+        for q in spots
+        for k in range(HEADINGS)
+        if (piece := drv.dubins(here, np.array([q[0], q[1], 2 * math.pi * k / HEADINGS]))) is not None
+    ]
+    if not got:
+        return None
+    got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
+    return next((piece for piece in got if free_to_turn(drv, piece[0][-1])), got[0])
+
+
+def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
+    """Whether a whole turning circle through the pose, to its left or its right, stays on the
+    driver's water (then the boat can leave it in any direction)."""
+    for side in (1.0, -1.0):
+        centre = pose[:2] + side * drv.radius * np.array([-math.sin(pose[2]), math.cos(pose[2])])
+        a = pose[2] - side * math.pi / 2 + np.linspace(0.0, 2 * math.pi, CIRCLE_SAMPLES + 1)
+        ring = centre + drv.radius * np.column_stack([np.cos(a), np.sin(a)])
+        if drv.clear(ring):
+            return True
+    return False
+
+
+def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> Drive:
+    """The drive on to the first of ``spots`` it reaches along the water path without a sharp
+    corner (else on to the first of them), heading on toward ``nxt``."""
+    start = drv.drive
+    first: Drive | None = None
+    for q in spots:
+        drv.drive = start.copy()
+        drv.go_to(np.array([q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])]), free_heading=True)
+        if drv.drive.sharp_corners == start.sharp_corners:
+            return drv.drive
+        first = first or drv.drive
+    assert first is not None
+    return first
 
 
 def repairs_on_the_way(

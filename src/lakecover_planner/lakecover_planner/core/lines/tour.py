@@ -111,6 +111,20 @@ class Drive:
             del self.lines[k]
         self.parts[part] = self.parts.get(part, 0.0) + gained
 
+    def copy(self) -> Drive:
+        """A copy that can be driven on without changing this one (the pieces are shared, never changed in place)."""
+        return Drive(
+            self.step,
+            list(self.xy),
+            list(self.yaw),
+            list(self.kind),
+            list(self.waypoint),
+            self.turning_length,
+            self.sharp_corners,
+            list(self.lines),
+            dict(self.parts),
+        )
+
     def length(self) -> float:
         """Length of the path so far (grid units)."""
         return float(sum(polyline.length(xy) for xy in self.xy)) + sum(
@@ -169,7 +183,7 @@ class Driver:
         water path, with Dubins pieces between its pass points (each passed in whichever of
         ``HEADINGS`` directions gives the shortest piece on water) and straight legs where none
         stays on water. With ``free_heading`` Q's heading is free too."""
-        got = self._reach(q, free_heading)
+        got = self.reach(q, free_heading)
         if got is not None:
             self.add_turn(*got)
             return
@@ -181,14 +195,14 @@ class Driver:
             m, n = pts[i - 1], pts[i] if last else pts[i + 1]
             yaw = q[2] if last else math.atan2(n[1] - pts[i][1], n[0] - pts[i][0])
             target = np.array([*pts[i], yaw])
-            got = self._reach(target, free_heading or not last)
+            got = self.reach(target, free_heading or not last)
             if got is None:
                 self.drive.sharp_corners += 1
                 self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0, SHARP)
             else:
                 self.add_turn(*got)
 
-    def _reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
+    def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
         """The shortest Dubins piece on water from the current pose to Q (any of ``HEADINGS`` if ``free``)."""
         p = self.drive.pose()
         best = None

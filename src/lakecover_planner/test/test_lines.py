@@ -15,10 +15,10 @@ from lakecover_planner.core.lines.dubins import all_paths, shortest_path
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import plan_lines, plan_region
-from lakecover_planner.core.lines.plan import free_to_turn, repair_spots
+from lakecover_planner.core.lines.plan import repair_spots
 from lakecover_planner.core.lines.spacing import line_offsets
 from lakecover_planner.core.lines.sweep import holidays, l_star, sweep_report, swept
-from lakecover_planner.core.lines.tour import LINE, TURN, Drive, Driver, drive_lines
+from lakecover_planner.core.lines.tour import LINE, TURN, Drive, Driver, drive_lines, free_to_turn
 from lakecover_planner.core.passage import leg_is_clear
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
@@ -427,3 +427,21 @@ def test_free_to_turn_needs_a_whole_turning_circle_on_water():
     assert free_to_turn(drv, np.array([30.0, 1.5, 0.0]))
     assert not free_to_turn(drv, np.array([30.0, 1.5, math.pi / 2]))
     assert free_to_turn(drv, np.array([30.0, 10.0, math.pi / 2]))
+
+
+def test_a_free_heading_arrival_at_the_shore_leaves_the_boat_free_to_turn():
+    # water x 0..60, y 0..20, ρ = 2; the boat at (30, 10) heads south for (30, 1.5). Straight on
+    # (8.5, the shortest) it arrives facing the edge, both turning circles dipping to y = -0.5; the
+    # next shortest of the 8 headings, 45° either side of south, keeps the circle on the inland side
+    # on water (its centre 1.41 up and 1.41 across: lowest y 0.91), so a free arrival takes one of those
+    depth = np.full((20, 60), 2.0)
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'flat'), half_angle_deg=45.0)
+    drv = Driver(survey, 2.0, 0.5)
+    drv.drive.add(np.array([[30.0, 10.0, -math.pi / 2]]), TURN, np.array([True]), 'transit')
+    fixed = drv.reach(np.array([30.0, 1.5, -math.pi / 2]), False)
+    assert fixed is not None and polyline.length(fixed[0][:, :2]) == pytest.approx(8.5)
+    assert not free_to_turn(drv, fixed[0][-1])
+    free = drv.reach(np.array([30.0, 1.5, -math.pi / 2]), True)
+    assert free is not None and free[0][-1, :2] == pytest.approx([30.0, 1.5])
+    assert math.cos(free[0][-1, 2] + math.pi / 2) == pytest.approx(math.cos(math.pi / 4))
+    assert free_to_turn(drv, free[0][-1]) and polyline.length(free[0][:, :2]) > 8.5

@@ -31,7 +31,7 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, free_to_turn, via_headings
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
@@ -44,7 +44,6 @@ LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring patt
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
 NEAR_SPOTS = (0.3, 0.6, 0.9)  # a repair run may aim this share of the smallest footprint away from a repair point ...
 SPOT_DIRECTIONS = 8  # ... in any of this many directions, where it sees the same unseen cells
-CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
 FALLBACK_SPOTS = 4  # where no Dubins piece reaches one, the water path is tried to this many (the nearest)
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
@@ -353,18 +352,6 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
         return None
     got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
     return next((piece for piece in got if free_to_turn(drv, piece[0][-1])), got[0])
-
-
-def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
-    """Whether a whole turning circle through the pose, to its left or its right, stays on the
-    driver's water (then the boat can leave it in any direction)."""
-    for side in (1.0, -1.0):
-        centre = pose[:2] + side * drv.radius * np.array([-math.sin(pose[2]), math.cos(pose[2])])
-        a = pose[2] - side * math.pi / 2 + np.linspace(0.0, 2 * math.pi, CIRCLE_SAMPLES + 1)
-        ring = centre + drv.radius * np.column_stack([np.cos(a), np.sin(a)])
-        if drv.clear(ring):
-            return True
-    return False
 
 
 def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> Drive:

@@ -36,6 +36,7 @@ LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, 
 # path), repair runs to holidays and detours spliced in toward them (see detour), the length nudges add (see nudge)
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
+CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
 
 
 @dataclass
@@ -203,14 +204,19 @@ class Driver:
                 self.add_turn(*got)
 
     def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
-        """The shortest Dubins piece on water from the current pose to Q (any of ``HEADINGS`` if ``free``)."""
+        """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
+        ``HEADINGS`` directions, the shortest that leaves the boat free to turn (:func:`free_to_turn`:
+        a pass point at the shore reached facing the land is a dead end), else the shortest."""
         p = self.drive.pose()
-        best = None
-        for k in range(HEADINGS if free else 1):
-            got = self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))
-            if got is not None and (best is None or polyline.length(got[0][:, :2]) < polyline.length(best[0][:, :2])):
-                best = got
-        return best
+        got = [
+            piece
+            for k in range(HEADINGS if free else 1)
+            if (piece := self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))) is not None
+        ]
+        if not got:
+            return None
+        got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
+        return next((piece for piece in got if free_to_turn(self, piece[0][-1])), got[0]) if free else got[0]
 
     def add_line(self, poly: NDArray[np.float64]) -> None:
         """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
@@ -224,6 +230,18 @@ class Driver:
         wp[[0, -1]] = True
         self.drive.add(np.column_stack([pts, yaw]), LINE, wp, 'ring' if len(poly) > 2 else 'line')
         self.drive.lines.append(np.asarray(poly, dtype=np.float64))
+
+
+def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
+    """Whether a whole turning circle through the pose, to its left or its right, stays on the
+    driver's water (then the boat can leave it in any direction)."""
+    for side in (1.0, -1.0):
+        centre = pose[:2] + side * drv.radius * np.array([-math.sin(pose[2]), math.cos(pose[2])])
+        a = pose[2] - side * math.pi / 2 + np.linspace(0.0, 2 * math.pi, CIRCLE_SAMPLES + 1)
+        ring = centre + drv.radius * np.column_stack([np.cos(a), np.sin(a)])
+        if drv.clear(ring):
+            return True
+    return False
 
 
 def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:

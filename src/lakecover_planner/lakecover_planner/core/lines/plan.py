@@ -1,8 +1,10 @@
 """The lines pipeline: survey → lines per cell → drivable path → sweep coverage → :class:`LinesPlan`.
 
 After the sweep, small holidays next to a line are closed by nudging the line toward them
-(:mod:`.nudge`); any holiday left (at line ends pulled back for a turn, or where a line had to
-stop short of the shore) is visited by a short repair run: points on the unseen cells, chosen
+(:mod:`.nudge`), then those left by splicing a Dubins detour into the path where it passes
+nearest (:mod:`.detour`: on turns too, and toward any point within a footprint of the cell);
+any holiday left (where no detour stays on water or keeps what the path saw) is visited by a
+short repair run: points on the unseen cells, chosen
 so that each sees its neighbours, ordered from the end of the sweep and driven like any
 other connection, so the plan that is returned sees every surveyed cell.
 """
@@ -23,12 +25,13 @@ from scipy.spatial.distance import cdist
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
 from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.detour import detours
 from lakecover_planner.core.lines.dubins import shortest_length
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import SHARP, Driver, drive_lines, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, free_to_turn, via_headings
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
@@ -37,8 +40,11 @@ INSERT_TURN_RADII = 2.0  # a turn passes over a repair point if that costs at mo
 INSERT_FOOTPRINTS = 1.0  # ... plus this many of the largest footprint radius (the shorter plan is kept)
 NEAR_TURNS = 3  # turns costed for each repair point
 RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
-LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried
+LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried, without detours
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
+NEAR_SPOTS = (0.3, 0.6, 0.9)  # a repair run may aim this share of the smallest footprint away from a repair point ...
+SPOT_DIRECTIONS = 8  # ... in any of this many directions, where it sees the same unseen cells
+FALLBACK_SPOTS = 4  # where no Dubins piece reaches one, the water path is tried to this many (the nearest)
 SAMPLES_PER_TURN_RADIUS = 4  # automatic path spacing: a quarter of the turning radius, at least a cell
 
 
@@ -230,7 +236,7 @@ def _drive_and_repair(
     drv = drive_lines(survey, cells, start, rho, step, closed=False)
     seen = swept(survey, drv.drive.arrays()[0])
     before = holidays(survey, seen)
-    seen = _nudged(survey, drv, seen, rho, step, say)
+    seen = _detoured(survey, drv, _nudged(survey, drv, seen, rho, step, say), rho, step, say)
     tries = [(drv, seen)]
     if survey.surveyed.sum() <= LARGE_PLAN_CELLS:
         limit = INSERT_TURN_RADII * rho + INSERT_FOOTPRINTS * survey.r_max
@@ -238,7 +244,8 @@ def _drive_and_repair(
         if via:
             say(f'{len(via)} repair points passed over in turns')
             again = drive_lines(survey, cells, start, rho, step, closed=False, via=via)
-            tries.append((again, _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)))
+            again_seen = _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)
+            tries.append((again, _detoured(survey, again, again_seen, rho, step, say)))
     best: tuple[Driver, NDArray[np.bool_]] | None = None
     for got, got_seen in tries:
         got_seen = _repair_runs(survey, got, got_seen, say)
@@ -263,9 +270,28 @@ def _nudged(
     return seen
 
 
+def _detoured(
+    survey: Survey, drv: Driver, seen: NDArray[np.bool_], rho: float, step: float, say: Callable[[str], None]
+) -> NDArray[np.bool_]:
+    """Splice Dubins detours into the drive toward the holidays it leaves (:mod:`.detour`);
+    ``seen``: the cells the drive sees. Returns the cells seen then. Not for plans of more than
+    ``LARGE_PLAN_CELLS`` surveyed cells (for the time: there repair runs fetch every holiday)."""
+    if not (survey.surveyed & ~seen).any() or survey.surveyed.sum() > LARGE_PLAN_CELLS:
+        return seen
+    xy, source, turning, made, seen = detours(survey, drv.nav, drv.drive.arrays()[0], rho, step, seen)
+    say(f'{made} detours to holidays spliced into the path')
+    if made:
+        drv.drive.bend(xy, source, 'repair', max(1, round(0.5 * rho / step)))
+        drv.drive.turning_length += turning
+    return seen
+
+
 def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Callable[[str], None]) -> NDArray[np.bool_]:
-    """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds);
-    returns the cells seen after them."""
+    """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds):
+    to each repair point, or a point near it that sees the same unseen cells (:func:`repair_spots`),
+    by the shortest Dubins piece on water that leaves the boat free to turn, else along the
+    water path to the first of the nearest spots reached without a sharp corner; returns the
+    cells seen after them."""
     for _ in range(REPAIR_ROUNDS):
         pts = repair_points(survey, seen)
         if len(pts) == 0:
@@ -275,10 +301,72 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
         drv.part = 'repair'
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
+            spots = repair_spots(survey, drv, p, seen)
+            got = _arrival(drv, spots)
+            if got is not None:
+                drv.add_turn(*got)
+                continue
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            drv.go_to(np.array([p[0], p[1], math.atan2(nxt[1] - p[1], nxt[0] - p[0])]), free_heading=True)
+            drv.drive = _smoothest_run(drv, spots[:FALLBACK_SPOTS] or [p], nxt)
         seen = swept(survey, drv.drive.arrays()[0])
     return seen
+
+
+def repair_spots(
+    survey: Survey, drv: Driver, p: NDArray[np.float64], seen: NDArray[np.bool_]
+) -> list[NDArray[np.float64]]:
+    """Points on water that see every unseen cell the repair point P sees, nearest the drive's
+    pose first: P itself and the points ``NEAR_SPOTS`` of the smallest of those footprints away
+    from it in ``SPOT_DIRECTIONS`` directions (a point at the shore is often seen as well from a
+    little further out, where the boat can turn)."""
+    rows, cols = np.nonzero(survey.surveyed & ~seen)
+    xy = survey.bathy.centres(rows, cols)
+    r = survey.radius[rows, cols]
+    near = np.hypot(*(xy - p).T) <= r
+    if not near.any():
+        return []
+    xy, r = xy[near], r[near]
+    reach = float(r.min())
+    spots = [p] + [
+        p + f * reach * np.array([math.cos(a), math.sin(a)])
+        for f in NEAR_SPOTS
+        for a in np.arange(SPOT_DIRECTIONS) * 2 * math.pi / SPOT_DIRECTIONS
+    ]
+    here = drv.drive.pose()[:2]
+    ok = [q for q in spots if survey.over_water(q[None, :], drv.nav)[0] and np.all(np.hypot(*(xy - q).T) <= r)]
+    return sorted(ok, key=lambda q: float(np.hypot(*(q - here))))
+
+
+def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], float] | None:
+    """The shortest Dubins piece on water from the drive's pose to one of ``spots`` (in any of
+    ``HEADINGS`` directions) that leaves the boat free to turn (:func:`free_to_turn`), else the
+    shortest one; None if none stays on water."""
+    here = drv.drive.pose()
+    got = [
+        piece
+        for q in spots
+        for k in range(HEADINGS)
+        if (piece := drv.dubins(here, np.array([q[0], q[1], 2 * math.pi * k / HEADINGS]))) is not None
+    ]
+    if not got:
+        return None
+    got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
+    return next((piece for piece in got if free_to_turn(drv, piece[0][-1])), got[0])
+
+
+def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> Drive:
+    """The drive on to the first of ``spots`` it reaches along the water path without a sharp
+    corner (else on to the first of them), heading on toward ``nxt``."""
+    start = drv.drive
+    first: Drive | None = None
+    for q in spots:
+        drv.drive = start.copy()
+        drv.go_to(np.array([q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])]), free_heading=True)
+        if drv.drive.sharp_corners == start.sharp_corners:
+            return drv.drive
+        first = first or drv.drive
+    assert first is not None
+    return first
 
 
 def repairs_on_the_way(

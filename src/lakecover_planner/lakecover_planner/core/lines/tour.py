@@ -33,9 +33,10 @@ TRIM_COST = 0.1  # a turn's cost counts this share of the line its pull-backs dr
 LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
 # parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
 # onto the next, transits (from the start, between cells, wherever a turn had to follow the water
-# path), repair runs to holidays and the length nudges add (see nudge)
+# path), repair runs to holidays and detours spliced in toward them (see detour), the length nudges add (see nudge)
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
+CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
 
 
 @dataclass
@@ -68,7 +69,8 @@ class Drive:
         in :meth:`arrays` of the sample it moved from, −1 for one added, which joins the next
         sample's piece): headings follow the new chords, a survey line whose samples moved is that
         polyline now, with a waypoint every ``every`` samples as a bent line has (so a mission
-        follows the bend), and the length gained counts as ``part``."""
+        follows the bend), a piece none of whose samples is kept is dropped (with its line), and
+        the length gained counts as ``part``."""
         gained = polyline.length(xy) - polyline.length(np.vstack(self.xy))
         sizes = [len(c) for c in self.xy]
         piece = np.repeat(np.arange(len(sizes)), sizes)
@@ -77,24 +79,52 @@ class Drive:
         nxt = np.minimum.accumulate(np.where(src >= 0, src, len(piece))[::-1])[::-1]  # the next kept sample
         owner = piece[np.minimum(nxt, len(piece) - 1)]
         line = -1
+        gone: list[int] = []  # pieces every sample of which was replaced (by a detour), and their lines
+        gone_lines: list[int] = []
+        last: NDArray[np.float64] | None = None  # the last sample of the pieces before
         for j in range(len(sizes)):
             line += int(self.kind[j][0] == LINE)
             at = np.flatnonzero(owner == j)
             new = xy[at]
-            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+            if len(new) == 0:
+                gone.append(j)
+                if self.kind[j][0] == LINE:
+                    gone_lines.append(line)
                 continue
-            whole = np.vstack([self.xy[j - 1][-1:], new]) if j else new
+            if len(new) == len(self.xy[j]) and np.array_equal(new, self.xy[j]):
+                last = new[-1:]
+                continue
+            whole = np.vstack([last, new]) if last is not None else new
             d = np.diff(whole, axis=0)
             yaw = np.arctan2(d[:, 1], d[:, 0])
-            self.yaw[j] = yaw if j else np.concatenate([yaw[:1], yaw])
+            self.yaw[j] = yaw if last is not None else np.concatenate([yaw[:1], yaw])
             self.xy[j] = new
             self.kind[j] = np.full(len(new), self.kind[j][0], dtype=np.int8)
             self.waypoint[j] = np.where(src[at] >= 0, wp[np.maximum(src[at], 0)], False)
+            self.waypoint[j][::every] = True  # a bent piece is followed by waypoints along it
+            self.waypoint[j][-1] = True
             if self.kind[j][0] == LINE:
                 self.lines[line] = whole
-                self.waypoint[j][::every] = True
-                self.waypoint[j][-1] = True
+            last = new[-1:]
+        for j in reversed(gone):
+            del self.xy[j], self.yaw[j], self.kind[j], self.waypoint[j]
+        for k in reversed(gone_lines):
+            del self.lines[k]
         self.parts[part] = self.parts.get(part, 0.0) + gained
+
+    def copy(self) -> Drive:
+        """A copy that can be driven on without changing this one (the pieces are shared, never changed in place)."""
+        return Drive(
+            self.step,
+            list(self.xy),
+            list(self.yaw),
+            list(self.kind),
+            list(self.waypoint),
+            self.turning_length,
+            self.sharp_corners,
+            list(self.lines),
+            dict(self.parts),
+        )
 
     def length(self) -> float:
         """Length of the path so far (grid units)."""
@@ -154,7 +184,7 @@ class Driver:
         water path, with Dubins pieces between its pass points (each passed in whichever of
         ``HEADINGS`` directions gives the shortest piece on water) and straight legs where none
         stays on water. With ``free_heading`` Q's heading is free too."""
-        got = self._reach(q, free_heading)
+        got = self.reach(q, free_heading)
         if got is not None:
             self.add_turn(*got)
             return
@@ -166,22 +196,27 @@ class Driver:
             m, n = pts[i - 1], pts[i] if last else pts[i + 1]
             yaw = q[2] if last else math.atan2(n[1] - pts[i][1], n[0] - pts[i][0])
             target = np.array([*pts[i], yaw])
-            got = self._reach(target, free_heading or not last)
+            got = self.reach(target, free_heading or not last)
             if got is None:
                 self.drive.sharp_corners += 1
                 self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0, SHARP)
             else:
                 self.add_turn(*got)
 
-    def _reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
-        """The shortest Dubins piece on water from the current pose to Q (any of ``HEADINGS`` if ``free``)."""
+    def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
+        """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
+        ``HEADINGS`` directions, the shortest that leaves the boat free to turn (:func:`free_to_turn`:
+        a pass point at the shore reached facing the land is a dead end), else the shortest."""
         p = self.drive.pose()
-        best = None
-        for k in range(HEADINGS if free else 1):
-            got = self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))
-            if got is not None and (best is None or polyline.length(got[0][:, :2]) < polyline.length(best[0][:, :2])):
-                best = got
-        return best
+        got = [
+            piece
+            for k in range(HEADINGS if free else 1)
+            if (piece := self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))) is not None
+        ]
+        if not got:
+            return None
+        got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
+        return next((piece for piece in got if free_to_turn(self, piece[0][-1])), got[0]) if free else got[0]
 
     def add_line(self, poly: NDArray[np.float64]) -> None:
         """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
@@ -195,6 +230,18 @@ class Driver:
         wp[[0, -1]] = True
         self.drive.add(np.column_stack([pts, yaw]), LINE, wp, 'ring' if len(poly) > 2 else 'line')
         self.drive.lines.append(np.asarray(poly, dtype=np.float64))
+
+
+def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
+    """Whether a whole turning circle through the pose, to its left or its right, stays on the
+    driver's water (then the boat can leave it in any direction)."""
+    for side in (1.0, -1.0):
+        centre = pose[:2] + side * drv.radius * np.array([-math.sin(pose[2]), math.cos(pose[2])])
+        a = pose[2] - side * math.pi / 2 + np.linspace(0.0, 2 * math.pi, CIRCLE_SAMPLES + 1)
+        ring = centre + drv.radius * np.column_stack([np.cos(a), np.sin(a)])
+        if drv.clear(ring):
+            return True
+    return False
 
 
 def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:

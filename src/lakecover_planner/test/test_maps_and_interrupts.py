@@ -334,11 +334,12 @@ def test_lines_mode_writes_a_self_contained_html_map_of_its_path(crs, tmp_path, 
         assert part in dom, part
     assert 'leaflet-control-scale' in dom if crs else 'grid units, no CRS' in dom
     # the path is drawn, not only listed: the page without it has far fewer pixels of its colour
+    # (some hundreds more with it on this ~700 m path; a ratio, as the tour varies the length a little)
     next(o for o in data['overlays'] if o['name'] == 'path')['parts'] = []
     bare = tmp_path / 'bare.html'
     bare.write_text(text.replace(raw, json.dumps(data).replace('</', '<\\/')), encoding='utf-8')
     with_path, without = (_pixels_near(_screenshot(page, tmp_path), TURN, 0.12) for page in (html, bare))
-    assert with_path - without > 500, (with_path, without)
+    assert with_path > 3 * without and with_path - without > 200, (with_path, without)
 
 
 def test_ctrl_c_at_random_moments_exits_130_and_writes_nothing(tmp_path):

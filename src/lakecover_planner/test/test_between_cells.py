@@ -157,3 +157,96 @@ def test_thesis_holds_between_cells(thesis_held):
     r = fine.radius.ravel()
     assert np.mean(d[:, 0] <= r * (1 + 1e-9)) >= 0.9999
     assert np.mean(d[:, 1] <= r * (1 + 1e-9)) <= 0.30  # overlap on the fine grid too
+
+
+def test_nearest_in_discs_matches_brute_force():
+    # random discs around a box of half-width 1: the answer against a 201×201 grid of the box —
+    # None only where no grid point lies in every disc, else a point in every disc, in the box, and
+    # no farther from s than the nearest grid point that is
+    rng = np.random.default_rng(7)
+    g = np.linspace(-1.0, 1.0, 201)
+    gx, gy = np.meshgrid(g, g)
+    box = np.column_stack([gx.ravel(), gy.ravel()])
+    found = empty = 0
+    for trial in range(200):
+        n = int(rng.integers(1, 30))
+        s = rng.random(2) * 2.0
+        inner = s + rng.normal(size=2) * 0.6
+        centres = inner + rng.normal(size=(n, 2)) * 3.0
+        radii = np.hypot(*(centres - inner).T) + rng.random(n) * 0.3 - (0.15 if trial % 3 == 0 else 0.0)
+        x = between.nearest_in_discs(s, centres, radii, 1.0)
+        q = box + s
+        ok = np.all(np.hypot(q[:, None, 0] - centres[:, 0], q[:, None, 1] - centres[:, 1]) <= radii, axis=1)
+        if x is None:
+            empty += 1
+            assert not ok.any()
+            continue
+        found += 1
+        assert np.all(np.hypot(*(x - centres).T) <= radii + 1e-8) and np.all(np.abs(x - s) <= 1.0 + 1e-12)
+        if ok.any():
+            assert math.hypot(*(x - s)) <= np.min(np.hypot(*(q[ok] - s).T)) + 1e-9
+    assert found > 50 and empty > 25  # both kinds were tried
+
+
+def test_nearest_in_discs_hand_cases():
+    # s inside every disc: s itself; one disc off s: its nearest point; two discs: where the rims cross
+    s = np.array([0.0, 0.0])
+    assert between.nearest_in_discs(s, np.array([[1.0, 0.0]]), np.array([2.0]), 1.0).tolist() == [0.0, 0.0]
+    x = between.nearest_in_discs(s, np.array([[3.0, 0.0]]), np.array([2.5]), 1.0)
+    assert x == pytest.approx([0.5, 0.0])
+    # discs of radius √2 round (0.5, ±1): their rims cross at (−0.5, 0) and (1.5, 0); from s = (−1, 0.3),
+    # s − (−0.5, 0) = (−0.5, 0.3) lies between the rims' outward normals there, (−1, ∓1)/√2, so the
+    # crossing is the nearest common point
+    c = np.array([[0.5, 1.0], [0.5, -1.0]])
+    x = between.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 1.0)
+    assert x == pytest.approx([-0.5, 0.0], abs=1e-12)
+    # out of the box's reach: (−0.5, 0) lies 0.5 from s along x, so a box of half-width 0.4 holds none
+    assert between.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 0.4) is None
+
+
+def test_finer_grid_for_small_footprints():
+    # constant depth: N* = (2π/√27)·cells/(π r²), so cells per N* station = (√27/2)·r² (r in cells):
+    # r = 1 → 2.6, and even 4× finer (41.6) stays under CELLS_PER_STATION (100): the factor stops at k;
+    # r = 4 → 41.6, 2× finer gives 166; r = 7 → 127: the survey's own grid
+    depth = np.zeros((22, 22))
+    depth[1:21, 1:21] = 1.0
+    for r, k, f in ((1.0, 4, 4), (1.0, 3, 3), (4.0, 4, 2), (7.0, 4, 1)):
+        s = make_survey(grid(depth * r), half_angle_deg=45, nav_depth=0.0, subgrid=k)
+        assert between.finer(s) == f
+
+
+def test_refined_survey_radii_are_the_judged_points():
+    # on the 4× finer grid the cell centres are the judged sub-grid points, with the same radii; the
+    # masks are the cells' own
+    rng = np.random.default_rng(5)
+    depth = 2.0 + rng.random((9, 11))
+    depth[0, :] = 0.0
+    depth[4, 3:6] = 0.0
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    fine = between.refined(s, 4)
+    assert fine.surveyed.shape == (36, 44) and fine.subgrid == 0
+    assert np.array_equal(fine.surveyed[::4, ::4], s.surveyed) and int(fine.surveyed.sum()) == 16 * int(s.surveyed.sum())
+    assert np.array_equal(fine.station_water[3::4, 1::4], s.station_water)
+    judged = between.Judged(s, 4)
+    xy, r = judged.points(judged.cells)
+    sub = np.arange(len(xy)) % 17 != 0  # the centre is judged first in every cell, then the 16 sub-points
+    rows, cols = fine.bathy.cell_of(xy[sub, 0], xy[sub, 1])
+    assert np.allclose(fine.bathy.centres(rows, cols), xy[sub], atol=1e-12)
+    assert fine.radius[rows, cols] == pytest.approx(r[sub], abs=1e-12)
+
+
+def test_subgrid_holds_on_a_plan_above_the_old_limit():
+    # a 64×64-cell pond 1.2 deep at θ = 45°: footprints of 1.2 cells, N* = 4096 / ((√27/2)·1.2²) ≈ 1095,
+    # over the old limit (1000); 3.7 cells per station, so stations are placed on a 4× finer grid, then
+    # moved: every centre and sub-grid point seen, and the dense brute-force check finds no holiday
+    # wider than √2/4 cells
+    depth = np.zeros((66, 66))
+    depth[1:65, 1:65] = 1.2
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    assert n_star(s) > 1000 and between.applies(s) and between.finer(s) == 4
+    stations = adaptive.plan_adaptive(s)
+    rep = report(s, stations)
+    assert rep.coverage == 1.0 and rep.subgrid_coverage == 1.0
+    assert len(stations) <= 1.15 * n_star(s)
+    wide, _ = largest_unseen_gap(s, stations, per_cell=12)
+    assert wide <= between.holiday_width(4) / 2 + 1 / 12

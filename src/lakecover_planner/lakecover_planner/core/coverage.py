@@ -312,8 +312,7 @@ def criterion(survey: Survey) -> str:
         return text
     if not between.applies(survey):
         return text + (
-            f'; the {k}x{k} sub-grid is not judged: the plan is too large (N* over {between.STATIONS_MAX} '
-            f'or over {between.POINTS_MAX} points)'
+            f'; the {k}x{k} sub-grid is not judged: the plan is too large (over {between.POINTS_MAX} judged points)'
         )
     width = max(between.holiday_width(k) - 2.0 * eps, 0.0)
     return (

@@ -18,7 +18,8 @@ overlap less, coverage kept) and pruned again, repeated while a round removes 2 
 stations (three rounds at most).
 
 When the survey judges coverage between cell centres too (``Survey.subgrid``, within the
-reach of :func:`.between.applies`), the stations are finally moved to see the sub-grid points
+reach of :func:`.between.applies`), steps 1–4 run on a finer grid where footprints span few
+cells (:func:`.between.finer`), and the stations are finally moved to see the sub-grid points
 (:func:`.between.hold_between`).
 """
 
@@ -73,10 +74,33 @@ LARGE = Effort((1.04,), 30, 1.5, 1, 1, (0.3,))
 
 
 def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.float64]:
-    """Stations (K×2, grid units) that see every surveyed cell, K close to N*."""
+    """Stations (K×2, grid units) that see every surveyed cell, K close to N*; with a sub-grid
+    (:func:`.between.applies`), placed on a finer grid where footprints span few cells
+    (:func:`.between.finer`, LARGE effort) and then moved to see the sub-grid points."""
+    say = progress or (lambda _text: None)
+    if not between.applies(survey):
+        return place(survey, progress=progress)
+    f = between.finer(survey)
+    if f > 1:
+        say(f'adaptive: footprints span few cells: placing on a {f}x finer grid')
+        best = place(between.refined(survey, f), LARGE, progress=progress)
+    else:
+        best = place(survey, progress=progress)
+    judged = between.Judged(survey, survey.subgrid)
+    k = survey.subgrid
+    with task(progress, f'adaptive: seeing a {k}x{k} sub-grid', 1 + between.ROUNDS) as advance:
+        best = between.hold_between(judged, best, advance=advance)
+    say(f'adaptive: {100 * judged.coverage(best):.4f} % of the sub-grid seen, {len(best)} stations')
+    return best
+
+
+def place(survey: Survey, effort: Effort | None = None, *, progress: Say | None = None) -> NDArray[np.float64]:
+    """Stations (K×2, grid units) that see every surveyed cell centre, K close to N* (steps 1–4
+    and the polish); ``effort``: SMALL or LARGE by N* unless given."""
     say = progress or (lambda _text: None)
     bound = n_star(survey)
-    effort = SMALL if bound <= LARGE_PLAN else LARGE
+    if effort is None:
+        effort = SMALL if bound <= LARGE_PLAN else LARGE
     unit = len(warped_hex(survey, 1.0))
     best: NDArray[np.float64] | None = None
     for density in effort.starts:
@@ -102,13 +126,6 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
         say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
         if before - len(best) < POLISH_GAIN * before:
             break
-    if between.applies(survey):
-        judged = between.Judged(survey, survey.subgrid)
-        with task(
-            progress, f'adaptive: seeing a {survey.subgrid}x{survey.subgrid} sub-grid', 1 + between.ROUNDS
-        ) as advance:
-            best = between.hold_between(judged, best, advance=advance)
-        say(f'adaptive: {100 * judged.coverage(best):.4f} % of the sub-grid seen, {len(best)} stations')
     return best
 
 

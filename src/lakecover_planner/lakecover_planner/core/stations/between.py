@@ -28,25 +28,28 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linprog
 from scipy.spatial import cKDTree
 
+from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, window_slices
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 4_000_000  # judged points beyond which plans are judged at cell centres only (memory)
-STATIONS_MAX = 1000  # N* beyond which plans are judged at cell centres only (time)
+CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
+FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
 RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
 CHUNK_CELLS = 50_000  # cells whose judged points are checked together
 MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
 MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
 MOVE_PASSES = 3
-SHIFT_SLACK = 0.01  # cells a moved station keeps inside each rim it must hold, at most
-SHIFT_COST = 0.01  # slack given up per cell of shift
-CUT_ROUNDS = 4  # cutting-plane rounds of one move's linear programme
+SHIFT_SLACKS = (0.01, 0.0025, 1e-6)  # cells a moved station keeps inside each rim it must hold: the most it can
+DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
+DISC_ROUNDS = 30
+DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
 PAIR_TRIES = 3  # stations tried as A, and as B for each A, in a pair move
 ROUNDS = 3  # shaken rounds after the first
 REFINE_ITERATIONS = 20
@@ -54,14 +57,57 @@ ROUND_EXTRA = 0.005  # stations a shaken round may add on cell centres, as a fra
 
 
 def applies(survey: Survey) -> bool:
-    """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer, N* at
-    most STATIONS_MAX and at most POINTS_MAX judged points. The search's time grows with the
-    stations near holes (the sample lake's 2,400 took 12 min), so larger plans are judged at the
-    cell centres only, and the report's criterion says so."""
+    """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer and at
+    most POINTS_MAX judged points. Each pass of the search checks every judged point, and its moves
+    grow with them, so larger plans are judged at the cell centres only, and the report's
+    criterion says so."""
     k = survey.subgrid
-    if k < 2 or int(survey.surveyed.sum()) * len(offsets(k)) > POINTS_MAX:
-        return False
-    return n_star(survey) <= STATIONS_MAX
+    return k >= 2 and int(survey.surveyed.sum()) * len(offsets(k)) <= POINTS_MAX
+
+
+def finer(survey: Survey) -> int:
+    """How many times finer a grid the stations of a sub-grid plan are placed on (1: the survey's own).
+
+    Where footprints span few cells, a plan that sees every cell centre leaves wide gaps between
+    them (on the reservoir bench 6 % of the sub-grid points, with fewer stations than N*), which
+    moves cannot close. There the grid is split f×f, f ≤ k the smallest giving at least
+    CELLS_PER_STATION cells per N* station, within FINE_CELLS_MAX cells."""
+    k = survey.subgrid
+    cells = int(survey.surveyed.sum())
+    per_station = cells / max(n_star(survey), 1e-300)
+    f = 1
+    while f < k and f * f * per_station < CELLS_PER_STATION and (f + 1) ** 2 * cells <= FINE_CELLS_MAX:
+        f += 1
+    return f
+
+
+def refined(survey: Survey, f: int) -> Survey:
+    """``survey`` on a grid f× finer: every cell split f×f, the parts taking its masks and the footprint
+    radius :func:`interpolate` gives at their centres (as the judged points do), with no sub-grid."""
+    b = survey.bathy
+    split = (np.arange(f) + 0.5) / f - 0.5
+
+    def spread(mask: NDArray[np.bool_] | None) -> NDArray[np.bool_] | None:
+        return None if mask is None else np.repeat(np.repeat(mask, f, axis=0), f, axis=1)
+
+    surveyed = spread(survey.surveyed)
+    assert surveyed is not None
+    fr, fc = np.nonzero(surveyed)
+    radius = np.full(surveyed.shape, np.nan)
+    radius[fr, fc] = interpolate(survey.radius, fr // f + split[fr % f], fc // f + split[fc % f])
+    depth = np.repeat(np.repeat(b.depth, f, axis=0), f, axis=1)
+    fine = Bathymetry(depth, b.x0 + b.dx * split[0], b.y0 + b.dy * split[0], b.dx / f, b.dy / f, b.crs, b.name, b.units)
+    return replace(
+        survey,
+        bathy=fine,
+        radius=radius,
+        surveyed=surveyed,
+        navigable=spread(survey.navigable),
+        reachable=spread(survey.reachable),
+        unreachable_surveyed=spread(survey.unreachable_surveyed),
+        raised=spread(survey.raised),
+        subgrid=0,
+    )
 
 
 def offsets(k: int) -> NDArray[np.float64]:
@@ -216,38 +262,18 @@ class _Plan:
     def _shift(
         self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64]
     ) -> NDArray[np.float64] | None:
-        """A shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p for every point, or None.
-
-        Cutting planes: the distances are linearised at s, and again at each LP solution that
-        misses a point (a tangent plane lies below the convex distance, so no solution is lost).
-        """
-        cell = self.cell
-        vec = s - pts
-        d = np.maximum(np.hypot(vec[:, 0], vec[:, 1]), 1e-300)
-        a, b = vec / d[:, None], (r - d) / cell
-        # variables: δx, δy (cells), their magnitudes, and the slack t kept inside every rim (up to
-        # SHIFT_SLACK): the most slack, then the smallest shift
-        box = np.array([[1.0, 0, -1, 0, 0], [-1, 0, -1, 0, 0], [0, 1, 0, -1, 0], [0, -1, 0, -1, 0]])
-        for _ in range(CUT_ROUNDS):
-            lp = linprog(
-                [0.0, 0.0, SHIFT_COST, SHIFT_COST, -1.0],
-                A_ub=np.vstack([np.column_stack([a, np.zeros((len(a), 2)), np.ones(len(a))]), box]),
-                b_ub=np.concatenate([b, np.zeros(4)]),
-                bounds=[(-MOVE_REACH, MOVE_REACH)] * 2 + [(0.0, MOVE_REACH)] * 2 + [(1e-6, SHIFT_SLACK)],
-                method='highs',
-            )  # fmt: skip
-            if lp.status != 0:
-                return None
-            x = s + lp.x[:2] * cell
-            v = x - pts
-            dx = np.hypot(v[:, 0], v[:, 1])
-            bad = dx > r * RIM
-            if not bad.any():
-                return lp.x[:2] * cell
-            ux = v[bad] / dx[bad, None]
-            a = np.vstack([a, ux])
-            b = np.concatenate([b, (r[bad] - dx[bad] + ux @ (x - s)) / cell])
-        return None
+        """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
+        every point, at the largest slack t of SHIFT_SLACKS that allows one; None if not even t ≈ 0
+        does (:func:`nearest_in_discs`: exact)."""
+        half = MOVE_REACH * self.cell
+        least = nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, half)
+        if least is None:  # the discs only shrink as the slack grows
+            return None
+        for t in SHIFT_SLACKS[:-1]:
+            x = nearest_in_discs(s, pts, r - t * self.cell, half)
+            if x is not None:
+                return x - s
+        return least - s
 
     def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
         """The unseen point ``g`` seen by moving a station A onto it and a neighbour B to take what
@@ -381,3 +407,78 @@ def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:
 def holiday_width(k: int) -> float:
     """Widest disc (cells) that can lie unseen between the points of a k×k sub-grid (pitch 1/k)."""
     return math.sqrt(2.0) / k
+
+
+def nearest_in_discs(
+    s: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64], half: float
+) -> NDArray[np.float64] | None:
+    """The point nearest ``s`` of K = {x : |x − c_i| ≤ ρ_i for all i, |x − s|_∞ ≤ half}, or None if K
+    is empty. Exact (up to DISC_TOL): K is convex, and the nearest point is s itself, the nearest
+    point of one disc, or where two rims (a rim and a box edge) cross, so over an active set of
+    discs it is the nearest candidate that lies in all of them; discs it misses join the set
+    (DISC_GROW at a time, the most missed first) until it lies in every disc, or no candidate
+    lies in the active ones (then K, inside their intersection, is empty)."""
+    s = np.asarray(s, dtype=np.float64)
+    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
+    radii = np.asarray(radii, dtype=np.float64)
+    if np.any(radii < 0):
+        return None
+    tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
+    miss = np.hypot(s[0] - centres[:, 0], s[1] - centres[:, 1]) - radii
+    active = np.argsort(-miss, kind='stable')[:DISC_GROW]
+    active = active[miss[active] > tol]
+    if active.size == 0:
+        return s.copy()
+    lo, hi = s - half, s + half
+    for _ in range(DISC_ROUNDS):
+        c, rho = centres[active], radii[active]
+        cand = _rim_candidates(s, c, rho, lo, hi)
+        cand = cand[np.all((cand >= lo - tol) & (cand <= hi + tol), axis=1)]
+        inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
+        cand = cand[np.all(inside, axis=1)]
+        if len(cand) == 0:
+            return None
+        x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
+        miss = np.hypot(x[0] - centres[:, 0], x[1] - centres[:, 1]) - radii
+        bad = np.flatnonzero(miss > tol)
+        if bad.size == 0:
+            return x
+        active = np.concatenate([active, bad[np.argsort(-miss[bad], kind='stable')[:DISC_GROW]]])
+    return None
+
+
+def _rim_candidates(
+    s: NDArray[np.float64],
+    c: NDArray[np.float64],
+    rho: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
+    nearest s, the crossings of every two rims, and of every rim with the box's edges."""
+    out = [s[None, :]]
+    v = s - c
+    d = np.hypot(v[:, 0], v[:, 1])
+    off = d > 0
+    out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
+    i, j = np.triu_indices(len(c), 1)
+    dv = c[j] - c[i]
+    dd = np.hypot(dv[:, 0], dv[:, 1])
+    along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))
+    h2 = rho[i] ** 2 - along**2
+    cross = (dd > 0) & (h2 >= 0)
+    u = dv[cross] / dd[cross, None]
+    mid = c[i[cross]] + u * along[cross, None]
+    perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
+    out += [mid + perp, mid - perp]
+    for axis in (0, 1):
+        for edge in (lo[axis], hi[axis]):
+            h2 = rho**2 - (edge - c[:, axis]) ** 2
+            meet = h2 >= 0
+            h = np.sqrt(h2[meet])
+            for sign in (1.0, -1.0):
+                q = np.empty((len(h), 2))
+                q[:, axis] = edge
+                q[:, 1 - axis] = c[meet, 1 - axis] + sign * h
+                out.append(q)
+    return np.vstack(out)

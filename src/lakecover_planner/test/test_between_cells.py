@@ -225,7 +225,8 @@ def test_refined_survey_radii_are_the_judged_points():
     s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
     fine = between.refined(s, 4)
     assert fine.surveyed.shape == (36, 44) and fine.subgrid == 0
-    assert np.array_equal(fine.surveyed[::4, ::4], s.surveyed) and int(fine.surveyed.sum()) == 16 * int(s.surveyed.sum())
+    assert np.array_equal(fine.surveyed[::4, ::4], s.surveyed)
+    assert int(fine.surveyed.sum()) == 16 * int(s.surveyed.sum())
     assert np.array_equal(fine.station_water[3::4, 1::4], s.station_water)
     judged = between.Judged(s, 4)
     xy, r = judged.points(judged.cells)
@@ -250,3 +251,23 @@ def test_subgrid_holds_on_a_plan_above_the_old_limit():
     assert len(stations) <= 1.15 * n_star(s)
     wide, _ = largest_unseen_gap(s, stations, per_cell=12)
     assert wide <= between.holiday_width(4) / 2 + 1 / 12
+
+
+def test_rechecks_near_moved_stations_match_a_full_check():
+    # the search re-checks only the points near where stations left or came to: after random moves
+    # (and a station added) it finds the same unseen points as a check of the whole lake
+    rng = np.random.default_rng(11)
+    depth = 2.0 + 3.0 * rng.random((30, 34))
+    depth[0, :] = 0.0
+    depth[12:15, 8:20] = 0.0
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    plan = between._Plan(judged, adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0)))
+    for _ in range(3):
+        for i in rng.choice(len(plan.xy), 6, replace=False):
+            plan.put(int(i), plan.xy[i] + rng.normal(size=2) * 0.8)
+        xy, r, centre = plan.unseen()
+        full_xy, full_r, full_centre = judged.unseen(plan.xy)
+        assert len(full_xy) > 0
+        assert sorted(map(tuple, np.round(xy, 9))) == sorted(map(tuple, np.round(full_xy, 9)))
+        assert sorted(np.round(r, 9)) == sorted(np.round(full_r, 9)) and centre.sum() == full_centre.sum()

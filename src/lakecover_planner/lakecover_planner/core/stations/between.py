@@ -7,12 +7,16 @@ interpolated bilinearly between the radii of the cell centres around it (over th
 ones only). As at the centres, a point p is seen from station s iff |p − s| ≤ r(p), the radius
 at the seen point, so p's nearest station decides it: one nearest-neighbour query.
 
+Where footprints span few cells, a plan made to see cell centres leaves wide gaps between them
+that no move closes; there the stations are placed on a grid f× finer (:func:`finer`,
+:func:`refined`: with f = k its cell centres are the sub-grid points).
+
 :func:`hold_between` takes a plan that sees every centre and moves stations to see as many
 sub-grid points as it can, while every point a station alone sees stays seen:
 
 1. moves: each station near an unseen point takes the shift (≤ MOVE_REACH cells) that lets it
-   see the most unseen points near it while it keeps every point only it sees (a 2-variable
-   linear programme with cutting planes: exact on the convex discs);
+   see the most unseen points near it while it keeps every point only it sees (the point nearest
+   it in an intersection of discs: :func:`nearest_in_discs`, exact);
 2. pair moves: a station A is moved onto an unseen point, and a neighbour B takes over, with
    its own move, what only A saw and A now misses;
 3. rounds from a shaken plan: the stations are refined (adaptive.refine) on all the judged
@@ -29,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -47,6 +52,7 @@ MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
 MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
 MOVE_PASSES = 3
 SHIFT_SLACKS = (0.01, 0.0025, 1e-6)  # cells a moved station keeps inside each rim it must hold: the most it can
+WINDOW_SHRINKS = 3  # times the window of a station's seeable points is shrunk to the radii in it
 DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
 DISC_ROUNDS = 30
 DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
@@ -150,6 +156,8 @@ class Judged:
         self.radii = np.column_stack(
             [interpolate(survey.radius, rows + fr, cols + fc) for fr, fc in self.offsets]
         )  # surveyed cells × offsets
+        self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
+        self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
 
     @property
     def count(self) -> int:
@@ -162,28 +170,57 @@ class Judged:
         fc = (cols[:, None] + self.offsets[None, :, 1]).ravel()
         return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
 
-    def near(self, x: float, y: float, reach: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Judged points of the surveyed cells within ``reach`` of (x, y) (with a cell to spare)."""
+    def seeable(self, x: float, y: float, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p + slack),
+        their radii, and the largest radius of the cells looked at (:meth:`window`)."""
         survey = self.survey
-        rs, cs = window_slices(survey, x, y, reach)
+        rs, cs, local = self.window(x, y, slack)
         rr, cc = np.nonzero(survey.surveyed[rs, cs])
-        return self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
+        pts, r = self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
+        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
+        return pts[keep], r[keep], local
+
+    def missed(self, tree: cKDTree, cells: NDArray[np.intp]) -> NDArray[np.bool_]:
+        """Which judged points of some surveyed cells (indices into :attr:`cells`) no station of
+        ``tree`` sees: cells × offsets."""
+        out = np.empty((len(cells), len(self.offsets)), dtype=bool)
+        for j0 in range(0, len(cells), CHUNK_CELLS):
+            part = cells[j0 : j0 + CHUNK_CELLS]
+            xy, r = self.points(self.cells[part])
+            dist, _ = tree.query(xy)
+            out[j0 : j0 + CHUNK_CELLS] = (dist > r * RIM).reshape(len(part), -1)
+        return out
+
+    def at(self, miss: NDArray[np.bool_]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """The points flagged in ``miss`` (surveyed cells × offsets): (x, y), radius, and whether
+        each is a cell centre."""
+        j, o = np.nonzero(miss)
+        rows, cols = np.unravel_index(self.cells[j], self.survey.surveyed.shape)
+        xy = self.survey.bathy.centres(rows + self.offsets[o, 0], cols + self.offsets[o, 1])
+        return xy.reshape(-1, 2), self.radii[j, o], o == 0
 
     def unseen(
         self, stations: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """The judged points no station sees: (x, y), radius, and whether each is a cell centre."""
         tree = cKDTree(np.asarray(stations, dtype=np.float64).reshape(-1, 2))
-        per_cell = len(self.offsets)
-        found_xy, found_r, found_c = [], [], []
-        for j0 in range(0, self.cells.size, CHUNK_CELLS):
-            xy, r = self.points(self.cells[j0 : j0 + CHUNK_CELLS])
-            dist, _ = tree.query(xy)
-            miss = dist > r * RIM
-            found_xy.append(xy[miss])
-            found_r.append(r[miss])
-            found_c.append((np.arange(len(xy)) % per_cell == 0)[miss])
-        return np.concatenate(found_xy).reshape(-1, 2), np.concatenate(found_r), np.concatenate(found_c)
+        return self.at(self.missed(tree, np.arange(self.cells.size)))
+
+    def window(self, x: float, y: float, slack: float) -> tuple[slice, slice, float]:
+        """Row and column slices holding every judged point a station within ``slack`` of (x, y)
+        could see (|p − (x, y)| ≤ r_p + slack), and the largest radius in them. The window shrinks
+        from the survey's largest radius to the largest in the window, while that is smaller: a
+        point outside the smaller window is farther than that radius (plus slack), so none is lost."""
+        survey = self.survey
+        reach = survey.r_max + slack
+        for _ in range(WINDOW_SHRINKS):
+            rs, cs = window_slices(survey, x, y, reach)
+            local = float(self.cell_reach[rs, cs].max(initial=0.0))
+            if local + slack >= reach:
+                break
+            reach = local + slack
+        rs, cs = window_slices(survey, x, y, reach)
+        return rs, cs, float(self.cell_reach[rs, cs].max(initial=0.0))
 
     def coverage(self, stations: NDArray[np.float64]) -> float:
         """Fraction of the judged points seen."""
@@ -197,6 +234,29 @@ class _Plan:
         self.judged, self.survey, self.k = judged, judged.survey, judged.k
         self.xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
         self.cell = max(abs(self.survey.bathy.dx), abs(self.survey.bathy.dy))
+        self.miss = judged.missed(cKDTree(self.xy), np.arange(judged.cells.size))  # cells × offsets
+        self.moved: list[NDArray[np.float64]] = []  # where stations left or came to since miss was checked
+
+    def put(self, i: int, xy: NDArray[np.float64]) -> None:
+        """Station ``i`` moved to ``xy``."""
+        self.moved += [self.xy[i].copy(), np.array(xy, dtype=np.float64)]
+        self.xy[i] = xy
+
+    def unseen(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """The judged points no station sees (as :meth:`Judged.unseen`), re-checked only near where
+        stations left or came to: elsewhere no nearest station changed."""
+        judged, survey = self.judged, self.survey
+        if self.moved:
+            flat = []
+            for x, y in self.moved:
+                rs, cs, _ = judged.window(float(x), float(y), 0.0)
+                rr, cc = np.mgrid[rs, cs]
+                flat.append((rr * survey.surveyed.shape[1] + cc).ravel())
+            cells = judged.index[np.unique(np.concatenate(flat))]
+            cells = cells[cells >= 0]
+            self.miss[cells] = judged.missed(cKDTree(self.xy), cells)
+            self.moved = []
+        return judged.at(self.miss)
 
     def others(self, i: int, x: float, y: float, reach: float) -> NDArray[np.float64]:
         """Stations other than ``i`` within ``reach`` of (x, y)."""
@@ -207,12 +267,9 @@ class _Plan:
     def around(self, i: int, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """Points station ``i`` could see from within ``slack`` of where it is, their radii, and
         whether another station sees them."""
-        survey = self.survey
         x, y = self.xy[i]
-        pts, r = self.judged.near(x, y, survey.r_max + slack)
-        reach = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
-        pts, r = pts[reach], r[reach]
-        other = self.others(i, x, y, 2.0 * survey.r_max + slack)
+        pts, r, local = self.judged.seeable(x, y, slack)
+        other = self.others(i, x, y, local + slack + local)  # a station farther sees none of them
         if len(other) == 0:
             return pts, r, np.zeros(len(pts), dtype=bool)
         d, _ = cKDTree(other).query(pts)
@@ -255,7 +312,7 @@ class _Plan:
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
         if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
             return 0
-        self.xy[i] = new
+        self.put(i, new)
         gaps_all = ~other & ~mine
         return int(np.count_nonzero(np.hypot(*(pts[gaps_all] - new).T) <= r[gaps_all] * RIM))
 
@@ -291,7 +348,7 @@ class _Plan:
             pts, r, other = self.around(int(a), 2.0 * reach)
             only = ~other & (np.hypot(*(pts - sa).T) <= r * RIM)
             lost = only & (np.hypot(*(pts - new_a).T) > r * RIM)
-            self.xy[a] = new_a
+            self.put(int(a), new_a)
             if not lost.any():
                 return True
             lost_pts, lost_r = pts[lost], r[lost]
@@ -307,16 +364,16 @@ class _Plan:
                 keep = (db <= rb * RIM) & ~ob & (rb - db < math.sqrt(2.0) * reach)
                 shift = self._shift(sb, np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r]))
                 if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
-                    self.xy[b] = sb + shift
+                    self.put(int(b), sb + shift)
                     return True
-            self.xy[a] = sa
+            self.put(int(a), sa)
         return False
 
     def settle(self) -> int:
         """Moves, then pair moves on one point of each unseen patch, while they gain; returns how
         many judged points are left unseen."""
         reach = self.survey.r_max + MOVE_REACH * self.cell
-        gaps, radii, _ = self.judged.unseen(self.xy)
+        gaps, radii, _ = self.unseen()
         for _ in range(MOVE_PASSES):
             if len(gaps) == 0:
                 break
@@ -324,10 +381,10 @@ class _Plan:
             near = np.unique(np.concatenate(cKDTree(self.xy).query_ball_point(gaps, reach)).astype(np.intp))
             for i in near:
                 self.move(int(i))
-            gaps, radii, _ = self.judged.unseen(self.xy)
+            gaps, radii, _ = self.unseen()
             for j in _one_per_patch(gaps, self.cell / self.k):
                 self.pair_move(gaps[j], float(radii[j]))
-            gaps, radii, _ = self.judged.unseen(self.xy)
+            gaps, radii, _ = self.unseen()
             if len(gaps) >= before:
                 break
         return len(gaps)
@@ -337,13 +394,15 @@ class _Plan:
         criterion holds whatever the sub-grid's); returns the judged points left unseen."""
         if gaps == 0:
             return 0
-        xy, radii, centre = self.judged.unseen(self.xy)
+        xy, radii, centre = self.unseen()
         for g, rg in zip(xy[centre], radii[centre], strict=True):
             self.pair_move(g, float(rg))
-        xy, radii, centre = self.judged.unseen(self.xy)
+        xy, radii, centre = self.unseen()
         if centre.any():
-            self.xy = np.vstack([self.xy, self.survey.snap_to_navigable(xy[centre])])
-            xy, radii, centre = self.judged.unseen(self.xy)
+            added = self.survey.snap_to_navigable(xy[centre])
+            self.xy = np.vstack([self.xy, added])
+            self.moved += list(added)
+            xy, radii, centre = self.unseen()
         return len(xy)
 
     def stations(self) -> NDArray[np.float64]:
@@ -447,6 +506,12 @@ def nearest_in_discs(
     return None
 
 
+@lru_cache(maxsize=256)
+def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Every two of n indices (i < j)."""
+    return np.triu_indices(n, 1)
+
+
 def _rim_candidates(
     s: NDArray[np.float64],
     c: NDArray[np.float64],
@@ -461,7 +526,7 @@ def _rim_candidates(
     d = np.hypot(v[:, 0], v[:, 1])
     off = d > 0
     out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
-    i, j = np.triu_indices(len(c), 1)
+    i, j = _pairs(len(c))
     dv = c[j] - c[i]
     dd = np.hypot(dv[:, 0], dv[:, 1])
     along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))

@@ -2,13 +2,14 @@
 
 1. the reservoir test lake (core/reservoir.py: islands, a long arm, basins split by a sill, a
    pond land cuts off; 2.7 km² of water on 15 m cells, to 90 m), θ = 30°, min depth 15 m, from a
-   dock at the end of the arm: every reachable surveyed cell seen, stations against N* and the
-   cell-centre bound (cells are coarser than the 8.7 m smallest footprint), under 60 s;
+   dock at the end of the arm, with the 4×4 sub-grid judged (coverage_subgrid 4, the planner's
+   default): every reachable surveyed cell seen, the sub-grid share seen, stations against N* and
+   the cell-centre bound (cells are coarser than the 8.7 m smallest footprint), under 60 s;
 2. the tour ordered on straight lines (then repaired with pass points) against the tour ordered
    on water distances, on the same stations, at θ = 30° and at a wide 75° cone (long legs);
 3. holidays between cells: the thesis lakebed with coverage margins 0 and 0.3 cells (cell centres
-   judged), and with the 4×4 sub-grid judged (coverage_subgrid 4, the planner's default), checked
-   on a 4× finer grid;
+   judged), and with the 4×4 sub-grid judged, checked on a 4× finer grid; the sample lake (as
+   scripts/demo.sh plans it) judged at cell centres and with the 4×4 sub-grid;
 4. the 1 M-cell case of bench_planner.py run with another tree's code (``--baseline DIR``, e.g.
    a checkout of main) and with this tree's, with the default nav depth and with nav depth = min
    depth (the baseline's problem), in the same session, one after the other.
@@ -33,6 +34,8 @@ HERE = Path(__file__).resolve().parent
 DOCK = (150.0, 850.0)  # m from the grid's lower-left corner: the far end of the arm
 SPARSE_HALF_ANGLE = 75.0  # a wide cone: a few hundred stations, long legs that islands and the arm bend
 HOLIDAY_CASES = ((0.0, 0), (0.3, 0), (0.0, 4))  # (coverage margin in cells, sub-grid) planned on the thesis lakebed
+SUBGRID = 4  # the planner's default coverage_subgrid
+LAKE_START = {'start_x': 481700.0, 'start_y': 3767700.0}  # scripts/demo.sh's dock on the sample lake
 SCALE_ARGS = ['--one', 'lake', 'adaptive', '3.4', '64.0', '2.0']  # bench_planner.py's 1 M-cell case
 
 
@@ -48,7 +51,7 @@ def reservoir_case(half_angle: float = 30.0) -> dict:
     t0 = time.perf_counter()
     bathy = reservoir()
     start = (RESERVOIR_ORIGIN[0] + DOCK[0], RESERVOIR_ORIGIN[1] + DOCK[1])
-    survey = make_survey(bathy, half_angle_deg=half_angle, min_depth=15.0, start=start)
+    survey = make_survey(bathy, half_angle_deg=half_angle, min_depth=15.0, start=start, subgrid=SUBGRID)
     stations = place_stations(survey, 'adaptive', 0, lambda _t: None)
     t_place = time.perf_counter() - t0
     opts = resolve_options({'sample': 'lake', 'closed': True})
@@ -65,6 +68,7 @@ def reservoir_case(half_angle: float = 30.0) -> dict:
         'cells': rep.surveyed_cells,
         'unreachable_m2': survey.unreachable_area,
         'coverage': rep.coverage,
+        'subgrid_coverage': rep.subgrid_coverage,
         'overlap': rep.overlap,
         'stations': rep.stations,
         'n_star': rep.n_star,
@@ -110,6 +114,33 @@ def holidays_case(margin: float, subgrid: int) -> dict:
     }
 
 
+def lake_case(subgrid: int) -> dict:
+    """The sample lake as scripts/demo.sh plans it (its own θ and min depth, the dock), judged at
+    cell centres or with a sub-grid; the sub-grid share is measured on a 4×4 sub-grid either way."""
+    from lakecover_planner.core.coverage import report
+    from lakecover_planner.core.planner import load_input, place_stations, resolve_options, survey_for
+    from lakecover_planner.core.samples import SAMPLES
+    from lakecover_planner.core.stations import between
+
+    t0 = time.perf_counter()
+    opts = resolve_options({**SAMPLES['lake'].defaults, 'sample': 'lake', 'coverage_subgrid': subgrid, **LAKE_START})
+    survey = survey_for(opts, load_input(opts), None)
+    stations = place_stations(survey, 'adaptive', 0, lambda _t: None)
+    elapsed = time.perf_counter() - t0
+    rep = report(survey, stations)
+    judged = between.Judged(survey, SUBGRID)
+    return {
+        'subgrid': subgrid,
+        'stations': rep.stations,
+        'per_n_star': rep.stations_per_n_star,
+        'coverage': rep.coverage,
+        'overlap': rep.overlap,
+        'subgrid_coverage': judged.coverage(stations),
+        'reported': rep.subgrid_coverage,
+        'time_s': elapsed,
+    }
+
+
 def sources(tree: Path) -> str:
     """PYTHONPATH that puts a tree's package sources first."""
     return os.pathsep.join(str(p) for p in sorted((tree / 'src').iterdir()) if p.is_dir())
@@ -139,12 +170,21 @@ def holidays(env: dict) -> None:
             f'coverage {100 * h["coverage"]:.2f} %, overlap {100 * h["overlap"]:.2f} %; 4x check: coverage '
             f'{100 * h["fine_coverage"]:.3f} %, overlap {100 * h["fine_overlap"]:.2f} %; {h["time_s"]:.0f} s'
         )
+    print('sample lake (scripts/demo.sh), 4x4 sub-grid points checked:')
+    for subgrid in (0, SUBGRID):
+        cmd = [sys.executable, __file__, '--lake', str(subgrid)]
+        h = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout.splitlines()[-1])
+        judged = f'{subgrid}x{subgrid} sub-grid' if subgrid else 'cell centres'
+        seen = f'coverage {100 * h["coverage"]:.2f} %, overlap {100 * h["overlap"]:.2f} %'
+        sub = f'sub-grid coverage {100 * h["subgrid_coverage"]:.3f} % (report: {h["reported"]})'
+        print(f'  {judged:13}: {h["stations"]} stations ({h["per_n_star"]:.3f} N*), {seen}; {sub}; {h["time_s"]:.0f} s')
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--one', type=float, help=argparse.SUPPRESS)
     ap.add_argument('--holidays', type=float, nargs=2, help=argparse.SUPPRESS)
+    ap.add_argument('--lake', type=int, help=argparse.SUPPRESS)
     ap.add_argument('--baseline', type=Path, help='another tree (e.g. main) to run the 1 M-cell case with')
     ap.add_argument('--skip-scale', action='store_true', help='skip the 1 M-cell comparison')
     ap.add_argument('--only-holidays', action='store_true', help='run only the holidays table')
@@ -154,6 +194,9 @@ def main() -> None:
         return
     if args.holidays is not None:
         print(json.dumps(holidays_case(args.holidays[0], int(args.holidays[1]))))
+        return
+    if args.lake is not None:
+        print(json.dumps(lake_case(args.lake)))
         return
     tree = HERE.parent
     env = dict(os.environ, PYTHONPATH=sources(tree))
@@ -167,7 +210,8 @@ def main() -> None:
         holidays(env)
         return
     r = case(30.0)
-    print('== reservoir: θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour')
+    where = 'θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour'
+    print(f'== reservoir: {where}, {SUBGRID}x{SUBGRID} sub-grid')
     print(
         f'water {r["water_km2"]:.2f} km², deepest {r["deepest"]:.1f} m; {r["cells"]} reachable cells to survey, '
         f'{r["unreachable_m2"]:.0f} m² unreachable (the pond)'
@@ -175,7 +219,8 @@ def main() -> None:
     print(
         f'{r["stations"]} stations: {r["stations"] / r["n_star"]:.3f} N* (N* {r["n_star"]:.0f}), '
         f'{r["stations"] / r["centre_bound"]:.2f} × the cell-centre bound ({r["centre_bound"]:.0f}); '
-        f'coverage {100 * r["coverage"]:.2f} %, overlap {100 * r["overlap"]:.1f} %'
+        f'coverage {100 * r["coverage"]:.2f} %, overlap {100 * r["overlap"]:.1f} %, sub-grid coverage '
+        f'{100 * r["subgrid_coverage"]:.3f} %'
     )
     met = r['coverage'] == 1.0 and r['stations'] <= 1.15 * r['n_star'] and r['time_s'] < 60.0
     print(

@@ -58,6 +58,7 @@ DISC_ROUNDS = 30
 DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
 PAIR_TRIES = 3  # stations tried as A, and as B for each A, in a pair move
 ROUNDS = 3  # shaken rounds after the first
+STEPS = MOVE_PASSES + ROUNDS * (1 + MOVE_PASSES)  # progress steps of hold_between
 REFINE_ITERATIONS = 20
 ROUND_EXTRA = 0.005  # stations a shaken round may add on cell centres, as a fraction of the plan
 
@@ -369,14 +370,16 @@ class _Plan:
             self.put(int(a), sa)
         return False
 
-    def settle(self) -> int:
+    def settle(self, tick: Callable[[int], None]) -> int:
         """Moves, then pair moves on one point of each unseen patch, while they gain; returns how
-        many judged points are left unseen."""
+        many judged points are left unseen. ``tick(n)`` is told of the passes (MOVE_PASSES)."""
         reach = self.survey.r_max + MOVE_REACH * self.cell
         gaps, radii, _ = self.unseen()
-        for _ in range(MOVE_PASSES):
+        for done in range(MOVE_PASSES):
             if len(gaps) == 0:
+                tick(MOVE_PASSES - done)
                 break
+            tick(1)
             before = len(gaps)
             near = np.unique(np.concatenate(cKDTree(self.xy).query_ball_point(gaps, reach)).astype(np.intp))
             for i in near:
@@ -386,6 +389,7 @@ class _Plan:
                 self.pair_move(gaps[j], float(radii[j]))
             gaps, radii, _ = self.unseen()
             if len(gaps) >= before:
+                tick(MOVE_PASSES - done - 1)
                 break
         return len(gaps)
 
@@ -415,28 +419,27 @@ def hold_between(
     """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
     search can, every point a station alone sees kept seen (see the module text). A shaken round
     may add a station on a cell centre it could not bring back (at most ROUND_EXTRA of the
-    stations). ``advance(1)`` is told of each round (1 + ROUNDS)."""
+    stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
     from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
 
+    tick = advance or (lambda _n: None)
     survey = judged.survey
     plan = _Plan(judged, stations)
-    best_gaps = plan.settle()
+    best_gaps = plan.settle(tick)
     best = plan.stations()
     limit = len(stations) + max(1, math.floor(ROUND_EXTRA * len(stations)))
-    if advance is not None:
-        advance(1)
     pts = None
     current = best
     for _ in range(ROUNDS):
-        if advance is not None:
-            advance(1)
+        tick(1)
         if best_gaps == 0:
+            tick(MOVE_PASSES)
             continue
         if pts is None:
             pts = judged.points(judged.cells)[0]
         shaken = refine(survey, current, pts, judged.radii.ravel(), iterations=REFINE_ITERATIONS, tau=1.0)
         plan = _Plan(judged, shaken)
-        gaps = plan.see_centres(plan.settle())
+        gaps = plan.see_centres(plan.settle(tick))
         current = plan.stations()
         if gaps < best_gaps and len(current) <= limit:
             best, best_gaps = current, gaps

@@ -417,17 +417,17 @@ def hold_between(
     judged: Judged, stations: NDArray[np.float64], *, advance: Callable[[int], None] | None = None
 ) -> NDArray[np.float64]:
     """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
-    search can, every point a station alone sees kept seen (see the module text). A shaken round
-    may add a station on a cell centre it could not bring back (at most ROUND_EXTRA of the
-    stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
+    search can, every point a station alone sees kept seen (see the module text), and every cell
+    centre seen: one the moves do not bring back gets a station (a shaken round may add at most
+    ROUND_EXTRA of the stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
     from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
 
     tick = advance or (lambda _n: None)
     survey = judged.survey
     plan = _Plan(judged, stations)
-    best_gaps = plan.settle(tick)
+    best_gaps = plan.see_centres(plan.settle(tick))  # a plan placed on a finer grid may miss a centre
     best = plan.stations()
-    limit = len(stations) + max(1, math.floor(ROUND_EXTRA * len(stations)))
+    limit = len(best) + max(1, math.floor(ROUND_EXTRA * len(best)))
     pts = None
     current = best
     for _ in range(ROUNDS):

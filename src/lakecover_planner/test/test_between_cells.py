@@ -271,3 +271,16 @@ def test_rechecks_near_moved_stations_match_a_full_check():
         assert len(full_xy) > 0
         assert sorted(map(tuple, np.round(xy, 9))) == sorted(map(tuple, np.round(full_xy, 9)))
         assert sorted(np.round(r, 9)) == sorted(np.round(full_r, 9)) and centre.sum() == full_centre.sum()
+
+
+def test_a_plan_missing_centres_sees_every_centre_after():
+    # the 6×6 pond (r = 4.07 cells) with its one station 1.5 cells right of the middle: the left
+    # column's corner centres, (1.5, 1.5) and (1.5, 6.5), are √(4² + 2.5²) = 4.72 away, unseen (as a
+    # plan placed on a finer grid can leave a centre); afterwards every centre is seen
+    depth = np.zeros((8, 8))
+    depth[1:7, 1:7] = 4.07
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    station = np.array([[5.5, 4.0]])
+    assert report(s, station).coverage < 1.0
+    held = between.hold_between(between.Judged(s, 4), station)
+    assert report(s, held).coverage == 1.0

@@ -248,13 +248,14 @@ class _Plan:
         stations left or came to: elsewhere no nearest station changed."""
         judged, survey = self.judged, self.survey
         if self.moved:
-            flat = []
-            for x, y in self.moved:
-                rs, cs, _ = judged.window(float(x), float(y), 0.0)
-                rr, cc = np.mgrid[rs, cs]
-                flat.append((rr * survey.surveyed.shape[1] + cc).ravel())
-            cells = judged.index[np.unique(np.concatenate(flat))]
-            cells = cells[cells >= 0]
+            windows = [judged.window(float(x), float(y), 0.0)[:2] for x, y in self.moved]
+            size = sum((rs.stop - rs.start) * (cs.stop - cs.start) for rs, cs in windows)
+            if size >= judged.cells.size:  # footprints as large as the lake: check it all at once
+                cells = np.arange(judged.cells.size)
+            else:
+                flat = [(rr * survey.surveyed.shape[1] + cc).ravel() for rr, cc in (np.mgrid[w] for w in windows)]
+                cells = judged.index[np.unique(np.concatenate(flat))]
+                cells = cells[cells >= 0]
             self.miss[cells] = judged.missed(cKDTree(self.xy), cells)
             self.moved = []
         return judged.at(self.miss)

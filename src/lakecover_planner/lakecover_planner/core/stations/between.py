@@ -7,12 +7,16 @@ interpolated bilinearly between the radii of the cell centres around it (over th
 ones only). As at the centres, a point p is seen from station s iff |p − s| ≤ r(p), the radius
 at the seen point, so p's nearest station decides it: one nearest-neighbour query.
 
+Where footprints span few cells, a plan made to see cell centres leaves wide gaps between them
+that no move closes; there the stations are placed on a grid f× finer (:func:`finer`,
+:func:`refined`: with f = k its cell centres are the sub-grid points).
+
 :func:`hold_between` takes a plan that sees every centre and moves stations to see as many
 sub-grid points as it can, while every point a station alone sees stays seen:
 
 1. moves: each station near an unseen point takes the shift (≤ MOVE_REACH cells) that lets it
-   see the most unseen points near it while it keeps every point only it sees (a 2-variable
-   linear programme with cutting planes: exact on the convex discs);
+   see the most unseen points near it while it keeps every point only it sees (the point nearest
+   it in an intersection of discs: :func:`nearest_in_discs`, exact);
 2. pair moves: a station A is moved onto an unseen point, and a neighbour B takes over, with
    its own move, what only A saw and A now misses;
 3. rounds from a shaken plan: the stations are refined (adaptive.refine) on all the judged
@@ -28,40 +32,89 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.optimize import linprog
 from scipy.spatial import cKDTree
 
+from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, window_slices
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 4_000_000  # judged points beyond which plans are judged at cell centres only (memory)
-STATIONS_MAX = 1000  # N* beyond which plans are judged at cell centres only (time)
+CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
+FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
 RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
 CHUNK_CELLS = 50_000  # cells whose judged points are checked together
 MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
 MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
 MOVE_PASSES = 3
-SHIFT_SLACK = 0.01  # cells a moved station keeps inside each rim it must hold, at most
-SHIFT_COST = 0.01  # slack given up per cell of shift
-CUT_ROUNDS = 4  # cutting-plane rounds of one move's linear programme
+SHIFT_SLACKS = (0.01, 0.0025, 1e-6)  # cells a moved station keeps inside each rim it must hold: the most it can
+WINDOW_SHRINKS = 3  # times the window of a station's seeable points is shrunk to the radii in it
+DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
+DISC_ROUNDS = 30
+DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
 PAIR_TRIES = 3  # stations tried as A, and as B for each A, in a pair move
 ROUNDS = 3  # shaken rounds after the first
+STEPS = MOVE_PASSES + ROUNDS * (1 + MOVE_PASSES)  # progress steps of hold_between
 REFINE_ITERATIONS = 20
 ROUND_EXTRA = 0.005  # stations a shaken round may add on cell centres, as a fraction of the plan
 
 
 def applies(survey: Survey) -> bool:
-    """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer, N* at
-    most STATIONS_MAX and at most POINTS_MAX judged points. The search's time grows with the
-    stations near holes (the sample lake's 2,400 took 12 min), so larger plans are judged at the
-    cell centres only, and the report's criterion says so."""
+    """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer and at
+    most POINTS_MAX judged points. Each pass of the search checks every judged point, and its moves
+    grow with them, so larger plans are judged at the cell centres only, and the report's
+    criterion says so."""
     k = survey.subgrid
-    if k < 2 or int(survey.surveyed.sum()) * len(offsets(k)) > POINTS_MAX:
-        return False
-    return n_star(survey) <= STATIONS_MAX
+    return k >= 2 and int(survey.surveyed.sum()) * len(offsets(k)) <= POINTS_MAX
+
+
+def finer(survey: Survey) -> int:
+    """How many times finer a grid the stations of a sub-grid plan are placed on (1: the survey's own).
+
+    Where footprints span few cells, a plan that sees every cell centre leaves wide gaps between
+    them (on the reservoir bench 6 % of the sub-grid points, with fewer stations than N*), which
+    moves cannot close. There the grid is split f×f, f ≤ k the smallest giving at least
+    CELLS_PER_STATION cells per N* station, within FINE_CELLS_MAX cells."""
+    k = survey.subgrid
+    cells = int(survey.surveyed.sum())
+    per_station = cells / max(n_star(survey), 1e-300)
+    f = 1
+    while f < k and f * f * per_station < CELLS_PER_STATION and (f + 1) ** 2 * cells <= FINE_CELLS_MAX:
+        f += 1
+    return f
+
+
+def refined(survey: Survey, f: int) -> Survey:
+    """``survey`` on a grid f× finer: every cell split f×f, the parts taking its masks and the footprint
+    radius :func:`interpolate` gives at their centres (as the judged points do), with no sub-grid."""
+    b = survey.bathy
+    split = (np.arange(f) + 0.5) / f - 0.5
+
+    def spread(mask: NDArray[np.bool_] | None) -> NDArray[np.bool_] | None:
+        return None if mask is None else np.repeat(np.repeat(mask, f, axis=0), f, axis=1)
+
+    surveyed = spread(survey.surveyed)
+    assert surveyed is not None
+    fr, fc = np.nonzero(surveyed)
+    radius = np.full(surveyed.shape, np.nan)
+    radius[fr, fc] = interpolate(survey.radius, fr // f + split[fr % f], fc // f + split[fc % f])
+    depth = np.repeat(np.repeat(b.depth, f, axis=0), f, axis=1)
+    fine = Bathymetry(depth, b.x0 + b.dx * split[0], b.y0 + b.dy * split[0], b.dx / f, b.dy / f, b.crs, b.name, b.units)
+    return replace(
+        survey,
+        bathy=fine,
+        radius=radius,
+        surveyed=surveyed,
+        navigable=spread(survey.navigable),
+        reachable=spread(survey.reachable),
+        unreachable_surveyed=spread(survey.unreachable_surveyed),
+        raised=spread(survey.raised),
+        subgrid=0,
+    )
 
 
 def offsets(k: int) -> NDArray[np.float64]:
@@ -104,6 +157,8 @@ class Judged:
         self.radii = np.column_stack(
             [interpolate(survey.radius, rows + fr, cols + fc) for fr, fc in self.offsets]
         )  # surveyed cells × offsets
+        self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
+        self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
 
     @property
     def count(self) -> int:
@@ -116,28 +171,57 @@ class Judged:
         fc = (cols[:, None] + self.offsets[None, :, 1]).ravel()
         return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
 
-    def near(self, x: float, y: float, reach: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Judged points of the surveyed cells within ``reach`` of (x, y) (with a cell to spare)."""
+    def seeable(self, x: float, y: float, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
+        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p + slack),
+        their radii, and the largest radius of the cells looked at (:meth:`window`)."""
         survey = self.survey
-        rs, cs = window_slices(survey, x, y, reach)
+        rs, cs, local = self.window(x, y, slack)
         rr, cc = np.nonzero(survey.surveyed[rs, cs])
-        return self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
+        pts, r = self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
+        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
+        return pts[keep], r[keep], local
+
+    def missed(self, tree: cKDTree, cells: NDArray[np.intp]) -> NDArray[np.bool_]:
+        """Which judged points of some surveyed cells (indices into :attr:`cells`) no station of
+        ``tree`` sees: cells × offsets."""
+        out = np.empty((len(cells), len(self.offsets)), dtype=bool)
+        for j0 in range(0, len(cells), CHUNK_CELLS):
+            part = cells[j0 : j0 + CHUNK_CELLS]
+            xy, r = self.points(self.cells[part])
+            dist, _ = tree.query(xy)
+            out[j0 : j0 + CHUNK_CELLS] = (dist > r * RIM).reshape(len(part), -1)
+        return out
+
+    def at(self, miss: NDArray[np.bool_]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """The points flagged in ``miss`` (surveyed cells × offsets): (x, y), radius, and whether
+        each is a cell centre."""
+        j, o = np.nonzero(miss)
+        rows, cols = np.unravel_index(self.cells[j], self.survey.surveyed.shape)
+        xy = self.survey.bathy.centres(rows + self.offsets[o, 0], cols + self.offsets[o, 1])
+        return xy.reshape(-1, 2), self.radii[j, o], o == 0
 
     def unseen(
         self, stations: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """The judged points no station sees: (x, y), radius, and whether each is a cell centre."""
         tree = cKDTree(np.asarray(stations, dtype=np.float64).reshape(-1, 2))
-        per_cell = len(self.offsets)
-        found_xy, found_r, found_c = [], [], []
-        for j0 in range(0, self.cells.size, CHUNK_CELLS):
-            xy, r = self.points(self.cells[j0 : j0 + CHUNK_CELLS])
-            dist, _ = tree.query(xy)
-            miss = dist > r * RIM
-            found_xy.append(xy[miss])
-            found_r.append(r[miss])
-            found_c.append((np.arange(len(xy)) % per_cell == 0)[miss])
-        return np.concatenate(found_xy).reshape(-1, 2), np.concatenate(found_r), np.concatenate(found_c)
+        return self.at(self.missed(tree, np.arange(self.cells.size)))
+
+    def window(self, x: float, y: float, slack: float) -> tuple[slice, slice, float]:
+        """Row and column slices holding every judged point a station within ``slack`` of (x, y)
+        could see (|p − (x, y)| ≤ r_p + slack), and the largest radius in them. The window shrinks
+        from the survey's largest radius to the largest in the window, while that is smaller: a
+        point outside the smaller window is farther than that radius (plus slack), so none is lost."""
+        survey = self.survey
+        reach = survey.r_max + slack
+        for _ in range(WINDOW_SHRINKS):
+            rs, cs = window_slices(survey, x, y, reach)
+            local = float(self.cell_reach[rs, cs].max(initial=0.0))
+            if local + slack >= reach:
+                break
+            reach = local + slack
+        rs, cs = window_slices(survey, x, y, reach)
+        return rs, cs, float(self.cell_reach[rs, cs].max(initial=0.0))
 
     def coverage(self, stations: NDArray[np.float64]) -> float:
         """Fraction of the judged points seen."""
@@ -151,6 +235,30 @@ class _Plan:
         self.judged, self.survey, self.k = judged, judged.survey, judged.k
         self.xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
         self.cell = max(abs(self.survey.bathy.dx), abs(self.survey.bathy.dy))
+        self.miss = judged.missed(cKDTree(self.xy), np.arange(judged.cells.size))  # cells × offsets
+        self.moved: list[NDArray[np.float64]] = []  # where stations left or came to since miss was checked
+
+    def put(self, i: int, xy: NDArray[np.float64]) -> None:
+        """Station ``i`` moved to ``xy``."""
+        self.moved += [self.xy[i].copy(), np.array(xy, dtype=np.float64)]
+        self.xy[i] = xy
+
+    def unseen(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
+        """The judged points no station sees (as :meth:`Judged.unseen`), re-checked only near where
+        stations left or came to: elsewhere no nearest station changed."""
+        judged, survey = self.judged, self.survey
+        if self.moved:
+            windows = [judged.window(float(x), float(y), 0.0)[:2] for x, y in self.moved]
+            size = sum((rs.stop - rs.start) * (cs.stop - cs.start) for rs, cs in windows)
+            if size >= judged.cells.size:  # footprints as large as the lake: check it all at once
+                cells = np.arange(judged.cells.size)
+            else:
+                flat = [(rr * survey.surveyed.shape[1] + cc).ravel() for rr, cc in (np.mgrid[w] for w in windows)]
+                cells = judged.index[np.unique(np.concatenate(flat))]
+                cells = cells[cells >= 0]
+            self.miss[cells] = judged.missed(cKDTree(self.xy), cells)
+            self.moved = []
+        return judged.at(self.miss)
 
     def others(self, i: int, x: float, y: float, reach: float) -> NDArray[np.float64]:
         """Stations other than ``i`` within ``reach`` of (x, y)."""
@@ -161,12 +269,9 @@ class _Plan:
     def around(self, i: int, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """Points station ``i`` could see from within ``slack`` of where it is, their radii, and
         whether another station sees them."""
-        survey = self.survey
         x, y = self.xy[i]
-        pts, r = self.judged.near(x, y, survey.r_max + slack)
-        reach = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
-        pts, r = pts[reach], r[reach]
-        other = self.others(i, x, y, 2.0 * survey.r_max + slack)
+        pts, r, local = self.judged.seeable(x, y, slack)
+        other = self.others(i, x, y, local + slack + local)  # a station farther sees none of them
         if len(other) == 0:
             return pts, r, np.zeros(len(pts), dtype=bool)
         d, _ = cKDTree(other).query(pts)
@@ -209,45 +314,25 @@ class _Plan:
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
         if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
             return 0
-        self.xy[i] = new
+        self.put(i, new)
         gaps_all = ~other & ~mine
         return int(np.count_nonzero(np.hypot(*(pts[gaps_all] - new).T) <= r[gaps_all] * RIM))
 
     def _shift(
         self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64]
     ) -> NDArray[np.float64] | None:
-        """A shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p for every point, or None.
-
-        Cutting planes: the distances are linearised at s, and again at each LP solution that
-        misses a point (a tangent plane lies below the convex distance, so no solution is lost).
-        """
-        cell = self.cell
-        vec = s - pts
-        d = np.maximum(np.hypot(vec[:, 0], vec[:, 1]), 1e-300)
-        a, b = vec / d[:, None], (r - d) / cell
-        # variables: δx, δy (cells), their magnitudes, and the slack t kept inside every rim (up to
-        # SHIFT_SLACK): the most slack, then the smallest shift
-        box = np.array([[1.0, 0, -1, 0, 0], [-1, 0, -1, 0, 0], [0, 1, 0, -1, 0], [0, -1, 0, -1, 0]])
-        for _ in range(CUT_ROUNDS):
-            lp = linprog(
-                [0.0, 0.0, SHIFT_COST, SHIFT_COST, -1.0],
-                A_ub=np.vstack([np.column_stack([a, np.zeros((len(a), 2)), np.ones(len(a))]), box]),
-                b_ub=np.concatenate([b, np.zeros(4)]),
-                bounds=[(-MOVE_REACH, MOVE_REACH)] * 2 + [(0.0, MOVE_REACH)] * 2 + [(1e-6, SHIFT_SLACK)],
-                method='highs',
-            )  # fmt: skip
-            if lp.status != 0:
-                return None
-            x = s + lp.x[:2] * cell
-            v = x - pts
-            dx = np.hypot(v[:, 0], v[:, 1])
-            bad = dx > r * RIM
-            if not bad.any():
-                return lp.x[:2] * cell
-            ux = v[bad] / dx[bad, None]
-            a = np.vstack([a, ux])
-            b = np.concatenate([b, (r[bad] - dx[bad] + ux @ (x - s)) / cell])
-        return None
+        """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
+        every point, at the largest slack t of SHIFT_SLACKS that allows one; None if not even t ≈ 0
+        does (:func:`nearest_in_discs`: exact)."""
+        half = MOVE_REACH * self.cell
+        least = nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, half)
+        if least is None:  # the discs only shrink as the slack grows
+            return None
+        for t in SHIFT_SLACKS[:-1]:
+            x = nearest_in_discs(s, pts, r - t * self.cell, half)
+            if x is not None:
+                return x - s
+        return least - s
 
     def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
         """The unseen point ``g`` seen by moving a station A onto it and a neighbour B to take what
@@ -265,7 +350,7 @@ class _Plan:
             pts, r, other = self.around(int(a), 2.0 * reach)
             only = ~other & (np.hypot(*(pts - sa).T) <= r * RIM)
             lost = only & (np.hypot(*(pts - new_a).T) > r * RIM)
-            self.xy[a] = new_a
+            self.put(int(a), new_a)
             if not lost.any():
                 return True
             lost_pts, lost_r = pts[lost], r[lost]
@@ -281,28 +366,31 @@ class _Plan:
                 keep = (db <= rb * RIM) & ~ob & (rb - db < math.sqrt(2.0) * reach)
                 shift = self._shift(sb, np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r]))
                 if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
-                    self.xy[b] = sb + shift
+                    self.put(int(b), sb + shift)
                     return True
-            self.xy[a] = sa
+            self.put(int(a), sa)
         return False
 
-    def settle(self) -> int:
+    def settle(self, tick: Callable[[int], None]) -> int:
         """Moves, then pair moves on one point of each unseen patch, while they gain; returns how
-        many judged points are left unseen."""
+        many judged points are left unseen. ``tick(n)`` is told of the passes (MOVE_PASSES)."""
         reach = self.survey.r_max + MOVE_REACH * self.cell
-        gaps, radii, _ = self.judged.unseen(self.xy)
-        for _ in range(MOVE_PASSES):
+        gaps, radii, _ = self.unseen()
+        for done in range(MOVE_PASSES):
             if len(gaps) == 0:
+                tick(MOVE_PASSES - done)
                 break
+            tick(1)
             before = len(gaps)
             near = np.unique(np.concatenate(cKDTree(self.xy).query_ball_point(gaps, reach)).astype(np.intp))
             for i in near:
                 self.move(int(i))
-            gaps, radii, _ = self.judged.unseen(self.xy)
+            gaps, radii, _ = self.unseen()
             for j in _one_per_patch(gaps, self.cell / self.k):
                 self.pair_move(gaps[j], float(radii[j]))
-            gaps, radii, _ = self.judged.unseen(self.xy)
+            gaps, radii, _ = self.unseen()
             if len(gaps) >= before:
+                tick(MOVE_PASSES - done - 1)
                 break
         return len(gaps)
 
@@ -311,13 +399,15 @@ class _Plan:
         criterion holds whatever the sub-grid's); returns the judged points left unseen."""
         if gaps == 0:
             return 0
-        xy, radii, centre = self.judged.unseen(self.xy)
+        xy, radii, centre = self.unseen()
         for g, rg in zip(xy[centre], radii[centre], strict=True):
             self.pair_move(g, float(rg))
-        xy, radii, centre = self.judged.unseen(self.xy)
+        xy, radii, centre = self.unseen()
         if centre.any():
-            self.xy = np.vstack([self.xy, self.survey.snap_to_navigable(xy[centre])])
-            xy, radii, centre = self.judged.unseen(self.xy)
+            added = self.survey.snap_to_navigable(xy[centre])
+            self.xy = np.vstack([self.xy, added])
+            self.moved += list(added)
+            xy, radii, centre = self.unseen()
         return len(xy)
 
     def stations(self) -> NDArray[np.float64]:
@@ -328,30 +418,29 @@ def hold_between(
     judged: Judged, stations: NDArray[np.float64], *, advance: Callable[[int], None] | None = None
 ) -> NDArray[np.float64]:
     """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
-    search can, every point a station alone sees kept seen (see the module text). A shaken round
-    may add a station on a cell centre it could not bring back (at most ROUND_EXTRA of the
-    stations). ``advance(1)`` is told of each round (1 + ROUNDS)."""
+    search can, every point a station alone sees kept seen (see the module text), and every cell
+    centre seen: one the moves do not bring back gets a station (a shaken round may add at most
+    ROUND_EXTRA of the stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
     from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
 
+    tick = advance or (lambda _n: None)
     survey = judged.survey
     plan = _Plan(judged, stations)
-    best_gaps = plan.settle()
+    best_gaps = plan.see_centres(plan.settle(tick))  # a plan placed on a finer grid may miss a centre
     best = plan.stations()
-    limit = len(stations) + max(1, math.floor(ROUND_EXTRA * len(stations)))
-    if advance is not None:
-        advance(1)
+    limit = len(best) + max(1, math.floor(ROUND_EXTRA * len(best)))
     pts = None
     current = best
     for _ in range(ROUNDS):
-        if advance is not None:
-            advance(1)
+        tick(1)
         if best_gaps == 0:
+            tick(MOVE_PASSES)
             continue
         if pts is None:
             pts = judged.points(judged.cells)[0]
         shaken = refine(survey, current, pts, judged.radii.ravel(), iterations=REFINE_ITERATIONS, tau=1.0)
         plan = _Plan(judged, shaken)
-        gaps = plan.see_centres(plan.settle())
+        gaps = plan.see_centres(plan.settle(tick))
         current = plan.stations()
         if gaps < best_gaps and len(current) <= limit:
             best, best_gaps = current, gaps
@@ -381,3 +470,84 @@ def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:
 def holiday_width(k: int) -> float:
     """Widest disc (cells) that can lie unseen between the points of a k×k sub-grid (pitch 1/k)."""
     return math.sqrt(2.0) / k
+
+
+def nearest_in_discs(
+    s: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64], half: float
+) -> NDArray[np.float64] | None:
+    """The point nearest ``s`` of K = {x : |x − c_i| ≤ ρ_i for all i, |x − s|_∞ ≤ half}, or None if K
+    is empty. Exact (up to DISC_TOL): K is convex, and the nearest point is s itself, the nearest
+    point of one disc, or where two rims (a rim and a box edge) cross, so over an active set of
+    discs it is the nearest candidate that lies in all of them; discs it misses join the set
+    (DISC_GROW at a time, the most missed first) until it lies in every disc, or no candidate
+    lies in the active ones (then K, inside their intersection, is empty)."""
+    s = np.asarray(s, dtype=np.float64)
+    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
+    radii = np.asarray(radii, dtype=np.float64)
+    if np.any(radii < 0):
+        return None
+    tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
+    miss = np.hypot(s[0] - centres[:, 0], s[1] - centres[:, 1]) - radii
+    active = np.argsort(-miss, kind='stable')[:DISC_GROW]
+    active = active[miss[active] > tol]
+    if active.size == 0:
+        return s.copy()
+    lo, hi = s - half, s + half
+    for _ in range(DISC_ROUNDS):
+        c, rho = centres[active], radii[active]
+        cand = _rim_candidates(s, c, rho, lo, hi)
+        cand = cand[np.all((cand >= lo - tol) & (cand <= hi + tol), axis=1)]
+        inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
+        cand = cand[np.all(inside, axis=1)]
+        if len(cand) == 0:
+            return None
+        x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
+        miss = np.hypot(x[0] - centres[:, 0], x[1] - centres[:, 1]) - radii
+        bad = np.flatnonzero(miss > tol)
+        if bad.size == 0:
+            return x
+        active = np.concatenate([active, bad[np.argsort(-miss[bad], kind='stable')[:DISC_GROW]]])
+    return None
+
+
+@lru_cache(maxsize=256)
+def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Every two of n indices (i < j)."""
+    return np.triu_indices(n, 1)
+
+
+def _rim_candidates(
+    s: NDArray[np.float64],
+    c: NDArray[np.float64],
+    rho: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
+    nearest s, the crossings of every two rims, and of every rim with the box's edges."""
+    out = [s[None, :]]
+    v = s - c
+    d = np.hypot(v[:, 0], v[:, 1])
+    off = d > 0
+    out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
+    i, j = _pairs(len(c))
+    dv = c[j] - c[i]
+    dd = np.hypot(dv[:, 0], dv[:, 1])
+    along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))
+    h2 = rho[i] ** 2 - along**2
+    cross = (dd > 0) & (h2 >= 0)
+    u = dv[cross] / dd[cross, None]
+    mid = c[i[cross]] + u * along[cross, None]
+    perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
+    out += [mid + perp, mid - perp]
+    for axis in (0, 1):
+        for edge in (lo[axis], hi[axis]):
+            h2 = rho**2 - (edge - c[:, axis]) ** 2
+            meet = h2 >= 0
+            h = np.sqrt(h2[meet])
+            for sign in (1.0, -1.0):
+                q = np.empty((len(h), 2))
+                q[:, axis] = edge
+                q[:, 1 - axis] = c[meet, 1 - axis] + sign * h
+                out.append(q)
+    return np.vstack(out)

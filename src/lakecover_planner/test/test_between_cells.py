@@ -11,7 +11,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, report
 from lakecover_planner.core.samples import thesis_lakebed
-from lakecover_planner.core.stations import adaptive, between
+from lakecover_planner.core.stations import adaptive, between, discs
 from lakecover_planner.core.survey import make_survey
 
 
@@ -174,7 +174,7 @@ def test_nearest_in_discs_matches_brute_force():
         inner = s + rng.normal(size=2) * 0.6
         centres = inner + rng.normal(size=(n, 2)) * 3.0
         radii = np.hypot(*(centres - inner).T) + rng.random(n) * 0.3 - (0.15 if trial % 3 == 0 else 0.0)
-        x = between.nearest_in_discs(s, centres, radii, 1.0)
+        x = discs.nearest_in_discs(s, centres, radii, 1.0)
         q = box + s
         ok = np.all(np.hypot(q[:, None, 0] - centres[:, 0], q[:, None, 1] - centres[:, 1]) <= radii, axis=1)
         if x is None:
@@ -191,17 +191,17 @@ def test_nearest_in_discs_matches_brute_force():
 def test_nearest_in_discs_hand_cases():
     # s inside every disc: s itself; one disc off s: its nearest point; two discs: where the rims cross
     s = np.array([0.0, 0.0])
-    assert between.nearest_in_discs(s, np.array([[1.0, 0.0]]), np.array([2.0]), 1.0).tolist() == [0.0, 0.0]
-    x = between.nearest_in_discs(s, np.array([[3.0, 0.0]]), np.array([2.5]), 1.0)
+    assert discs.nearest_in_discs(s, np.array([[1.0, 0.0]]), np.array([2.0]), 1.0).tolist() == [0.0, 0.0]
+    x = discs.nearest_in_discs(s, np.array([[3.0, 0.0]]), np.array([2.5]), 1.0)
     assert x == pytest.approx([0.5, 0.0])
     # discs of radius √2 round (0.5, ±1): their rims cross at (−0.5, 0) and (1.5, 0); from s = (−1, 0.3),
     # s − (−0.5, 0) = (−0.5, 0.3) lies between the rims' outward normals there, (−1, ∓1)/√2, so the
     # crossing is the nearest common point
     c = np.array([[0.5, 1.0], [0.5, -1.0]])
-    x = between.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 1.0)
+    x = discs.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 1.0)
     assert x == pytest.approx([-0.5, 0.0], abs=1e-12)
     # out of the box's reach: (−0.5, 0) lies 0.5 from s along x, so a box of half-width 0.4 holds none
-    assert between.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 0.4) is None
+    assert discs.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 0.4) is None
 
 
 def test_finer_grid_for_small_footprints():

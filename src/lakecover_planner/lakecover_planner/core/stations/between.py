@@ -16,7 +16,7 @@ sub-grid points as it can, while every point a station alone sees stays seen:
 
 1. moves: each station near an unseen point takes the shift (≤ MOVE_REACH cells) that lets it
    see the most unseen points near it while it keeps every point only it sees (the point nearest
-   it in an intersection of discs: :func:`nearest_in_discs`, exact);
+   it in an intersection of discs: :func:`.discs.nearest_in_discs`, exact);
 2. pair moves: a station A is moved onto an unseen point, and a neighbour B takes over, with
    its own move, what only A saw and A now misses;
 3. rounds from a shaken plan: the stations are refined (adaptive.refine) on all the judged
@@ -33,7 +33,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import replace
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import NDArray
@@ -41,6 +40,7 @@ from scipy.spatial import cKDTree
 
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, window_slices
+from lakecover_planner.core.stations.discs import nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 4_000_000  # judged points beyond which plans are judged at cell centres only (memory)
@@ -53,9 +53,6 @@ MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen fir
 MOVE_PASSES = 3
 SHIFT_SLACKS = (0.01, 0.0025, 1e-6)  # cells a moved station keeps inside each rim it must hold: the most it can
 WINDOW_SHRINKS = 3  # times the window of a station's seeable points is shrunk to the radii in it
-DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
-DISC_ROUNDS = 30
-DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
 PAIR_TRIES = 3  # stations tried as A, and as B for each A, in a pair move
 ROUNDS = 3  # shaken rounds after the first
 STEPS = MOVE_PASSES + ROUNDS * (1 + MOVE_PASSES)  # progress steps of hold_between
@@ -323,7 +320,7 @@ class _Plan:
     ) -> NDArray[np.float64] | None:
         """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
         every point, at the largest slack t of SHIFT_SLACKS that allows one; None if not even t ≈ 0
-        does (:func:`nearest_in_discs`: exact)."""
+        does (:func:`.discs.nearest_in_discs`: exact)."""
         half = MOVE_REACH * self.cell
         least = nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, half)
         if least is None:  # the discs only shrink as the slack grows
@@ -470,84 +467,3 @@ def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:
 def holiday_width(k: int) -> float:
     """Widest disc (cells) that can lie unseen between the points of a k×k sub-grid (pitch 1/k)."""
     return math.sqrt(2.0) / k
-
-
-def nearest_in_discs(
-    s: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64], half: float
-) -> NDArray[np.float64] | None:
-    """The point nearest ``s`` of K = {x : |x − c_i| ≤ ρ_i for all i, |x − s|_∞ ≤ half}, or None if K
-    is empty. Exact (up to DISC_TOL): K is convex, and the nearest point is s itself, the nearest
-    point of one disc, or where two rims (a rim and a box edge) cross, so over an active set of
-    discs it is the nearest candidate that lies in all of them; discs it misses join the set
-    (DISC_GROW at a time, the most missed first) until it lies in every disc, or no candidate
-    lies in the active ones (then K, inside their intersection, is empty)."""
-    s = np.asarray(s, dtype=np.float64)
-    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
-    radii = np.asarray(radii, dtype=np.float64)
-    if np.any(radii < 0):
-        return None
-    tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
-    miss = np.hypot(s[0] - centres[:, 0], s[1] - centres[:, 1]) - radii
-    active = np.argsort(-miss, kind='stable')[:DISC_GROW]
-    active = active[miss[active] > tol]
-    if active.size == 0:
-        return s.copy()
-    lo, hi = s - half, s + half
-    for _ in range(DISC_ROUNDS):
-        c, rho = centres[active], radii[active]
-        cand = _rim_candidates(s, c, rho, lo, hi)
-        cand = cand[np.all((cand >= lo - tol) & (cand <= hi + tol), axis=1)]
-        inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
-        cand = cand[np.all(inside, axis=1)]
-        if len(cand) == 0:
-            return None
-        x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
-        miss = np.hypot(x[0] - centres[:, 0], x[1] - centres[:, 1]) - radii
-        bad = np.flatnonzero(miss > tol)
-        if bad.size == 0:
-            return x
-        active = np.concatenate([active, bad[np.argsort(-miss[bad], kind='stable')[:DISC_GROW]]])
-    return None
-
-
-@lru_cache(maxsize=256)
-def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Every two of n indices (i < j)."""
-    return np.triu_indices(n, 1)
-
-
-def _rim_candidates(
-    s: NDArray[np.float64],
-    c: NDArray[np.float64],
-    rho: NDArray[np.float64],
-    lo: NDArray[np.float64],
-    hi: NDArray[np.float64],
-) -> NDArray[np.float64]:
-    """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
-    nearest s, the crossings of every two rims, and of every rim with the box's edges."""
-    out = [s[None, :]]
-    v = s - c
-    d = np.hypot(v[:, 0], v[:, 1])
-    off = d > 0
-    out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
-    i, j = _pairs(len(c))
-    dv = c[j] - c[i]
-    dd = np.hypot(dv[:, 0], dv[:, 1])
-    along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))
-    h2 = rho[i] ** 2 - along**2
-    cross = (dd > 0) & (h2 >= 0)
-    u = dv[cross] / dd[cross, None]
-    mid = c[i[cross]] + u * along[cross, None]
-    perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
-    out += [mid + perp, mid - perp]
-    for axis in (0, 1):
-        for edge in (lo[axis], hi[axis]):
-            h2 = rho**2 - (edge - c[:, axis]) ** 2
-            meet = h2 >= 0
-            h = np.sqrt(h2[meet])
-            for sign in (1.0, -1.0):
-                q = np.empty((len(h), 2))
-                q[:, axis] = edge
-                q[:, 1 - axis] = c[meet, 1 - axis] + sign * h
-                out.append(q)
-    return np.vstack(out)

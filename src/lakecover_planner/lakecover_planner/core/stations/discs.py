@@ -1,0 +1,96 @@
+"""The nearest point to a station of an intersection of discs within a box: where a moved station
+may go and still see every point it must (:mod:`.between`'s moves). Exact, and in numpy: about
+0.1 ms for 200 discs, against a millisecond or more for one call of a general LP solver."""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from numpy.typing import NDArray
+
+DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
+DISC_ROUNDS = 30
+DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
+
+
+def nearest_in_discs(
+    s: NDArray[np.float64], centres: NDArray[np.float64], radii: NDArray[np.float64], half: float
+) -> NDArray[np.float64] | None:
+    """The point nearest ``s`` of K = {x : |x − c_i| ≤ ρ_i for all i, |x − s|_∞ ≤ half}, or None if K
+    is empty. Exact (up to DISC_TOL): K is convex, and the nearest point is s itself, the nearest
+    point of one disc, or where two rims (a rim and a box edge) cross, so over an active set of
+    discs it is the nearest candidate that lies in all of them; discs it misses join the set
+    (DISC_GROW at a time, the most missed first) until it lies in every disc, or no candidate
+    lies in the active ones (then K, inside their intersection, is empty)."""
+    s = np.asarray(s, dtype=np.float64)
+    centres = np.asarray(centres, dtype=np.float64).reshape(-1, 2)
+    radii = np.asarray(radii, dtype=np.float64)
+    if np.any(radii < 0):
+        return None
+    tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
+    miss = np.hypot(s[0] - centres[:, 0], s[1] - centres[:, 1]) - radii
+    active = np.argsort(-miss, kind='stable')[:DISC_GROW]
+    active = active[miss[active] > tol]
+    if active.size == 0:
+        return s.copy()
+    lo, hi = s - half, s + half
+    for _ in range(DISC_ROUNDS):
+        c, rho = centres[active], radii[active]
+        cand = _rim_candidates(s, c, rho, lo, hi)
+        cand = cand[np.all((cand >= lo - tol) & (cand <= hi + tol), axis=1)]
+        inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
+        cand = cand[np.all(inside, axis=1)]
+        if len(cand) == 0:
+            return None
+        x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
+        miss = np.hypot(x[0] - centres[:, 0], x[1] - centres[:, 1]) - radii
+        bad = np.flatnonzero(miss > tol)
+        if bad.size == 0:
+            return x
+        active = np.concatenate([active, bad[np.argsort(-miss[bad], kind='stable')[:DISC_GROW]]])
+    return None
+
+
+@lru_cache(maxsize=256)
+@lru_cache(maxsize=256)
+def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Every two of n indices (i < j)."""
+    return np.triu_indices(n, 1)
+
+
+def _rim_candidates(
+    s: NDArray[np.float64],
+    c: NDArray[np.float64],
+    rho: NDArray[np.float64],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+) -> NDArray[np.float64]:
+    """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
+    nearest s, the crossings of every two rims, and of every rim with the box's edges."""
+    out = [s[None, :]]
+    v = s - c
+    d = np.hypot(v[:, 0], v[:, 1])
+    off = d > 0
+    out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
+    i, j = _pairs(len(c))
+    dv = c[j] - c[i]
+    dd = np.hypot(dv[:, 0], dv[:, 1])
+    along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))
+    h2 = rho[i] ** 2 - along**2
+    cross = (dd > 0) & (h2 >= 0)
+    u = dv[cross] / dd[cross, None]
+    mid = c[i[cross]] + u * along[cross, None]
+    perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
+    out += [mid + perp, mid - perp]
+    for axis in (0, 1):
+        for edge in (lo[axis], hi[axis]):
+            h2 = rho**2 - (edge - c[:, axis]) ** 2
+            meet = h2 >= 0
+            h = np.sqrt(h2[meet])
+            for sign in (1.0, -1.0):
+                q = np.empty((len(h), 2))
+                q[:, axis] = edge
+                q[:, 1 - axis] = c[meet, 1 - axis] + sign * h
+                out.append(q)
+    return np.vstack(out)

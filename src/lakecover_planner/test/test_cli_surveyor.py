@@ -148,6 +148,19 @@ def test_npy_with_nan_land_needs_nodata(tmp_path, capsys):
 
 
 def test_ctrl_c_while_writing_leaves_the_earlier_plan_whole_and_during_the_swap_is_dropped(tmp_path, monkeypatch):
+    import signal
+
+    # SIGINT handled as in the CLI's own process, whatever earlier tests of this session left
+    # installed (rclpy installs its own handler on init): in one full CI run the signal was only
+    # handled during the swap, where it is dropped by design, so the write was not cancelled
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        _ctrl_c_while_writing(tmp_path, monkeypatch)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def _ctrl_c_while_writing(tmp_path, monkeypatch):
     import os
     import signal
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import rasterio
 
-from lakecover_common.params import validate
+from lakecover_common.params import load_ros_params, validate
 from lakecover_planner.cli import main as plan_main
 from lakecover_progress.cli import build_parser, main, options
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS
@@ -86,7 +86,7 @@ def test_the_live_nodes_own_parameters_in_a_parameters_file_are_left_out():
     assert validate(PARAMS, opts)['half_angle_deg'] == 30.0  # the file's own value, accepted
 
 
-def test_a_drive_replayed_in_two_bags_with_a_state_file_ends_as_one_replay(tmp_path):
+def test_a_drive_replayed_in_two_bags_with_a_state_file_ends_as_one_replay(tmp_path, mid_dwell):
     """The drive's decoded inputs split at a moment mid-dwell into two bags, the second starting
     with the latest plan, datum and safe path as the recorder starts each split: replayed one
     after the other with --state, the second carries on from the first and ends with the seen
@@ -96,7 +96,8 @@ def test_a_drive_replayed_in_two_bags_with_a_state_file_ends_as_one_replay(tmp_p
 
     decoded = ROOT / 'bags' / 'drive_sample_expected'
     msgs = list(read_bag(decoded, INPUTS))
-    cut = next(m.stamp for m in msgs if m.topic == '/gps/fix') + 44_050_000_000  # dwelling at a station
+    params = load_ros_params(DATA / 'drive.yaml', 'lakecover_progress') | {'boundary': str(DATA / 'drive_area.geojson')}
+    cut = mid_dwell(params, msgs)  # dwelling at a station
     before = [m for m in msgs if m.stamp <= cut]
     latest = {m.topic: m for m in before if m.topic not in ('/gps/fix', '/imu/data')}
     halves = {'a': before, 'b': [*latest.values(), *(m for m in msgs if m.stamp > cut)]}
@@ -120,14 +121,18 @@ def test_a_drive_replayed_in_two_bags_with_a_state_file_ends_as_one_replay(tmp_p
 
 
 def test_replay_says_when_it_resumes_counts_no_fix_twice_and_starts_fresh_for_another_survey(tmp_path, capsys):
+    from lakecover_common.bag import read_bag
+    from lakecover_progress.bagfeed import INPUTS
+
     state = tmp_path / 'progress_state.npz'
     decoded = str(ROOT / 'bags' / 'drive_sample_expected')
+    fixes = sum(m.topic == '/gps/fix' for m in read_bag(decoded, INPUTS))
     assert main([decoded, '--out', str(tmp_path / 'o1'), '--state', str(state), *ARGS, '--no-plot']) == 0
     assert f'no state in {state} yet: starting fresh' in capsys.readouterr().out
     assert main([decoded, '--out', str(tmp_path / 'o2'), '--state', str(state), *ARGS, '--no-plot']) == 0
     out = capsys.readouterr().out
     assert f'resumed from {state} (saved ' in out
-    assert '1763 fixes the state file held already were not counted again' in out  # every one of the drive
+    assert f'{fixes} fixes the state file held already were not counted again' in out  # every one of the drive
     once, twice = (json.loads((tmp_path / o / 'progress.json').read_text()) for o in ('o1', 'o2'))
     assert twice == once  # the same bag replayed again sees nothing more
     other = [*ARGS, '--half-angle-deg', '20', '--no-plot']

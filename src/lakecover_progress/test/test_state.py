@@ -61,11 +61,11 @@ def same(a, b):
 
 
 @pytest.mark.parametrize('mode', ['stations', 'lines'])
-@pytest.mark.parametrize('cut_s', [20.0, 44.05, 131.0])
-def test_a_progress_cut_in_two_ends_as_one_that_never_stopped(messages, tmp_path, mode, cut_s):
+@pytest.mark.parametrize('cut_s', [20.0, 'mid-dwell', 131.0])
+def test_a_progress_cut_in_two_ends_as_one_that_never_stopped(messages, tmp_path, mode, cut_s, mid_dwell):
     params = {**PARAMS, 'mode': mode, 'turn_radius': 4.0} if mode == 'lines' else PARAMS
     t0 = next(m.stamp for m in messages if m.topic == '/gps/fix')
-    cut = t0 + round(cut_s * S)
+    cut = mid_dwell(PARAMS, messages) if cut_s == 'mid-dwell' else t0 + round(cut_s * S)
     whole = fed(params, messages)
     said = Said()
     state = said.file(tmp_path / 's.npz')
@@ -82,14 +82,14 @@ def test_a_progress_cut_in_two_ends_as_one_that_never_stopped(messages, tmp_path
     assert whole.summary().seen_cells > first.summary().seen_cells > 0
 
 
-def test_a_cut_in_the_middle_of_a_dwell_carries_the_dwell_on(messages, tmp_path):
-    """44.05 s into the drive the boat is dwelling at a station (the case above must include it)."""
-    t0 = next(m.stamp for m in messages if m.topic == '/gps/fix')
-    first = fed(PARAMS, [m for m in messages if m.stamp <= t0 + round(44.05 * S)])
+def test_a_cut_in_the_middle_of_a_dwell_carries_the_dwell_on(messages, tmp_path, mid_dwell):
+    """A cut while the boat is dwelling at a station (the case above includes it) carries the dwell on."""
+    cut = mid_dwell(PARAMS, messages)
+    first = fed(PARAMS, [m for m in messages if m.stamp <= cut])
     assert first._dwell is not None and first._dwell.n > 0
     values, arrays = first.snapshot()
     again = Progress(PARAMS)
-    for m in latched([m for m in messages if m.stamp <= t0 + round(44.05 * S)]):
+    for m in latched([m for m in messages if m.stamp <= cut]):
         apply(again, m)
     again.restore(json.loads(json.dumps(values)), arrays)  # as the file holds it
     assert again._dwell == first._dwell

@@ -60,7 +60,8 @@ lakecover_progress:            # coverage progress; it declares the planner's pa
 lakecover_recorder:
   ros__parameters:
     folder: ~/bags             # every drive: ~/bags/drive_YYYYmmddTHHMMSSZ_NNN/ (rosbag2 MCAP)
-    max_bag_mb: 512.0          # a bag is closed and the next begun at this size
+    max_bag_mb: 512.0          # a bag is closed and the next begun at this size on disk
+    compression: zstd          # MCAP chunks zstd-compressed in the bag (none: as received)
     min_free_mb: 2000.0        # below this much free disk the recording stops (diagnostics ERROR)
 
 lakecover_preflight:           # limits of lakecover-preflight (not a running node)

@@ -2,6 +2,10 @@
 
 import errno
 import os
+import signal
+import subprocess
+import sys
+from importlib.metadata import version
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +18,7 @@ from lakecover_bringup.core.recording import (
     MB,
     MESSAGE_OVERHEAD,
     MIN_FREE_MB,
+    NS_PER_S,
     PARAMS,
     RECORDED,
     DriveRecorder,
@@ -21,7 +26,8 @@ from lakecover_bringup.core.recording import (
 )
 from lakecover_bringup.preflight import observe_bag
 from lakecover_bringup.simulate import write_drive
-from lakecover_common.bag import read_bag
+from lakecover_common.bag import read_bag, read_raw
+from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import DIAG_ERROR, DIAG_OK, DIAG_WARN
 from lakecover_common.params import validate
 from lakecover_common.types import typestore
@@ -30,6 +36,10 @@ T0 = 1_750_000_000 * 1_000_000_000  # 2025-06-15 15:06:40 UTC
 STORE = typestore()
 UINT8 = 'std_msgs/msg/UInt8MultiArray'
 PATH = 'nav_msgs/msg/Path'
+
+
+# MCAP magic (8 B), then the header record: opcode (1), length (8), profile 'ros2' and library 'rosbags-X.Y.Z'
+MCAP_HEAD = 8 + 1 + 8 + (4 + 4) + (4 + len(f'rosbags-{version("rosbags")}'))
 
 
 def raw(n: int) -> bytes:
@@ -147,7 +157,12 @@ def test_status_reports_rate_and_missing_topics(tmp_path):
         rec.write('/gps/raw', UINT8, payload, T0 + k * 1_000_000_000)
     st = rec.status(missing=['/radar/targets'])
     assert st.level == DIAG_WARN and '/radar/targets' in st.message
-    assert float(st.values['rate_mb_per_s']) == pytest.approx(11 * n / MB / 10.0, abs=1e-6)
+    # on disk so far: the .mcap's magic and header record, then the open chunk's 11 messages
+    on_disk = MCAP_HEAD + 11 * n
+    assert float(st.values['disk_mb']) == pytest.approx(on_disk / MB, abs=1e-3)
+    assert float(st.values['rate_mb_per_s']) == pytest.approx(on_disk / MB / 10.0, abs=1e-6)
+    assert float(st.values['recorded_mb']) == pytest.approx(11 * n / MB, abs=1e-3)
+    assert st.values['compression'] == 'zstd'
     assert st.values[FREE_MB] == '3.0'
     rec.close()
 
@@ -201,3 +216,123 @@ def test_a_write_error_stops_recording_with_an_error_and_keeps_the_earlier_messa
         == f'recording stopped: writing {tmp_path / "drive_20250615T150640Z_000"} failed: No space left on device'
     )
     assert [m.stamp for m in read_bag(rec.bags[0])] == [T0, T0 + 1, T0 + 2]
+
+
+GRID = 'nav_msgs/msg/OccupancyGrid'
+WIDTH, HEIGHT = 600, 290  # 174,000 cells, the size of the sample lake's seen grid
+
+
+def seen_grid(k: int, noise: int = 0) -> bytes:
+    """CDR bytes of a seen grid after k updates: k rows seen (100), the rest unknown (-1); the first
+    ``noise`` cells random (incompressible), so a test can choose how well zstd shrinks it."""
+    t = STORE.types
+    stamp = t['builtin_interfaces/msg/Time'](sec=k, nanosec=0)
+    pose = t['geometry_msgs/msg/Pose'](
+        position=t['geometry_msgs/msg/Point'](x=0.0, y=0.0, z=0.0),
+        orientation=t['geometry_msgs/msg/Quaternion'](x=0.0, y=0.0, z=0.0, w=1.0),
+    )
+    info = t['nav_msgs/msg/MapMetaData'](map_load_time=stamp, resolution=2.0, width=WIDTH, height=HEIGHT, origin=pose)
+    data = np.full(WIDTH * HEIGHT, -1, np.int8)
+    data[: k * WIDTH] = 100
+    data[:noise] = np.random.default_rng(k).integers(-128, 128, noise, dtype=np.int8)
+    msg = t[GRID](header=t['std_msgs/msg/Header'](stamp=stamp, frame_id='map'), info=info, data=data)
+    return bytes(STORE.serialize_cdr(msg, GRID))
+
+
+def record_grids(folder: Path, compression: str, grids: list[bytes], max_bag_bytes: int) -> DriveRecorder:
+    rec = DriveRecorder(folder, max_bag_bytes=max_bag_bytes, min_free_bytes=0, compression=compression)
+    for k, data in enumerate(grids):
+        assert rec.write('/lakecover/seen', GRID, data, T0 + k * NS_PER_S)
+    rec.close()
+    return rec
+
+
+def test_a_compressed_bag_reads_back_message_for_message_and_is_far_smaller(tmp_path):
+    from mcap.reader import make_reader
+
+    grids = [seen_grid(k) for k in range(40)]  # 40 publishes of a grid that changes a row at a time
+    bags = {c: record_grids(tmp_path / c, c, grids, 100 * MB) for c in ('zstd', 'none')}
+    for rec in bags.values():
+        assert len(rec.bags) == 1
+        got = list(read_raw(rec.bags[0]))
+        assert [(m.topic, m.stamp, m.data) for m in got] == [
+            ('/lakecover/seen', T0 + k * NS_PER_S, g) for k, g in enumerate(grids)
+        ]
+        assert rec.status().values['disk_mb'] == f'{recording.disk_bytes(rec.bags[0]) / MB:.3f}'
+    # the mcap library reads the zstd chunks too, and says they are zstd
+    mcap_file = bags['zstd'].bags[0] / f'{bags["zstd"].bags[0].name}.mcap'
+    with mcap_file.open('rb') as f:
+        reader = make_reader(f)
+        assert {c.compression for c in reader.get_summary().chunk_indexes} == {'zstd'}
+        assert [bytes(m.data) for _s, _c, m in reader.iter_messages()] == grids
+    on_disk = {c: recording.disk_bytes(rec.bags[0]) for c, rec in bags.items()}
+    assert on_disk['none'] > 40 * WIDTH * HEIGHT
+    assert on_disk['none'] / on_disk['zstd'] > 50
+
+
+@pytest.mark.parametrize('compression', ['zstd', 'none'])
+def test_bags_rotate_at_the_configured_size_on_disk(tmp_path, compression):
+    """Half-random grids (zstd halves them): every closed bag but the last reached max_bag_bytes as
+    counted (its file plus the open chunk uncompressed), so on disk it lies between the limit less
+    one chunk (1 MiB, compressed when it closes) and the limit plus one grid and its summary."""
+    grids = [seen_grid(k % 10, noise=WIDTH * HEIGHT // 2) for k in range(60)]
+    limit = 3 * MB
+    rec = record_grids(tmp_path, compression, grids, limit)
+    assert len(rec.bags) >= 2
+    slack = 2**20 if compression == 'zstd' else 0
+    for bag in rec.bags[:-1]:
+        size = recording.disk_bytes(bag)
+        assert limit - slack - len(grids[0]) <= size <= limit + len(grids[0]) + 64_000, (bag.name, size)
+    assert sum(len(list(read_raw(b))) for b in rec.bags) == 60
+
+
+def test_status_disk_size_is_the_files_on_disk_once_closed(tmp_path):
+    grids = [seen_grid(k % 10, noise=WIDTH * HEIGHT // 2) for k in range(30)]
+    rec = record_grids(tmp_path, 'zstd', grids, 3 * MB)
+    assert rec.disk_bytes == sum(f.stat().st_size for b in rec.bags for f in b.iterdir())
+    assert rec.status().values['disk_mb'] == f'{rec.disk_bytes / MB:.3f}'
+
+
+def survivors(folder: Path, compression: str, n: int, kill_at: int) -> tuple[list[bytes], list[bytes]]:
+    """Record n grids in a child process that is SIGKILLed after grid ``kill_at``; (the grids
+    written, the messages the mcap stream reader recovers from the unfinished .mcap)."""
+    from mcap.exceptions import EndOfFile
+    from mcap.records import Message
+    from mcap.stream_reader import StreamReader
+
+    script = f'''
+import os, signal, sys
+sys.path[:0] = {sys.path!r}
+from test_recording import seen_grid, T0
+from lakecover_bringup.core.recording import DriveRecorder, NS_PER_S
+rec = DriveRecorder({str(folder)!r}, max_bag_bytes=10**9, min_free_bytes=0, compression={compression!r})
+for k in range({n}):
+    rec.write('/lakecover/seen', 'nav_msgs/msg/OccupancyGrid', seen_grid(k), T0 + k * NS_PER_S)
+    if k == {kill_at}:
+        os.kill(os.getpid(), signal.SIGKILL)
+'''
+    proc = subprocess.run([sys.executable, '-c', script], cwd=Path(__file__).parent, check=False)
+    assert proc.returncode == -signal.SIGKILL
+    (bag,) = folder.iterdir()
+    assert not (bag / 'metadata.yaml').exists()  # rosbag2 metadata is written on close
+    recovered = []
+    with (bag / f'{bag.name}.mcap').open('rb') as f:
+        try:
+            for record in StreamReader(f).records:
+                if isinstance(record, Message):
+                    recovered.append(bytes(record.data))
+        except EndOfFile:  # the summary never came
+            pass
+    return [seen_grid(k) for k in range(kill_at + 1)], recovered
+
+
+def test_a_killed_recorder_loses_only_the_open_chunk_compressed_or_not(tmp_path):
+    per_chunk = 2**20 // len(seen_grid(0)) + 1  # rosbags closes a chunk once it holds over 1 MiB
+    kept = {}
+    for compression in ('zstd', 'none'):
+        written, recovered = survivors(tmp_path / compression, compression, 40, kill_at=30)
+        assert recovered == written[: len(recovered)]
+        kept[compression] = len(recovered)
+    assert kept['zstd'] == kept['none'] == (31 // per_chunk) * per_chunk
+    with pytest.raises(LakecoverError, match='no metadata.yaml'):
+        list(read_raw(next((tmp_path / 'zstd').iterdir())))

@@ -7,6 +7,14 @@ serialized by rosbags. Each rotated bag is a complete rosbag2 bag of its own
 ``ros2 bag`` read as it is; the latest transient-local messages (path, datum, navigable grid,
 the progress node's seen grid, progress and remainder) are written again at the start of every
 bag, so each bag can be replayed alone.
+
+With ``compression: zstd`` (the default) each MCAP chunk (1 MiB of messages, rosbags' chunk size)
+is zstd-compressed inside the .mcap (rosbag2's storage compression, which ``ros2 bag``, rosbags
+and the ``mcap`` library read); a repeated seen grid shrinks by two orders of magnitude. A bag's
+size is counted on disk: the bytes of its file so far plus the open chunk at its uncompressed size
+(it reaches the disk, compressed, when it closes). Each chunk is flushed to the file as it closes,
+so a killed recorder loses the open chunk and its bag's summary, compressed or not: the ``mcap``
+stream reader still reads every chunk before it.
 """
 
 from __future__ import annotations
@@ -19,7 +27,7 @@ from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
 
-from rosbags.rosbag2 import StoragePlugin, Writer
+from rosbags.rosbag2 import CompressionFormat, CompressionMode, StoragePlugin, Writer
 
 from dragonfly_radar_driver.messages import FRAMES_TOPIC, SCAN_TOPIC, TARGETS_TOPIC
 from lakecover_common.bag import QOS, QosName
@@ -47,6 +55,7 @@ NODE_NAME = 'lakecover_recorder'
 DIAGNOSTIC_NAME = f'{NODE_NAME}: drive bags'
 # keys of the recorder's diagnostic values that the preflight reads
 FREE_MB, MIN_FREE_MB, RATE_MB_PER_S = 'free_mb', 'min_free_mb', 'rate_mb_per_s'
+COMPRESSIONS = ('zstd', 'none')
 
 
 @dataclass(frozen=True)
@@ -85,7 +94,20 @@ _QOS_OF = {t.name: t.qos for t in RECORDED}
 PARAMS: tuple[ParamSpec, ...] = (
     ParamSpec('folder', '~/bags', 'directory the drive bags are written into (created if missing; ~ expanded)'),
     ParamSpec('prefix', 'drive', 'bag names: PREFIX_YYYYmmddTHHMMSSZ_NNN (UTC start of the drive, split number)'),
-    ParamSpec('max_bag_mb', 512.0, 'a bag is closed and the next begun at this size (MB)', low=0.001, high=1e6),
+    ParamSpec(
+        'max_bag_mb',
+        512.0,
+        'a bag is closed and the next begun once its file reaches this size on disk, its open chunk counted '
+        'uncompressed (MB; the closing summary and metadata.yaml add a few kB)',
+        low=0.001,
+        high=1e6,
+    ),
+    ParamSpec(
+        'compression',
+        'zstd',
+        'zstd: each MCAP chunk zstd-compressed inside the bag (rosbag2 storage compression); none: stored as received',
+        choices=COMPRESSIONS,
+    ),
     ParamSpec(
         'min_free_mb', 2000.0, 'recording stops with an ERROR when less disk than this is free (MB)', low=0.0, high=1e9
     ),
@@ -113,15 +135,32 @@ class RecorderStatus:
     values: dict[str, str]
 
 
-class _Bag:
-    """One open rosbag2 MCAP bag: connections registered on first write, bytes counted."""
+def disk_bytes(bag: Path) -> int:
+    """Bytes the files of a closed bag folder take (.mcap and metadata.yaml)."""
+    return sum(f.stat().st_size for f in bag.iterdir() if f.is_file())
 
-    def __init__(self, path: Path) -> None:
+
+class _Bag:
+    """One open rosbag2 MCAP bag: connections registered on first write, its size on disk counted.
+
+    Reads two attributes of rosbags' MCAP storage writer (``storage.bio``, the .mcap file, and
+    ``storage.chunks``, the chunks written to it): test_recording checks them on every rosbags."""
+
+    def __init__(self, path: Path, compression: str) -> None:
         self.path = path
-        self.bytes = 0
         self._writer = Writer(path, version=8, storage_plugin=StoragePlugin.MCAP)
+        if compression == 'zstd':
+            self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self._writer.open()
+        self._storage = self._writer.storage
+        self._chunks = 0
+        self._pending = 0  # message bytes of the open chunk, not in the file yet
         self._connections: dict[str, Any] = {}
+
+    @property
+    def bytes(self) -> int:
+        """Size on disk so far: the file written, plus the open chunk uncompressed."""
+        return self._storage.bio.tell() + self._pending
 
     def write(self, topic: str, msgtype: str, data: bytes, stamp: int) -> None:
         conn = self._connections.get(topic)
@@ -132,10 +171,16 @@ class _Bag:
         elif conn.msgtype != msgtype:
             raise LakecoverError(f'topic {topic} already carries {conn.msgtype}, not {msgtype}')
         self._writer.write(conn, int(stamp), data)
-        self.bytes += len(data) + MESSAGE_OVERHEAD
+        self._pending += len(data) + MESSAGE_OVERHEAD
+        if len(self._storage.chunks) != self._chunks:  # this message closed a chunk: to the disk now
+            self._chunks = len(self._storage.chunks)
+            self._storage.bio.flush()
+            self._pending = 0
 
-    def close(self) -> None:
+    def close(self) -> int:
+        """Finish the bag (summary, metadata.yaml); its bytes on disk."""
         self._writer.close()
+        return disk_bytes(self.path)
 
 
 class DriveRecorder:
@@ -152,8 +197,12 @@ class DriveRecorder:
         max_bag_bytes: int,
         min_free_bytes: int,
         check_interval_ns: int = NS_PER_S,
+        compression: str = 'zstd',
         free: Callable[[Path], int] = free_bytes,
     ) -> None:
+        if compression not in COMPRESSIONS:
+            raise LakecoverError(f'compression must be one of {", ".join(COMPRESSIONS)}, got {compression!r}')
+        self.compression = compression
         self.folder = Path(folder).expanduser()
         self.prefix = prefix
         self.max_bag_bytes = int(max_bag_bytes)
@@ -168,7 +217,8 @@ class DriveRecorder:
         self.stopped: str | None = None  # why recording stopped, once it has
         self.messages = 0
         self.dropped = 0
-        self.recorded_bytes = 0
+        self.recorded_bytes = 0  # message bytes as received (MCAP records, uncompressed)
+        self.closed_disk_bytes = 0  # bytes on disk of the closed bags
         self.free_at_check: int | None = None
         self._bag: _Bag | None = None
         self._start_ns: int | None = None
@@ -187,6 +237,7 @@ class DriveRecorder:
             max_bag_bytes=round(values['max_bag_mb'] * MB),
             min_free_bytes=round(values['min_free_mb'] * MB),
             check_interval_ns=round(values['check_interval'] * NS_PER_S),
+            compression=values['compression'],
             free=free,
         )
 
@@ -194,6 +245,11 @@ class DriveRecorder:
     def current(self) -> Path | None:
         """The bag being written, if any."""
         return None if self._bag is None else self._bag.path
+
+    @property
+    def disk_bytes(self) -> int:
+        """Bytes on disk of every bag of this drive: the closed ones, and the open one as :class:`_Bag` counts it."""
+        return self.closed_disk_bytes + (0 if self._bag is None else self._bag.bytes)
 
     def write(self, topic: str, msgtype: str, data: bytes, stamp: int) -> bool:
         """Record one serialized message received at ``stamp`` ns; whether it was recorded."""
@@ -232,7 +288,7 @@ class DriveRecorder:
     def status(self, missing: Sequence[str] = ()) -> RecorderStatus:
         """The recorder's diagnostic status; ``missing`` lists topics it cannot subscribe (WARN)."""
         span_s = 0.0 if self._first_ns is None or self._last_ns is None else (self._last_ns - self._first_ns) / NS_PER_S
-        rate = self.recorded_bytes / MB / span_s if span_s > 0 else 0.0
+        rate = self.disk_bytes / MB / span_s if span_s > 0 else 0.0
         values = {
             'folder': str(self.folder),
             'bag': '' if self.current is None else self.current.name,
@@ -240,6 +296,8 @@ class DriveRecorder:
             'messages': str(self.messages),
             'dropped': str(self.dropped),
             'recorded_mb': f'{self.recorded_bytes / MB:.3f}',
+            'disk_mb': f'{self.disk_bytes / MB:.3f}',
+            'compression': self.compression,
             FREE_MB: '?' if self.free_at_check is None else f'{self.free_at_check / MB:.1f}',
             MIN_FREE_MB: f'{self.min_free_bytes / MB:.1f}',
             RATE_MB_PER_S: f'{rate:.6f}',
@@ -277,7 +335,7 @@ class DriveRecorder:
             self._index += 1
             path = self.folder / bag_name(self.prefix, self._start_ns, self._index)
         self._index += 1
-        self._bag = _Bag(path)
+        self._bag = _Bag(path, self.compression)
         for topic, (msgtype, data, latched_stamp) in self._latched.items():
             if topic != skip:
                 self._bag.write(topic, msgtype, data, latched_stamp)
@@ -286,5 +344,5 @@ class DriveRecorder:
     def _close_bag(self) -> None:
         bag, self._bag = self._bag, None
         if bag is not None:
-            bag.close()
+            self.closed_disk_bytes += bag.close()
             self.bags.append(bag.path)

@@ -300,7 +300,7 @@ def survivors(folder: Path, compression: str, n: int, kill_at: int) -> tuple[lis
     from mcap.records import Message
     from mcap.stream_reader import StreamReader
 
-    script = f'''
+    script = f"""
 import os, signal, sys
 sys.path[:0] = {sys.path!r}
 from test_recording import seen_grid, T0
@@ -310,7 +310,7 @@ for k in range({n}):
     rec.write('/lakecover/seen', 'nav_msgs/msg/OccupancyGrid', seen_grid(k), T0 + k * NS_PER_S)
     if k == {kill_at}:
         os.kill(os.getpid(), signal.SIGKILL)
-'''
+"""
     proc = subprocess.run([sys.executable, '-c', script], cwd=Path(__file__).parent, check=False)
     assert proc.returncode == -signal.SIGKILL
     (bag,) = folder.iterdir()
@@ -334,5 +334,5 @@ def test_a_killed_recorder_loses_only_the_open_chunk_compressed_or_not(tmp_path)
         assert recovered == written[: len(recovered)]
         kept[compression] = len(recovered)
     assert kept['zstd'] == kept['none'] == (31 // per_chunk) * per_chunk
-    with pytest.raises(LakecoverError, match='no metadata.yaml'):
+    with pytest.raises(LakecoverError, match=r'no metadata\.yaml'):
         list(read_raw(next((tmp_path / 'zstd').iterdir())))

@@ -17,6 +17,7 @@ import threading
 import numpy as np
 import yaml
 from diagnostic_msgs.msg import DiagnosticArray
+from mcap.reader import make_reader
 from nav_msgs.msg import Path
 from pyproj import Transformer
 from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
@@ -84,6 +85,7 @@ def test_recorder_writes_rotating_bags_that_read_back(tmp_path):
         assert probe.spin_until(recorded), node.output
         level, message, values = recorder_status(diags)
         assert values.get('not_recorded', '') == ''  # every recorded type is installed
+        assert values['compression'] == 'zstd'  # the default
         assert level == 0, message
     bags = sorted(folder.iterdir())
     assert len(bags) == 3 and all((b / 'metadata.yaml').is_file() for b in bags)
@@ -91,6 +93,8 @@ def test_recorder_writes_rotating_bags_that_read_back(tmp_path):
     assert raws == [bytes([k] * 500) for k in range(100)]  # every message, in order, across the bags
     for bag in bags:  # each bag carries the latched path, so it replays alone
         assert [m.msg.header.frame_id for m in read_bag(bag, ['/lakecover/path'])] == ['map']
+        with (bag / f'{bag.name}.mcap').open('rb') as f:  # its chunks zstd-compressed, as the mcap library reads
+            assert {c.compression for c in make_reader(f).get_summary().chunk_indexes} == {'zstd'}
 
 
 def test_recorder_stops_at_the_disk_floor_and_stays_up(tmp_path):

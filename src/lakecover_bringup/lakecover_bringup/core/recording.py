@@ -98,7 +98,7 @@ PARAMS: tuple[ParamSpec, ...] = (
         'max_bag_mb',
         512.0,
         'a bag is closed and the next begun once its file reaches this size on disk, its open chunk counted '
-        'uncompressed (MB; the closing summary and metadata.yaml add a few kB)',
+        'uncompressed (MB; the closing summary adds about 0.3 kB a chunk, metadata.yaml a few kB)',
         low=0.001,
         high=1e6,
     ),
@@ -144,7 +144,8 @@ class _Bag:
     """One open rosbag2 MCAP bag: connections registered on first write, its size on disk counted.
 
     Reads two attributes of rosbags' MCAP storage writer (``storage.bio``, the .mcap file, and
-    ``storage.chunks``, the chunks written to it): test_recording checks them on every rosbags."""
+    ``storage.chunks``, the chunks written to it), as rosbags 0.10 and 0.11 have them; the rotation
+    and kill tests of test_recording fail if a later rosbags renames them."""
 
     def __init__(self, path: Path, compression: str) -> None:
         self.path = path

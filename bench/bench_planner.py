@@ -61,6 +61,7 @@ def one(
         'redundancy': rep.redundancy,
         'stations': rep.stations,
         'per_n_star': rep.stations_per_n_star,
+        'subgrid_coverage': rep.subgrid_coverage,
         'tour': route.length,
         'place_s': t_place,
         'time_s': elapsed,
@@ -68,8 +69,16 @@ def one(
     }
 
 
-def run(case: str, method: str, zoom: float = 1.0, half_angle: float | None = None, cell: float | None = None) -> dict:
+def run(
+    case: str,
+    method: str,
+    zoom: float = 1.0,
+    half_angle: float | None = None,
+    cell: float | None = None,
+    extra: str = '{}',
+) -> dict:
     cmd = [sys.executable, __file__, '--one', case, method, str(zoom), str(half_angle or ''), str(cell or '')]
+    cmd += ['--extra', extra]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
 
@@ -126,6 +135,13 @@ def main() -> None:
         print(
             f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '
             f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s, peak {r["peak_mb"]:.0f} MB: target {verdict}'
+        )
+        print('   the same with the 4x4 sub-grid judged (target: < 3x the time above, < 1 GB)')
+        s = run('lake', 'adaptive', 3.4, 64.0, 2.0, '{"subgrid": 4}')
+        verdict = 'met' if s['time_s'] < 3 * r['time_s'] and s['peak_mb'] < 1024 else 'NOT met'
+        print(
+            f'stations {s["stations"]} ({s["per_n_star"]:.3f} N*), sub-grid seen {100 * s["subgrid_coverage"]:.3f} %, '
+            f'time {s["time_s"]:.1f} s (x{s["time_s"] / r["time_s"]:.2f}), peak {s["peak_mb"]:.0f} MB: target {verdict}'
         )
 
 

@@ -284,3 +284,47 @@ def test_a_plan_missing_centres_sees_every_centre_after():
     assert report(s, station).coverage < 1.0
     held = between.hold_between(between.Judged(s, 4), station)
     assert report(s, held).coverage == 1.0
+
+
+def test_plans_over_the_full_search_budget_make_moves_only(monkeypatch):
+    # the random 30×34 bed of the re-check test, planned at centres: the full search leaves sub-grid
+    # points for a shaken round (each calls adaptive.refine once) and makes pair moves; over
+    # FULL_SEARCH_POINTS it makes neither, only one pass of moves, which keep every centre seen, and sees
+    # more of the sub-grid than the plan it starts from; every progress step is told
+    rng = np.random.default_rng(11)
+    depth = 2.0 + 3.0 * rng.random((30, 34))
+    depth[0, :] = 0.0
+    depth[12:15, 8:20] = 0.0
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    start = adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0))
+    calls = []
+    refine, pair_move = adaptive.refine, between._Plan.pair_move
+    monkeypatch.setattr(adaptive, 'refine', lambda *a, **k: calls.append('refine') or refine(*a, **k))
+    monkeypatch.setattr(between._Plan, 'pair_move', lambda *a: calls.append('pair') or pair_move(*a))
+    between.hold_between(judged, start)
+    assert 'refine' in calls and 'pair' in calls
+    calls.clear()
+    monkeypatch.setattr(between, 'FULL_SEARCH_POINTS', judged.count - 1)
+    steps = []
+    held = between.hold_between(judged, start, advance=steps.append)
+    assert calls == [] and sum(steps) == between.STEPS
+    assert report(s, held).coverage == 1.0 and len(held) == len(start)
+    assert judged.coverage(held) > judged.coverage(start)
+
+
+def test_applies_up_to_points_max_judged_points(monkeypatch):
+    # a 6×6 pond at k = 4: 36 cells × 17 points = 612 judged points; the sub-grid applies up to
+    # POINTS_MAX = 612 and not below, nor with k < 2; the 1 M-cell bench case (17 M points) is within
+    # the default limit
+    depth = np.zeros((8, 8))
+    depth[1:7, 1:7] = 3.0
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    assert between.Judged(s, 4).count == 612
+    monkeypatch.setattr(between, 'POINTS_MAX', 612)
+    assert between.applies(s)
+    monkeypatch.setattr(between, 'POINTS_MAX', 611)
+    assert not between.applies(s)
+    monkeypatch.undo()
+    assert between.POINTS_MAX >= 17_022_576
+    assert not between.applies(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=1))

@@ -24,6 +24,12 @@ sub-grid points as it can, while every point a station alone sees stays seen:
    cannot bring back gets a station; the round is kept when it leaves fewer points unseen and
    adds at most ROUND_EXTRA of the stations.
 
+Plans of more than FULL_SEARCH_POINTS judged points get one pass of moves (1) only, no pair moves
+or shaken rounds. On the 1 M-cell bench case (17 M points, one run under load) the full search took
+about 830 s and 1.4 GB: the first settle 213 s (unseen points 46,639 → 13,311), then each shaken
+round a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7,971). One
+pass of moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s.
+
 It is a local search, not a proof: what it cannot reach stays unseen and is counted
 (:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).
 """
@@ -43,7 +49,8 @@ from lakecover_planner.core.coverage import n_star, window_slices
 from lakecover_planner.core.stations.discs import nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
-POINTS_MAX = 4_000_000  # judged points beyond which plans are judged at cell centres only (memory)
+POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
+FULL_SEARCH_POINTS = 4_000_000  # judged points beyond which the search makes moves only (time, memory)
 CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
 FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
 RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
@@ -62,9 +69,9 @@ ROUND_EXTRA = 0.005  # stations a shaken round may add on cell centres, as a fra
 
 def applies(survey: Survey) -> bool:
     """Whether the survey's plans are judged at sub-grid points: a sub-grid of 2×2 or finer and at
-    most POINTS_MAX judged points. Each pass of the search checks every judged point, and its moves
-    grow with them, so larger plans are judged at the cell centres only, and the report's
-    criterion says so."""
+    most POINTS_MAX judged points (17 a cell at k = 4: 1.18 M cells). The search keeps every judged
+    point's radius (8 bytes) and its moves grow with the plan, so larger plans are judged at the cell
+    centres only, and the report's criterion says so."""
     k = survey.subgrid
     return k >= 2 and int(survey.surveyed.sum()) * len(offsets(k)) <= POINTS_MAX
 
@@ -151,9 +158,9 @@ class Judged:
         self.index = np.full(survey.surveyed.size, -1, dtype=np.intp)
         self.index[self.cells] = np.arange(self.cells.size)
         rows, cols = np.unravel_index(self.cells, survey.surveyed.shape)
-        self.radii = np.column_stack(
-            [interpolate(survey.radius, rows + fr, cols + fc) for fr, fc in self.offsets]
-        )  # surveyed cells × offsets
+        self.radii = np.empty((self.cells.size, len(self.offsets)))  # surveyed cells × offsets
+        for j, (fr, fc) in enumerate(self.offsets):  # one offset at a time: no second copy of them all
+            self.radii[:, j] = interpolate(survey.radius, rows + fr, cols + fc)
         self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
         self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
 
@@ -369,11 +376,17 @@ class _Plan:
         return False
 
     def settle(self, tick: Callable[[int], None]) -> int:
-        """Moves, then pair moves on one point of each unseen patch, while they gain; returns how
-        many judged points are left unseen. ``tick(n)`` is told of the passes (MOVE_PASSES)."""
+        """Moves, then pair moves on one point of each unseen patch, while they gain (beyond
+        FULL_SEARCH_POINTS judged points: one pass of moves only); returns how many judged points are
+        left unseen. ``tick(n)`` is told of the passes (MOVE_PASSES)."""
+        pairs = self.judged.count <= FULL_SEARCH_POINTS
+        passes = MOVE_PASSES if pairs else 1
         reach = self.survey.r_max + MOVE_REACH * self.cell
         gaps, radii, _ = self.unseen()
         for done in range(MOVE_PASSES):
+            if done == passes:
+                tick(MOVE_PASSES - done)
+                break
             if len(gaps) == 0:
                 tick(MOVE_PASSES - done)
                 break
@@ -383,9 +396,10 @@ class _Plan:
             for i in near:
                 self.move(int(i))
             gaps, radii, _ = self.unseen()
-            for j in _one_per_patch(gaps, self.cell / self.k):
-                self.pair_move(gaps[j], float(radii[j]))
-            gaps, radii, _ = self.unseen()
+            if pairs:
+                for j in _one_per_patch(gaps, self.cell / self.k):
+                    self.pair_move(gaps[j], float(radii[j]))
+                gaps, radii, _ = self.unseen()
             if len(gaps) >= before:
                 tick(MOVE_PASSES - done - 1)
                 break
@@ -430,7 +444,7 @@ def hold_between(
     current = best
     for _ in range(ROUNDS):
         tick(1)
-        if best_gaps == 0:
+        if best_gaps == 0 or judged.count > FULL_SEARCH_POINTS:
             tick(MOVE_PASSES)
             continue
         if pts is None:

@@ -25,10 +25,10 @@ sub-grid points as it can, while every point a station alone sees stays seen:
    adds at most ROUND_EXTRA of the stations.
 
 Plans of more than FULL_SEARCH_POINTS judged points get one pass of moves (1) only, no pair moves
-or shaken rounds. On the 1 M-cell bench case (17 M points, one run under load) the full search took
-about 830 s and 1.4 GB: the first settle 213 s (unseen points 46,639 → 13,311), then each shaken
-round a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7,971). One
-pass of moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s.
+or shaken rounds. On the 1 M-cell bench case (17 M points, runs under load) the full search took
+895 s and 1.5 GB: the first settle 213 s (unseen points 46,639 → 13,311), then each shaken round
+a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7,971). One pass of
+moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s.
 
 It is a local search, not a proof: what it cannot reach stays unseen and is counted
 (:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).

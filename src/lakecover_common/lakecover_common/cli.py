@@ -24,6 +24,8 @@ def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None 
     """
     prog = prog or (sys.argv[0].rsplit('/', 1)[-1] if sys.argv and sys.argv[0] else 'lakecover')
     as_program = argv is None
+    if as_program:
+        signal.signal(signal.SIGINT, _interrupt)
     try:
         code = main(argv)
     except BrokenPipeError:  # stdout closed early (e.g. piped into head): not an error
@@ -45,3 +47,11 @@ def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None 
     if as_program:
         signal.signal(signal.SIGINT, signal.SIG_IGN)
     return code
+
+
+def _interrupt(_signum: int, _frame: object) -> None:
+    """SIGINT as KeyboardInterrupt, from a Python-level handler. With the interpreter's built-in
+    ``default_int_handler`` a Ctrl-C during the planner's relaxation was lost about one time in ten
+    (the plan ran on and exited 0: test_ctrl_c_at_random_moments...); with a Python function as the
+    handler none was lost in 50 tries. Why is not understood: this is a measured workaround."""
+    raise KeyboardInterrupt

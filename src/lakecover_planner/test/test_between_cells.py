@@ -253,13 +253,20 @@ def test_subgrid_holds_on_a_plan_above_the_old_limit():
     assert wide <= between.holiday_width(4) / 2 + 1 / 12
 
 
-def test_rechecks_near_moved_stations_match_a_full_check():
-    # the search re-checks only the points near where stations left or came to: after random moves
-    # (and a station added) it finds the same unseen points as a check of the whole lake
+def _random_bed():
+    """A 30×34 bed of random depths 2–5 with a shore row and an island (seed 11), and the rng that
+    made it (the re-check test draws its moves from it next)."""
     rng = np.random.default_rng(11)
     depth = 2.0 + 3.0 * rng.random((30, 34))
     depth[0, :] = 0.0
     depth[12:15, 8:20] = 0.0
+    return rng, depth
+
+
+def test_rechecks_near_moved_stations_match_a_full_check():
+    # the search re-checks only the points near where stations left or came to: after random moves
+    # (and a station added) it finds the same unseen points as a check of the whole lake
+    rng, depth = _random_bed()
     s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
     judged = between.Judged(s, 4)
     plan = between._Plan(judged, adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0)))
@@ -291,10 +298,7 @@ def test_plans_over_the_full_search_budget_make_moves_only(monkeypatch):
     # points for a shaken round (each calls adaptive.refine once) and makes pair moves; over
     # FULL_SEARCH_POINTS it makes neither, only one pass of moves, which keep every centre seen, and sees
     # more of the sub-grid than the plan it starts from; every progress step is told
-    rng = np.random.default_rng(11)
-    depth = 2.0 + 3.0 * rng.random((30, 34))
-    depth[0, :] = 0.0
-    depth[12:15, 8:20] = 0.0
+    _, depth = _random_bed()
     s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
     judged = between.Judged(s, 4)
     start = adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0))

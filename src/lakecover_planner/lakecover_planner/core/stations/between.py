@@ -54,7 +54,6 @@ FULL_SEARCH_POINTS = 4_000_000  # judged points beyond which the search makes mo
 CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
 FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
 RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
-CHUNK_CELLS = 50_000  # cells whose judged points are checked together
 MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
 MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
 MOVE_PASSES = 3
@@ -154,6 +153,7 @@ class Judged:
     def __init__(self, survey: Survey, k: int) -> None:
         self.survey, self.k = survey, k
         self.offsets = offsets(k)
+        self.cell = max(abs(survey.bathy.dx), abs(survey.bathy.dy))
         self.cells = np.flatnonzero(survey.surveyed)
         self.index = np.full(survey.surveyed.size, -1, dtype=np.intp)
         self.index[self.cells] = np.arange(self.cells.size)
@@ -175,25 +175,29 @@ class Judged:
         fc = (cols[:, None] + self.offsets[None, :, 1]).ravel()
         return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
 
-    def seeable(self, x: float, y: float, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
-        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p + slack),
-        their radii, and the largest radius of the cells looked at (:meth:`window`)."""
+    def near(
+        self, x: float, y: float, slack: float
+    ) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64], float]:
+        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p·RIM +
+        slack, with a hair to spare): their flat indices into cells × offsets, (x, y), radii, and the
+        largest radius of the cells looked at (:meth:`window`)."""
         survey = self.survey
         rs, cs, local = self.window(x, y, slack)
         rr, cc = np.nonzero(survey.surveyed[rs, cs])
-        pts, r = self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
-        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
-        return pts[keep], r[keep], local
+        flat = (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
+        pts, r = self.points(flat)
+        idx = (self.index[flat][:, None] * len(self.offsets) + np.arange(len(self.offsets))).ravel()
+        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM + slack * (1.0 + 1e-9) + 1e-12 * self.cell
+        return idx[keep], pts[keep], r[keep], local
 
-    def missed(self, tree: cKDTree, cells: NDArray[np.intp]) -> NDArray[np.bool_]:
-        """Which judged points of some surveyed cells (indices into :attr:`cells`) no station of
-        ``tree`` sees: cells × offsets."""
-        out = np.empty((len(cells), len(self.offsets)), dtype=bool)
-        for j0 in range(0, len(cells), CHUNK_CELLS):
-            part = cells[j0 : j0 + CHUNK_CELLS]
-            xy, r = self.points(self.cells[part])
-            dist, _ = tree.query(xy)
-            out[j0 : j0 + CHUNK_CELLS] = (dist > r * RIM).reshape(len(part), -1)
+    def counts(self, stations: NDArray[np.float64]) -> NDArray[np.int16] | NDArray[np.int32]:
+        """How many of ``stations`` see each judged point (cells × offsets)."""
+        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
+        out = np.zeros((self.cells.size, len(self.offsets)), dtype=count_type(len(stations)))
+        flat = out.ravel()
+        for x, y in stations:
+            idx, pts, r, _ = self.near(float(x), float(y), 0.0)
+            flat[idx[np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM]] += 1
         return out
 
     def at(self, miss: NDArray[np.bool_]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
@@ -208,8 +212,7 @@ class Judged:
         self, stations: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """The judged points no station sees: (x, y), radius, and whether each is a cell centre."""
-        tree = cKDTree(np.asarray(stations, dtype=np.float64).reshape(-1, 2))
-        return self.at(self.missed(tree, np.arange(self.cells.size)))
+        return self.at(self.counts(stations) == 0)
 
     def window(self, x: float, y: float, slack: float) -> tuple[slice, slice, float]:
         """Row and column slices holding every judged point a station within ``slack`` of (x, y)
@@ -233,64 +236,74 @@ class Judged:
 
 
 class _Plan:
-    """Stations being moved, with the judged points around each one."""
+    """Stations being moved, with how many of them see each judged point, kept as they move."""
 
     def __init__(self, judged: Judged, stations: NDArray[np.float64]) -> None:
         self.judged, self.survey, self.k = judged, judged.survey, judged.k
         self.xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
-        self.cell = max(abs(self.survey.bathy.dx), abs(self.survey.bathy.dy))
-        self.miss = judged.missed(cKDTree(self.xy), np.arange(judged.cells.size))  # cells × offsets
-        self.moved: list[NDArray[np.float64]] = []  # where stations left or came to since miss was checked
+        self.cell = judged.cell
+        self.seen = judged.counts(self.xy)  # cells × offsets: stations seeing each point
 
-    def put(self, i: int, xy: NDArray[np.float64]) -> None:
-        """Station ``i`` moved to ``xy``."""
-        self.moved += [self.xy[i].copy(), np.array(xy, dtype=np.float64)]
-        self.xy[i] = xy
+    def put(
+        self,
+        i: int,
+        xy: NDArray[np.float64],
+        near: tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]] | None = None,
+    ) -> None:
+        """Station ``i`` moved to ``xy``; ``near``: points (:meth:`Judged.near` of where it was, with
+        the slack of its move or more), if already at hand."""
+        old = self.xy[i].copy()
+        new = np.array(xy, dtype=np.float64)
+        if near is None:
+            near = self.judged.near(float(old[0]), float(old[1]), float(np.hypot(*(new - old))))[:3]
+        idx, pts, r = near
+        flat = self.seen.ravel()
+        flat[idx[np.hypot(pts[:, 0] - old[0], pts[:, 1] - old[1]) <= r * RIM]] -= 1
+        flat[idx[np.hypot(pts[:, 0] - new[0], pts[:, 1] - new[1]) <= r * RIM]] += 1
+        self.xy[i] = new
+
+    def add(self, stations: NDArray[np.float64]) -> None:
+        """Stations added to the plan."""
+        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
+        self.xy = np.vstack([self.xy, stations])
+        self.seen = self.seen.astype(count_type(len(self.xy)), copy=False)
+        flat = self.seen.ravel()
+        for x, y in stations:
+            idx, pts, r, _ = self.judged.near(float(x), float(y), 0.0)
+            flat[idx[np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM]] += 1
 
     def unseen(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
-        """The judged points no station sees (as :meth:`Judged.unseen`), re-checked only near where
-        stations left or came to: elsewhere no nearest station changed."""
-        judged, survey = self.judged, self.survey
-        if self.moved:
-            windows = [judged.window(float(x), float(y), 0.0)[:2] for x, y in self.moved]
-            size = sum((rs.stop - rs.start) * (cs.stop - cs.start) for rs, cs in windows)
-            if size >= judged.cells.size:  # footprints as large as the lake: check it all at once
-                cells = np.arange(judged.cells.size)
-            else:
-                flat = [(rr * survey.surveyed.shape[1] + cc).ravel() for rr, cc in (np.mgrid[w] for w in windows)]
-                cells = judged.index[np.unique(np.concatenate(flat))]
-                cells = cells[cells >= 0]
-            self.miss[cells] = judged.missed(cKDTree(self.xy), cells)
-            self.moved = []
-        return judged.at(self.miss)
+        """The judged points no station sees (as :meth:`Judged.unseen`)."""
+        return self.judged.at(self.seen == 0)
 
-    def others(self, i: int, x: float, y: float, reach: float) -> NDArray[np.float64]:
-        """Stations other than ``i`` within ``reach`` of (x, y)."""
-        near = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y) <= reach
-        near[i] = False
-        return self.xy[near]
-
-    def around(self, i: int, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
-        """Points station ``i`` could see from within ``slack`` of where it is, their radii, and
-        whether another station sees them."""
+    def around(
+        self, i: int, slack: float
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.bool_],
+        tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]],
+    ]:
+        """Points station ``i`` could see from within ``slack`` of where it is (|p − s| ≤ r_p + slack),
+        their radii, whether another station sees them, and the points for :meth:`put` of a move
+        within ``slack``."""
         x, y = self.xy[i]
-        pts, r, local = self.judged.seeable(x, y, slack)
-        other = self.others(i, x, y, local + slack + local)  # a station farther sees none of them
-        if len(other) == 0:
-            return pts, r, np.zeros(len(pts), dtype=bool)
-        d, _ = cKDTree(other).query(pts)
-        return pts, r, d <= r * RIM
+        idx, pts, r, _ = self.judged.near(float(x), float(y), slack)
+        d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+        other = self.seen.ravel()[idx] - (d <= r * RIM) > 0
+        keep = d <= r + slack
+        return pts[keep], r[keep], other[keep], (idx, pts, r)
 
     def move(self, i: int) -> int:
         """Station ``i`` moved (at most MOVE_REACH cells along each axis) so that it sees as many
         unseen points near it as it can while still seeing every point only it sees; returns how
         many it newly sees. Unseen points are taken all at once if possible, else greedily,
         nearest to being seen first, each kept if a shift that sees it and all taken before
-        exists (:meth:`_shift`).
+        exists; the shift is then the one :meth:`_shift` gives for all those taken.
         """
         cell = self.cell
         reach = MOVE_REACH * cell
-        pts, r, other = self.around(i, math.sqrt(2.0) * reach)
+        pts, r, other, near = self.around(i, math.sqrt(2.0) * reach)
         s = self.xy[i]
         vec = s - pts
         d = np.hypot(vec[:, 0], vec[:, 1])
@@ -300,39 +313,54 @@ class _Plan:
             return 0
         needed = np.flatnonzero(mine & ~other & (r - d < math.sqrt(2.0) * reach))
         gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[:MOVE_GAPS]]
-        taken: list[int] = []
-        shift = self._shift(s, pts[np.concatenate([needed, gaps])], r[np.concatenate([needed, gaps])])
-        if shift is not None:  # all of them at once
-            taken, gaps = [int(g) for g in gaps], gaps[:0]
-        for g in gaps:
-            rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
-            trial = self._shift(s, pts[rows], r[rows])
-            if trial is not None:
-                taken.append(int(g))
-                shift = trial
-        if shift is None:
-            return 0
-        new = s + shift
+        held = r - SHIFT_SLACKS[-1] * cell  # the discs of the least slack: a shift exists iff they meet
+        rows = np.concatenate([needed, gaps])
+        least = nearest_in_discs(s, pts[rows], held[rows], reach)
+        if least is not None:  # all of them at once
+            taken, exact = [int(g) for g in gaps], True
+        else:
+            taken, exact = [], False  # exact: least is the point nearest s for all those taken
+            for g in gaps:
+                if least is not None and math.hypot(*(least - pts[g])) <= held[g]:
+                    taken.append(int(g))  # the point found for those taken before sees it too
+                    exact = False
+                    continue
+                rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
+                trial = nearest_in_discs(s, pts[rows], held[rows], reach)
+                if trial is not None:
+                    taken.append(int(g))
+                    least, exact = trial, True
+            if not taken:
+                return 0
+        keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
+        if not exact:
+            least = nearest_in_discs(s, pts[keep], held[keep], reach)
+        assert least is not None
+        new = s + self._shift(s, pts[keep], r[keep], least)
         if not self.survey.over_water(new[None, :])[0]:
             return 0
-        keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
         if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
             return 0
-        self.put(i, new)
+        self.put(i, new, near)
         gaps_all = ~other & ~mine
         return int(np.count_nonzero(np.hypot(*(pts[gaps_all] - new).T) <= r[gaps_all] * RIM))
 
-    def _shift(
+    def _least(
         self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64]
     ) -> NDArray[np.float64] | None:
+        """The point nearest s (each axis at most MOVE_REACH cells away) with |x − p| ≤ r_p − t for every
+        point at the least slack t of SHIFT_SLACKS; None if there is none (:func:`.discs.nearest_in_discs`:
+        exact)."""
+        return nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, MOVE_REACH * self.cell)
+
+    def _shift(
+        self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64], least: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
         """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
-        every point, at the largest slack t of SHIFT_SLACKS that allows one; None if not even t ≈ 0
-        does (:func:`.discs.nearest_in_discs`: exact)."""
+        every point, at the largest slack t of SHIFT_SLACKS that allows one, given ``least``
+        (:meth:`_least` of them, which exists)."""
         half = MOVE_REACH * self.cell
-        least = nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, half)
-        if least is None:  # the discs only shrink as the slack grows
-            return None
-        for t in SHIFT_SLACKS[:-1]:
+        for t in SHIFT_SLACKS[:-1]:  # the discs only shrink as the slack grows
             x = nearest_in_discs(s, pts, r - t * self.cell, half)
             if x is not None:
                 return x - s
@@ -351,10 +379,10 @@ class _Plan:
             new_a = sa + (g - sa) / dist[a] * (gap + 1e-3 * self.cell)
             if not self.survey.over_water(new_a[None, :])[0]:
                 continue
-            pts, r, other = self.around(int(a), 2.0 * reach)
+            pts, r, other, near_a = self.around(int(a), 2.0 * reach)  # a move of 2 MOVE_REACH at most
             only = ~other & (np.hypot(*(pts - sa).T) <= r * RIM)
             lost = only & (np.hypot(*(pts - new_a).T) > r * RIM)
-            self.put(int(a), new_a)
+            self.put(int(a), new_a, near_a)
             if not lost.any():
                 return True
             lost_pts, lost_r = pts[lost], r[lost]
@@ -365,14 +393,18 @@ class _Plan:
                 sb = self.xy[b]
                 if np.any(np.hypot(*(lost_pts - sb).T) - lost_r > math.sqrt(2.0) * reach):
                     continue
-                pb, rb, ob = self.around(int(b), math.sqrt(2.0) * reach)
+                pb, rb, ob, near_b = self.around(int(b), math.sqrt(2.0) * reach)
                 db = np.hypot(*(pb - sb).T)
                 keep = (db <= rb * RIM) & ~ob & (rb - db < math.sqrt(2.0) * reach)
-                shift = self._shift(sb, np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r]))
-                if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
-                    self.put(int(b), sb + shift)
+                pk, rk = np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r])
+                least = self._least(sb, pk, rk)
+                if least is None:
+                    continue
+                nb = sb + self._shift(sb, pk, rk, least)
+                if self.survey.over_water(nb[None, :])[0]:
+                    self.put(int(b), nb, near_b)
                     return True
-            self.put(int(a), sa)
+            self.put(int(a), sa, near_a)
         return False
 
     def settle(self, tick: Callable[[int], None]) -> int:
@@ -415,14 +447,17 @@ class _Plan:
             self.pair_move(g, float(rg))
         xy, radii, centre = self.unseen()
         if centre.any():
-            added = self.survey.snap_to_navigable(xy[centre])
-            self.xy = np.vstack([self.xy, added])
-            self.moved += list(added)
+            self.add(self.survey.snap_to_navigable(xy[centre]))
             xy, radii, centre = self.unseen()
         return len(xy)
 
     def stations(self) -> NDArray[np.float64]:
         return self.xy.copy()
+
+
+def count_type(stations: int) -> type[np.int16] | type[np.int32]:
+    """The integer type that holds how many of ``stations`` see a point."""
+    return np.int16 if stations < np.iinfo(np.int16).max else np.int32
 
 
 def hold_between(

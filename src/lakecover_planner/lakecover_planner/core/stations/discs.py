@@ -35,6 +35,8 @@ def nearest_in_discs(
     if active.size == 0:
         return s.copy()
     lo, hi = s - half, s + half
+    if _apart(centres, radii, miss > tol, lo, hi, tol):
+        return None
     for _ in range(DISC_ROUNDS):
         c, rho = centres[active], radii[active]
         cand = _rim_candidates(s, c, rho, lo, hi)
@@ -52,7 +54,24 @@ def nearest_in_discs(
     return None
 
 
-@lru_cache(maxsize=256)
+def _apart(
+    centres: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    off: NDArray[np.bool_],
+    lo: NDArray[np.float64],
+    hi: NDArray[np.float64],
+    tol: float,
+) -> bool:
+    """Whether a disc off s misses the box, or misses another disc, by more than 2·tol (with a hair
+    to spare): then no point lies within tol of all of them and the box, so K is empty (a quick
+    answer; discs holding s meet each other at s)."""
+    c, rho = centres[off], radii[off]
+    if np.any(np.hypot(*(np.clip(c, lo, hi) - c).T) > rho + 4.0 * tol):
+        return True
+    gap = np.hypot(c[:, None, 0] - centres[None, :, 0], c[:, None, 1] - centres[None, :, 1])
+    return bool(np.any(gap > rho[:, None] + radii[None, :] + 4.0 * tol))
+
+
 @lru_cache(maxsize=256)
 def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """Every two of n indices (i < j)."""
@@ -83,14 +102,14 @@ def _rim_candidates(
     mid = c[i[cross]] + u * along[cross, None]
     perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
     out += [mid + perp, mid - perp]
+    edges = np.array([[lo[0], hi[0]], [lo[1], hi[1]]])  # (axis, lo/hi)
+    h2 = rho[None, None, :] ** 2 - (edges[:, :, None] - c.T[:, None, :]) ** 2  # (axis, edge, disc)
+    meet = h2 >= 0
+    h = np.sqrt(np.where(meet, h2, 0.0))
+    q = np.empty((2, 2, 2, len(c), 2))  # (axis, edge, sign, disc, xy): a rim's crossings with a box edge
     for axis in (0, 1):
-        for edge in (lo[axis], hi[axis]):
-            h2 = rho**2 - (edge - c[:, axis]) ** 2
-            meet = h2 >= 0
-            h = np.sqrt(h2[meet])
-            for sign in (1.0, -1.0):
-                q = np.empty((len(h), 2))
-                q[:, axis] = edge
-                q[:, 1 - axis] = c[meet, 1 - axis] + sign * h
-                out.append(q)
+        q[axis, :, :, :, axis] = edges[axis][:, None, None]
+        q[axis, :, 0, :, 1 - axis] = c[None, :, 1 - axis] + h[axis]
+        q[axis, :, 1, :, 1 - axis] = c[None, :, 1 - axis] - h[axis]
+    out.append(q[np.broadcast_to(meet[:, :, None, :], q.shape[:4])])
     return np.vstack(out)

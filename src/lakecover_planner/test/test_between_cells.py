@@ -107,8 +107,8 @@ def test_a_known_corner_gap_is_closed_by_a_move():
     assert len(before_xy) == 6 and not centre.any() and np.all(before_xy[:, 0] < 1.5)
     wide_before, _ = largest_unseen_gap(s, station)
     assert wide_before > between.holiday_width(4) / 2  # a holiday wider than the guarantee allows
-    moved = between.hold_between(judged, station)
-    assert len(moved) == 1 and judged.coverage(moved) == 1.0 and report(s, moved).coverage == 1.0
+    moved, unseen = between.hold_between(judged, station)
+    assert len(moved) == 1 and unseen == 0 and judged.coverage(moved) == 1.0 and report(s, moved).coverage == 1.0
     assert 3.95 <= moved[0, 0] <= 4.066 + 1e-9  # moved left, no farther than it had to go past the middle
     wide_after, _ = largest_unseen_gap(s, moved)
     assert wide_after <= between.holiday_width(4) / 2 + 1 / 40  # the guarantee, checked densely
@@ -289,7 +289,7 @@ def test_a_plan_missing_centres_sees_every_centre_after():
     s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
     station = np.array([[5.5, 4.0]])
     assert report(s, station).coverage < 1.0
-    held = between.hold_between(between.Judged(s, 4), station)
+    held, _ = between.hold_between(between.Judged(s, 4), station)
     assert report(s, held).coverage == 1.0
 
 
@@ -311,10 +311,11 @@ def test_plans_over_the_full_search_budget_make_moves_only(monkeypatch):
     calls.clear()
     monkeypatch.setattr(between, 'FULL_SEARCH_POINTS', judged.count - 1)
     steps = []
-    held = between.hold_between(judged, start, advance=steps.append)
+    held, unseen = between.hold_between(judged, start, advance=steps.append)
     assert calls == [] and sum(steps) == between.STEPS
     assert report(s, held).coverage == 1.0 and len(held) == len(start)
     assert judged.coverage(held) > judged.coverage(start)
+    assert unseen == len(judged.unseen(held)[0])  # the count it kept is a full check's
 
 
 def test_applies_up_to_points_max_judged_points(monkeypatch):

@@ -89,8 +89,8 @@ def plan_adaptive(survey: Survey, *, progress: Say | None = None) -> NDArray[np.
     judged = between.Judged(survey, survey.subgrid)
     k = survey.subgrid
     with task(progress, f'adaptive: seeing a {k}x{k} sub-grid', between.STEPS) as advance:
-        best = between.hold_between(judged, best, advance=advance)
-    say(f'adaptive: {100 * judged.coverage(best):.4f} % of the sub-grid seen, {len(best)} stations')
+        best, unseen = between.hold_between(judged, best, advance=advance)
+    say(f'adaptive: {100 * (1.0 - unseen / judged.count):.4f} % of the sub-grid seen, {len(best)} stations')
     return best
 
 

@@ -50,6 +50,8 @@ from lakecover_planner.core.stations.discs import nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
+RADII_CELLS = 16_384  # cells whose judged radii are interpolated together (a block that stays in cache)
+COUNT_BATCH = 1000  # stations whose seen points are counted together (memory)
 FULL_SEARCH_POINTS = 4_000_000  # judged points beyond which the search makes moves only (time, memory)
 CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
 FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
@@ -131,17 +133,30 @@ def offsets(k: int) -> NDArray[np.float64]:
 def interpolate(radius: NDArray[np.float64], fr: NDArray[np.float64], fc: NDArray[np.float64]) -> NDArray[np.float64]:
     """Bilinear interpolation of ``radius`` at fractional (row, col), over its finite neighbours only
     (weights renormalised), so a point of a surveyed cell never takes a radius from land."""
+    return _bilinear(_padded(radius), radius.shape, fr, fc)
+
+
+def _padded(radius: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``radius`` with a border of NaN (off the grid is no neighbour), flat."""
     rows, cols = radius.shape
+    padded = np.full((rows + 2, cols + 2), np.nan)
+    padded[1:-1, 1:-1] = radius
+    return padded.ravel()
+
+
+def _bilinear(
+    flat: NDArray[np.float64], shape: tuple[int, int], fr: NDArray[np.float64], fc: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """:func:`interpolate` on the :func:`_padded` radii of a grid of ``shape``."""
+    rows, cols = shape
     r0, c0 = np.floor(fr).astype(np.intp), np.floor(fc).astype(np.intp)
     tr, tc = fr - r0, fc - c0
     total = np.zeros(fr.shape)
     weight = np.zeros(fr.shape)
     for dr, dc, w in ((0, 0, (1 - tr) * (1 - tc)), (1, 0, tr * (1 - tc)), (0, 1, (1 - tr) * tc), (1, 1, tr * tc)):
-        rr, cc = r0 + dr, c0 + dc
-        inside = (rr >= 0) & (rr < rows) & (cc >= 0) & (cc < cols)
-        v = radius[np.clip(rr, 0, rows - 1), np.clip(cc, 0, cols - 1)]
-        ok = inside & np.isfinite(v) & (w > 0)
-        total += np.where(ok, w * np.where(ok, v, 0.0), 0.0)
+        v = flat[np.clip(r0 + (1 + dr), 0, rows + 1) * (cols + 2) + np.clip(c0 + (1 + dc), 0, cols + 1)]
+        ok = np.isfinite(v) & (w > 0)
+        total += np.where(ok, w * v, 0.0)
         weight += np.where(ok, w, 0.0)
     return total / weight
 
@@ -159,10 +174,17 @@ class Judged:
         self.index[self.cells] = np.arange(self.cells.size)
         rows, cols = np.unravel_index(self.cells, survey.surveyed.shape)
         self.radii = np.empty((self.cells.size, len(self.offsets)))  # surveyed cells × offsets
-        for j, (fr, fc) in enumerate(self.offsets):  # one offset at a time: no second copy of them all
-            self.radii[:, j] = interpolate(survey.radius, rows + fr, cols + fc)
+        flat = _padded(survey.radius)
+        for c0 in range(0, self.cells.size, RADII_CELLS):  # a block at a time: no second copy of them all
+            rr, cc, block = rows[c0 : c0 + RADII_CELLS], cols[c0 : c0 + RADII_CELLS], self.radii[c0 : c0 + RADII_CELLS]
+            for j, (fr, fc) in enumerate(self.offsets):
+                block[:, j] = _bilinear(flat, survey.radius.shape, rr + fr, cc + fc)
         self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
         self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
+        self.cell_least = np.zeros(survey.surveyed.shape)  # and its least (0: not surveyed)
+        self.cell_least.ravel()[self.cells] = self.radii.min(axis=1)
+        b = survey.bathy  # the farthest judged point from its cell's centre, with a hair to spare
+        self.spread = float(np.max(np.hypot(self.offsets[:, 0] * b.dy, self.offsets[:, 1] * b.dx))) + 1e-9 * self.cell
 
     @property
     def count(self) -> int:
@@ -191,13 +213,45 @@ class Judged:
         return idx[keep], pts[keep], r[keep], local
 
     def counts(self, stations: NDArray[np.float64]) -> NDArray[np.int16] | NDArray[np.int32]:
-        """How many of ``stations`` see each judged point (cells × offsets)."""
+        """How many of ``stations`` see each judged point (cells × offsets), as :meth:`near` finds:
+        every station paired with the surveyed cells of its :meth:`window`, COUNT_BATCH stations
+        at a time. A cell whose centre is within its least radius less :attr:`spread` has every
+        point seen, one beyond its largest radius plus that none; only the others are checked
+        point by point (the points as :meth:`points` computes them)."""
         stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
         out = np.zeros((self.cells.size, len(self.offsets)), dtype=count_type(len(stations)))
-        flat = out.ravel()
-        for x, y in stations:
-            idx, pts, r, _ = self.near(float(x), float(y), 0.0)
-            flat[idx[np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM]] += 1
+        b, width = self.survey.bathy, self.survey.surveyed.shape[1]
+        for b0 in range(0, len(stations), COUNT_BATCH):
+            part = stations[b0 : b0 + COUNT_BATCH]
+            windows = (self.window(float(x), float(y), 0.0) for x, y in part)
+            box = np.array([[rs.start, rs.stop, cs.start, cs.stop] for rs, cs, _ in windows])
+            nc = box[:, 3] - box[:, 2]
+            size = (box[:, 1] - box[:, 0]) * nc
+            owner = np.repeat(np.arange(len(part)), size)
+            t = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
+            rows = box[owner, 0] + t // nc[owner]
+            cols = box[owner, 2] + t % nc[owner]
+            pos = self.index[rows * width + cols]
+            sx, sy = part[owner, 0], part[owner, 1]
+            centre = np.hypot(b.x0 + cols * b.dx - sx, b.y0 + rows * b.dy - sy)
+            reach = np.where(pos >= 0, self.cell_reach.ravel()[rows * width + cols], -np.inf)
+            some = centre <= reach * RIM + self.spread  # may see a point of the cell (a surveyed one)
+            every = some & (centre + self.spread <= self.cell_least.ravel()[rows * width + cols])
+            if every.any():
+                whole = pos[every]
+                first = int(whole.min())
+                span = int(whole.max()) + 1 - first
+                out[first : first + span] += np.bincount(whole - first, minlength=span).astype(out.dtype)[:, None]
+            check = some & ~every
+            owner, rows, cols, pos, sx, sy = (v[check] for v in (owner, rows, cols, pos, sx, sy))
+            if pos.size == 0:
+                continue
+            first = int(pos.min())
+            span = int(pos.max()) + 1 - first
+            for j, (fr, fc) in enumerate(self.offsets):
+                x, y = b.x0 + (cols + fc) * b.dx, b.y0 + (rows + fr) * b.dy
+                seen = np.hypot(x - sx, y - sy) <= self.radii[pos, j] * RIM
+                out[first : first + span, j] += np.bincount(pos[seen] - first, minlength=span).astype(out.dtype)
         return out
 
     def at(self, miss: NDArray[np.bool_]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
@@ -264,13 +318,9 @@ class _Plan:
 
     def add(self, stations: NDArray[np.float64]) -> None:
         """Stations added to the plan."""
-        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
-        self.xy = np.vstack([self.xy, stations])
+        self.xy = np.vstack([self.xy, np.asarray(stations, dtype=np.float64).reshape(-1, 2)])
         self.seen = self.seen.astype(count_type(len(self.xy)), copy=False)
-        flat = self.seen.ravel()
-        for x, y in stations:
-            idx, pts, r, _ = self.judged.near(float(x), float(y), 0.0)
-            flat[idx[np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM]] += 1
+        self.seen += self.judged.counts(stations)
 
     def unseen(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """The judged points no station sees (as :meth:`Judged.unseen`)."""
@@ -462,11 +512,12 @@ def count_type(stations: int) -> type[np.int16] | type[np.int32]:
 
 def hold_between(
     judged: Judged, stations: NDArray[np.float64], *, advance: Callable[[int], None] | None = None
-) -> NDArray[np.float64]:
+) -> tuple[NDArray[np.float64], int]:
     """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
     search can, every point a station alone sees kept seen (see the module text), and every cell
     centre seen: one the moves do not bring back gets a station (a shaken round may add at most
-    ROUND_EXTRA of the stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
+    ROUND_EXTRA of the stations); and how many judged points they leave unseen. ``advance(n)`` is
+    told of the steps done (STEPS in all)."""
     from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
 
     tick = advance or (lambda _n: None)
@@ -490,7 +541,7 @@ def hold_between(
         current = plan.stations()
         if gaps < best_gaps and len(current) <= limit:
             best, best_gaps = current, gaps
-    return best
+    return best, best_gaps
 
 
 def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:

@@ -40,9 +40,9 @@ def nearest_in_discs(
     for _ in range(DISC_ROUNDS):
         c, rho = centres[active], radii[active]
         cand = _rim_candidates(s, c, rho, lo, hi)
-        cand = cand[np.all((cand >= lo - tol) & (cand <= hi + tol), axis=1)]
+        cand = cand[((cand >= lo - tol) & (cand <= hi + tol)).all(axis=1)]
         inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
-        cand = cand[np.all(inside, axis=1)]
+        cand = cand[inside.all(axis=1)]
         if len(cand) == 0:
             return None
         x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
@@ -66,10 +66,11 @@ def _apart(
     to spare): then no point lies within tol of all of them and the box, so K is empty (a quick
     answer; discs holding s meet each other at s)."""
     c, rho = centres[off], radii[off]
-    if np.any(np.hypot(*(np.clip(c, lo, hi) - c).T) > rho + 4.0 * tol):
+    near = np.minimum(np.maximum(c, lo), hi)  # the box's point nearest each centre
+    if (np.hypot(near[:, 0] - c[:, 0], near[:, 1] - c[:, 1]) > rho + 4.0 * tol).any():
         return True
     gap = np.hypot(c[:, None, 0] - centres[None, :, 0], c[:, None, 1] - centres[None, :, 1])
-    return bool(np.any(gap > rho[:, None] + radii[None, :] + 4.0 * tol))
+    return bool((gap > rho[:, None] + radii[None, :] + 4.0 * tol).any())
 
 
 @lru_cache(maxsize=256)
@@ -112,4 +113,4 @@ def _rim_candidates(
         q[axis, :, 0, :, 1 - axis] = c[None, :, 1 - axis] + h[axis]
         q[axis, :, 1, :, 1 - axis] = c[None, :, 1 - axis] - h[axis]
     out.append(q[np.broadcast_to(meet[:, :, None, :], q.shape[:4])])
-    return np.vstack(out)
+    return np.concatenate(out)

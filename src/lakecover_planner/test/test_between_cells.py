@@ -255,7 +255,7 @@ def test_subgrid_holds_on_a_plan_above_the_old_limit():
 
 def _random_bed():
     """A 30×34 bed of random depths 2–5 with a shore row and an island (seed 11), and the rng that
-    made it (the re-check test draws its moves from it next)."""
+    made it (the counts test draws its moves from it next)."""
     rng = np.random.default_rng(11)
     depth = 2.0 + 3.0 * rng.random((30, 34))
     depth[0, :] = 0.0
@@ -263,21 +263,109 @@ def _random_bed():
     return rng, depth
 
 
-def test_rechecks_near_moved_stations_match_a_full_check():
-    # the search re-checks only the points near where stations left or came to: after random moves
-    # (and a station added) it finds the same unseen points as a check of the whole lake
+def _brute_counts(judged, stations):
+    """How many stations see each judged point (cells × offsets), from every distance."""
+    pts, r = judged.points(judged.cells)
+    d = np.hypot(pts[:, None, 0] - stations[None, :, 0], pts[:, None, 1] - stations[None, :, 1])
+    return np.count_nonzero(d <= r[:, None] * between.RIM, axis=1).reshape(judged.cells.size, -1)
+
+
+def test_counts_kept_through_moves_match_a_full_check():
+    # the search keeps how many stations see each judged point as they move: after random moves and
+    # two stations added, the counts are those of every distance, and its unseen points a full check's
     rng, depth = _random_bed()
     s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
     judged = between.Judged(s, 4)
     plan = between._Plan(judged, adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0)))
-    for _ in range(3):
+    assert np.array_equal(plan.seen, _brute_counts(judged, plan.xy)) and plan.seen.max() >= 3
+    for step in range(3):
         for i in rng.choice(len(plan.xy), 6, replace=False):
             plan.put(int(i), plan.xy[i] + rng.normal(size=2) * 0.8)
+        if step == 1:
+            plan.add(rng.random((2, 2)) * [34, 29])
+        assert np.array_equal(plan.seen, _brute_counts(judged, plan.xy))
         xy, r, centre = plan.unseen()
         full_xy, full_r, full_centre = judged.unseen(plan.xy)
         assert len(full_xy) > 0
         assert sorted(map(tuple, np.round(xy, 9))) == sorted(map(tuple, np.round(full_xy, 9)))
         assert sorted(np.round(r, 9)) == sorted(np.round(full_r, 9)) and centre.sum() == full_centre.sum()
+
+
+def _reference_move(judged, xy, i):
+    """Where station ``i`` of ``xy`` goes in a move, computed plainly: the other stations' sight from
+    a KD-tree of them, and a shift of the most slack tried for every unseen point in turn."""
+    cell, s = judged.cell, xy[i]
+    reach, slack = between.MOVE_REACH * cell, math.sqrt(2.0) * between.MOVE_REACH * cell
+    rs, cs, _ = judged.window(float(s[0]), float(s[1]), slack)
+    rr, cc = np.nonzero(judged.survey.surveyed[rs, cs])
+    pts, r = judged.points((rr + rs.start) * judged.survey.surveyed.shape[1] + (cc + cs.start))
+    d = np.hypot(pts[:, 0] - s[0], pts[:, 1] - s[1])
+    pts, r, d = pts[d <= r + slack], r[d <= r + slack], d[d <= r + slack]
+    other = cKDTree(np.delete(xy, i, axis=0)).query(pts)[0] <= r * between.RIM
+    mine = d <= r * between.RIM
+    gaps = np.flatnonzero(~other & ~mine)
+    if gaps.size == 0:
+        return s
+    needed = np.flatnonzero(mine & ~other & (r - d < slack))
+    gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[: between.MOVE_GAPS]]
+
+    def shift(rows):
+        for t in between.SHIFT_SLACKS:
+            x = discs.nearest_in_discs(s, pts[rows], r[rows] - t * cell, reach)
+            if x is not None:
+                return x - s
+        return None
+
+    taken, best = [], shift(np.concatenate([needed, gaps]))
+    if best is not None:
+        taken, gaps = list(gaps), []
+    for g in gaps:
+        trial = shift(np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)]))
+        if trial is not None:
+            taken, best = [*taken, g], trial
+    if best is None or not judged.survey.over_water((s + best)[None, :])[0]:
+        return s
+    keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
+    return s + best if np.all(np.hypot(*(pts[keep] - (s + best)).T) <= r[keep] * between.RIM) else s
+
+
+def test_moves_match_a_plain_computation_of_them():
+    # a pass of moves over the random bed's centre plan, station by station, goes where the plain
+    # computation (KD-tree of the others, every slack tried for every point) takes each station
+    _, depth = _random_bed()
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    start = adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0))
+    plan, xy = between._Plan(judged, start), start.copy()
+    for i in range(len(start)):
+        plan.move(i)
+        xy[i] = _reference_move(judged, xy, i)
+        assert np.array_equal(plan.xy[i], xy[i])
+    assert np.count_nonzero(np.any(xy != start, axis=1)) >= 5  # moves were made
+
+
+def test_interpolate_matches_a_plain_computation():
+    # random fractional positions on and off a grid with land and NaN: the bilinear weights of the
+    # finite neighbours on the grid, renormalised (NaN where none)
+    rng = np.random.default_rng(2)
+    radius = 1.0 + rng.random((7, 9))
+    radius[rng.random((7, 9)) < 0.3] = np.nan
+    fr, fc = rng.uniform(-2.0, 8.0, 400), rng.uniform(-2.0, 10.0, 400)
+    with np.errstate(invalid='ignore'):  # positions with no finite neighbour: 0 / 0
+        got = between.interpolate(radius, fr, fc)
+    for k in range(400):
+        r0, c0 = math.floor(fr[k]), math.floor(fc[k])
+        total = weight = 0.0
+        for dr in (0, 1):
+            for dc in (0, 1):
+                w = (fr[k] - r0 if dr else 1 - (fr[k] - r0)) * (fc[k] - c0 if dc else 1 - (fc[k] - c0))
+                rr, cc = r0 + dr, c0 + dc
+                if 0 <= rr < 7 and 0 <= cc < 9 and np.isfinite(radius[rr, cc]) and w > 0:
+                    total, weight = total + w * radius[rr, cc], weight + w
+        if weight == 0:
+            assert np.isnan(got[k])
+        else:
+            assert got[k] == pytest.approx(total / weight, rel=1e-12)
 
 
 def test_a_plan_missing_centres_sees_every_centre_after():
@@ -294,7 +382,7 @@ def test_a_plan_missing_centres_sees_every_centre_after():
 
 
 def test_plans_over_the_full_search_budget_make_moves_only(monkeypatch):
-    # the random 30×34 bed of the re-check test, planned at centres: the full search leaves sub-grid
+    # the random 30×34 bed of the counts test, planned at centres: the full search leaves sub-grid
     # points for a shaken round (each calls adaptive.refine once) and makes pair moves; over
     # FULL_SEARCH_POINTS it makes neither, only one pass of moves, which keep every centre seen, and sees
     # more of the sub-grid than the plan it starts from; every progress step is told

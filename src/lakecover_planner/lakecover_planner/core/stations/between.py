@@ -5,7 +5,8 @@ corners (holidays). Here the bed is also judged at the points of a k×k sub-grid
 surveyed cell (pitch 1/k cell) and at its centre, with the footprint radius at each point
 interpolated bilinearly between the radii of the cell centres around it (over the surveyed
 ones only). As at the centres, a point p is seen from station s iff |p − s| ≤ r(p), the radius
-at the seen point, so p's nearest station decides it: one nearest-neighbour query.
+at the seen point. The search keeps how many stations see each point (:meth:`Judged.counts`,
+updated as a station moves), so whether another station sees a point is a look-up.
 
 Where footprints span few cells, a plan made to see cell centres leaves wide gaps between them
 that no move closes; there the stations are placed on a grid f× finer (:func:`finer`,

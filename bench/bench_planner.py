@@ -136,9 +136,9 @@ def main() -> None:
             f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '
             f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s, peak {r["peak_mb"]:.0f} MB: target {verdict}'
         )
-        print('   the same with the 4x4 sub-grid judged (target: < 3x the time above, < 1 GB)')
+        print('   the same with the 4x4 sub-grid judged (target: < 1.5x the time above, < 1 GB)')
         s = run('lake', 'adaptive', 3.4, 64.0, 2.0, '{"subgrid": 4}')
-        verdict = 'met' if s['time_s'] < 3 * r['time_s'] and s['peak_mb'] < 1024 else 'NOT met'
+        verdict = 'met' if s['time_s'] < 1.5 * r['time_s'] and s['peak_mb'] < 1024 else 'NOT met'
         print(
             f'stations {s["stations"]} ({s["per_n_star"]:.3f} N*), sub-grid seen {100 * s["subgrid_coverage"]:.3f} %, '
             f'time {s["time_s"]:.1f} s (x{s["time_s"] / r["time_s"]:.2f}), peak {s["peak_mb"]:.0f} MB: target {verdict}'

@@ -370,25 +370,23 @@ class _Plan:
         rows = np.concatenate([needed, gaps])
         least = nearest_in_discs(s, pts[rows], held[rows], reach)
         if least is not None:  # all of them at once
-            taken, exact = [int(g) for g in gaps], True
+            taken = [int(g) for g in gaps]
         else:
-            taken, exact = [], False  # exact: least is the point nearest s for all those taken
+            taken, point = [], None  # point: one that sees all those taken (least: the nearest s, if known)
             for g in gaps:
-                if least is not None and math.hypot(*(least - pts[g])) <= held[g]:
-                    taken.append(int(g))  # the point found for those taken before sees it too
-                    exact = False
-                    continue
                 rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
-                trial = nearest_in_discs(s, pts[rows], held[rows], reach)
-                if trial is not None:
+                seen = None if point is None else _seeing(point, pts[g], held[g], pts[rows], held[rows], s, reach)
+                if seen is not None:
+                    least = None  # a point found cheaply, not the one nearest s
+                else:
+                    seen = nearest_in_discs(s, pts[rows], held[rows], reach)
+                    least = least if seen is None else seen
+                if seen is not None:
                     taken.append(int(g))
-                    least, exact = trial, True
+                    point = seen
             if not taken:
                 return 0
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
-        if not exact:
-            least = nearest_in_discs(s, pts[keep], held[keep], reach)
-        assert least is not None
         new = s + self._shift(s, pts[keep], r[keep], least)
         if not self.survey.over_water(new[None, :])[0]:
             return 0
@@ -407,16 +405,23 @@ class _Plan:
         return nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, MOVE_REACH * self.cell)
 
     def _shift(
-        self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64], least: NDArray[np.float64]
+        self,
+        s: NDArray[np.float64],
+        pts: NDArray[np.float64],
+        r: NDArray[np.float64],
+        least: NDArray[np.float64] | None,
     ) -> NDArray[np.float64]:
         """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
-        every point, at the largest slack t of SHIFT_SLACKS that allows one, given ``least``
-        (:meth:`_least` of them, which exists)."""
+        every point, at the largest slack t of SHIFT_SLACKS that allows one; ``least``: :meth:`_least`
+        of them if at hand (one exists)."""
         half = MOVE_REACH * self.cell
         for t in SHIFT_SLACKS[:-1]:  # the discs only shrink as the slack grows
             x = nearest_in_discs(s, pts, r - t * self.cell, half)
             if x is not None:
                 return x - s
+        if least is None:
+            least = self._least(s, pts, r)
+        assert least is not None
         return least - s
 
     def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
@@ -506,6 +511,28 @@ class _Plan:
 
     def stations(self) -> NDArray[np.float64]:
         return self.xy.copy()
+
+
+def _seeing(
+    point: NDArray[np.float64],
+    g: NDArray[np.float64],
+    rg: float,
+    centres: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    s: NDArray[np.float64],
+    half: float,
+) -> NDArray[np.float64] | None:
+    """A point within ``half`` of s along each axis and within every disc (centres, radii; (g, rg)
+    among them), found cheaply from ``point``: ``point`` itself, else its projection just inside
+    (g, rg); None when neither is (which proves nothing). A point found proves the discs and the
+    box meet, so :func:`.discs.nearest_in_discs` would find one too."""
+    gap = math.hypot(*(point - g))
+    if gap > rg:
+        if rg <= 0.0:
+            return None
+        point = g + (point - g) * (rg * (1.0 - 1e-9) / gap)
+    inside = np.all(np.abs(point - s) <= half) and np.all(np.hypot(*(centres - point).T) <= radii)
+    return point if inside else None
 
 
 def count_type(stations: int) -> type[np.int16] | type[np.int32]:

@@ -307,8 +307,8 @@ class _Plan:
         xy: NDArray[np.float64],
         near: tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]] | None = None,
     ) -> None:
-        """Station ``i`` moved to ``xy``; ``near``: points (:meth:`Judged.near` of where it was, with
-        the slack of its move or more), if already at hand."""
+        """Station ``i`` moved to ``xy``; ``near``: the points (:meth:`Judged.near`) of where it was or
+        where it goes, with a slack of the move's length or more, if already at hand."""
         old = self.xy[i].copy()
         new = np.array(xy, dtype=np.float64)
         if near is None:

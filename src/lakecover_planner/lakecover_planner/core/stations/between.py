@@ -5,7 +5,8 @@ corners (holidays). Here the bed is also judged at the points of a k×k sub-grid
 surveyed cell (pitch 1/k cell) and at its centre, with the footprint radius at each point
 interpolated bilinearly between the radii of the cell centres around it (over the surveyed
 ones only). As at the centres, a point p is seen from station s iff |p − s| ≤ r(p), the radius
-at the seen point, so p's nearest station decides it: one nearest-neighbour query.
+at the seen point. The search keeps how many stations see each point (:meth:`Judged.counts`,
+updated as a station moves), so whether another station sees a point is a look-up.
 
 Where footprints span few cells, a plan made to see cell centres leaves wide gaps between them
 that no move closes; there the stations are placed on a grid f× finer (:func:`finer`,
@@ -28,7 +29,9 @@ Plans of more than FULL_SEARCH_POINTS judged points get one pass of moves (1) on
 or shaken rounds. On the 1 M-cell bench case (17 M points, runs under load) the full search took
 895 s and 1.5 GB: the first settle 213 s (unseen points 46,639 → 13,311), then each shaken round
 a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7,971). One pass of
-moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s.
+moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s. (Figures taken
+before the counts were kept: since, the same pass and its checks take 24–28 s, with identical
+stations; about two thirds of that is :func:`.discs.nearest_in_discs`, some 65,000 calls.)
 
 It is a local search, not a proof: what it cannot reach stays unseen and is counted
 (:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).
@@ -50,11 +53,12 @@ from lakecover_planner.core.stations.discs import nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
+RADII_CELLS = 16_384  # cells whose judged radii are interpolated together (a block that stays in cache)
+COUNT_BATCH = 1000  # stations whose seen points are counted together (memory)
 FULL_SEARCH_POINTS = 4_000_000  # judged points beyond which the search makes moves only (time, memory)
 CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
 FINE_CELLS_MAX = 2_000_000  # cells of that finer grid, at most (time, memory)
 RIM = 1.0 + 1e-9  # points exactly on a footprint's rim count as seen (as in coverage.seen_by)
-CHUNK_CELLS = 50_000  # cells whose judged points are checked together
 MOVE_REACH = 1.0  # cells: how far one move may shift a station along each axis
 MOVE_GAPS = 8  # unseen points one move tries to take, nearest to being seen first
 MOVE_PASSES = 3
@@ -132,17 +136,30 @@ def offsets(k: int) -> NDArray[np.float64]:
 def interpolate(radius: NDArray[np.float64], fr: NDArray[np.float64], fc: NDArray[np.float64]) -> NDArray[np.float64]:
     """Bilinear interpolation of ``radius`` at fractional (row, col), over its finite neighbours only
     (weights renormalised), so a point of a surveyed cell never takes a radius from land."""
+    return _bilinear(_padded(radius), radius.shape, fr, fc)
+
+
+def _padded(radius: NDArray[np.float64]) -> NDArray[np.float64]:
+    """``radius`` with a border of NaN (off the grid is no neighbour), flat."""
     rows, cols = radius.shape
+    padded = np.full((rows + 2, cols + 2), np.nan)
+    padded[1:-1, 1:-1] = radius
+    return padded.ravel()
+
+
+def _bilinear(
+    flat: NDArray[np.float64], shape: tuple[int, int], fr: NDArray[np.float64], fc: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """:func:`interpolate` on the :func:`_padded` radii of a grid of ``shape``."""
+    rows, cols = shape
     r0, c0 = np.floor(fr).astype(np.intp), np.floor(fc).astype(np.intp)
     tr, tc = fr - r0, fc - c0
     total = np.zeros(fr.shape)
     weight = np.zeros(fr.shape)
     for dr, dc, w in ((0, 0, (1 - tr) * (1 - tc)), (1, 0, tr * (1 - tc)), (0, 1, (1 - tr) * tc), (1, 1, tr * tc)):
-        rr, cc = r0 + dr, c0 + dc
-        inside = (rr >= 0) & (rr < rows) & (cc >= 0) & (cc < cols)
-        v = radius[np.clip(rr, 0, rows - 1), np.clip(cc, 0, cols - 1)]
-        ok = inside & np.isfinite(v) & (w > 0)
-        total += np.where(ok, w * np.where(ok, v, 0.0), 0.0)
+        v = flat[np.clip(r0 + (1 + dr), 0, rows + 1) * (cols + 2) + np.clip(c0 + (1 + dc), 0, cols + 1)]
+        ok = np.isfinite(v) & (w > 0)
+        total += np.where(ok, w * v, 0.0)
         weight += np.where(ok, w, 0.0)
     return total / weight
 
@@ -154,15 +171,23 @@ class Judged:
     def __init__(self, survey: Survey, k: int) -> None:
         self.survey, self.k = survey, k
         self.offsets = offsets(k)
+        self.cell = max(abs(survey.bathy.dx), abs(survey.bathy.dy))
         self.cells = np.flatnonzero(survey.surveyed)
         self.index = np.full(survey.surveyed.size, -1, dtype=np.intp)
         self.index[self.cells] = np.arange(self.cells.size)
         rows, cols = np.unravel_index(self.cells, survey.surveyed.shape)
         self.radii = np.empty((self.cells.size, len(self.offsets)))  # surveyed cells × offsets
-        for j, (fr, fc) in enumerate(self.offsets):  # one offset at a time: no second copy of them all
-            self.radii[:, j] = interpolate(survey.radius, rows + fr, cols + fc)
+        flat = _padded(survey.radius)
+        for c0 in range(0, self.cells.size, RADII_CELLS):  # a block at a time: no second copy of them all
+            rr, cc, block = rows[c0 : c0 + RADII_CELLS], cols[c0 : c0 + RADII_CELLS], self.radii[c0 : c0 + RADII_CELLS]
+            for j, (fr, fc) in enumerate(self.offsets):
+                block[:, j] = _bilinear(flat, survey.radius.shape, rr + fr, cc + fc)
         self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
         self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
+        self.cell_least = np.zeros(survey.surveyed.shape)  # and its least (0: not surveyed)
+        self.cell_least.ravel()[self.cells] = self.radii.min(axis=1)
+        b = survey.bathy  # the farthest judged point from its cell's centre, with a hair to spare
+        self.spread = float(np.max(np.hypot(self.offsets[:, 0] * b.dy, self.offsets[:, 1] * b.dx))) + 1e-9 * self.cell
 
     @property
     def count(self) -> int:
@@ -175,25 +200,61 @@ class Judged:
         fc = (cols[:, None] + self.offsets[None, :, 1]).ravel()
         return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
 
-    def seeable(self, x: float, y: float, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], float]:
-        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p + slack),
-        their radii, and the largest radius of the cells looked at (:meth:`window`)."""
+    def near(
+        self, x: float, y: float, slack: float
+    ) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64], float]:
+        """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p·RIM +
+        slack, with a hair to spare): their flat indices into cells × offsets, (x, y), radii, and the
+        largest radius of the cells looked at (:meth:`window`)."""
         survey = self.survey
         rs, cs, local = self.window(x, y, slack)
         rr, cc = np.nonzero(survey.surveyed[rs, cs])
-        pts, r = self.points((rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start))
-        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r + slack
-        return pts[keep], r[keep], local
+        flat = (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
+        pts, r = self.points(flat)
+        idx = (self.index[flat][:, None] * len(self.offsets) + np.arange(len(self.offsets))).ravel()
+        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM + slack * (1.0 + 1e-9) + 1e-12 * self.cell
+        return idx[keep], pts[keep], r[keep], local
 
-    def missed(self, tree: cKDTree, cells: NDArray[np.intp]) -> NDArray[np.bool_]:
-        """Which judged points of some surveyed cells (indices into :attr:`cells`) no station of
-        ``tree`` sees: cells × offsets."""
-        out = np.empty((len(cells), len(self.offsets)), dtype=bool)
-        for j0 in range(0, len(cells), CHUNK_CELLS):
-            part = cells[j0 : j0 + CHUNK_CELLS]
-            xy, r = self.points(self.cells[part])
-            dist, _ = tree.query(xy)
-            out[j0 : j0 + CHUNK_CELLS] = (dist > r * RIM).reshape(len(part), -1)
+    def counts(self, stations: NDArray[np.float64]) -> NDArray[np.int16] | NDArray[np.int32]:
+        """How many of ``stations`` see each judged point (cells × offsets), as :meth:`near` finds:
+        every station paired with the surveyed cells of its :meth:`window`, COUNT_BATCH stations
+        at a time. A cell whose centre is within its least radius less :attr:`spread` has every
+        point seen, one beyond its largest radius plus that none; only the others are checked
+        point by point (the points as :meth:`points` computes them)."""
+        stations = np.asarray(stations, dtype=np.float64).reshape(-1, 2)
+        out = np.zeros((self.cells.size, len(self.offsets)), dtype=count_type(len(stations)))
+        b, width = self.survey.bathy, self.survey.surveyed.shape[1]
+        for b0 in range(0, len(stations), COUNT_BATCH):
+            part = stations[b0 : b0 + COUNT_BATCH]
+            windows = (self.window(float(x), float(y), 0.0) for x, y in part)
+            box = np.array([[rs.start, rs.stop, cs.start, cs.stop] for rs, cs, _ in windows])
+            nc = box[:, 3] - box[:, 2]
+            size = (box[:, 1] - box[:, 0]) * nc
+            owner = np.repeat(np.arange(len(part)), size)
+            t = np.arange(int(size.sum())) - np.repeat(np.cumsum(size) - size, size)
+            rows = box[owner, 0] + t // nc[owner]
+            cols = box[owner, 2] + t % nc[owner]
+            pos = self.index[rows * width + cols]
+            sx, sy = part[owner, 0], part[owner, 1]
+            centre = np.hypot(b.x0 + cols * b.dx - sx, b.y0 + rows * b.dy - sy)
+            reach = np.where(pos >= 0, self.cell_reach.ravel()[rows * width + cols], -np.inf)
+            some = centre <= reach * RIM + self.spread  # may see a point of the cell (a surveyed one)
+            every = some & (centre + self.spread <= self.cell_least.ravel()[rows * width + cols])
+            if every.any():
+                whole = pos[every]
+                first = int(whole.min())
+                span = int(whole.max()) + 1 - first
+                out[first : first + span] += np.bincount(whole - first, minlength=span).astype(out.dtype)[:, None]
+            check = some & ~every
+            owner, rows, cols, pos, sx, sy = (v[check] for v in (owner, rows, cols, pos, sx, sy))
+            if pos.size == 0:
+                continue
+            first = int(pos.min())
+            span = int(pos.max()) + 1 - first
+            for j, (fr, fc) in enumerate(self.offsets):
+                x, y = b.x0 + (cols + fc) * b.dx, b.y0 + (rows + fr) * b.dy
+                seen = np.hypot(x - sx, y - sy) <= self.radii[pos, j] * RIM
+                out[first : first + span, j] += np.bincount(pos[seen] - first, minlength=span).astype(out.dtype)
         return out
 
     def at(self, miss: NDArray[np.bool_]) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
@@ -208,8 +269,7 @@ class Judged:
         self, stations: NDArray[np.float64]
     ) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
         """The judged points no station sees: (x, y), radius, and whether each is a cell centre."""
-        tree = cKDTree(np.asarray(stations, dtype=np.float64).reshape(-1, 2))
-        return self.at(self.missed(tree, np.arange(self.cells.size)))
+        return self.at(self.counts(stations) == 0)
 
     def window(self, x: float, y: float, slack: float) -> tuple[slice, slice, float]:
         """Row and column slices holding every judged point a station within ``slack`` of (x, y)
@@ -233,64 +293,70 @@ class Judged:
 
 
 class _Plan:
-    """Stations being moved, with the judged points around each one."""
+    """Stations being moved, with how many of them see each judged point, kept as they move."""
 
     def __init__(self, judged: Judged, stations: NDArray[np.float64]) -> None:
         self.judged, self.survey, self.k = judged, judged.survey, judged.k
         self.xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
-        self.cell = max(abs(self.survey.bathy.dx), abs(self.survey.bathy.dy))
-        self.miss = judged.missed(cKDTree(self.xy), np.arange(judged.cells.size))  # cells × offsets
-        self.moved: list[NDArray[np.float64]] = []  # where stations left or came to since miss was checked
+        self.cell = judged.cell
+        self.seen = judged.counts(self.xy)  # cells × offsets: stations seeing each point
 
-    def put(self, i: int, xy: NDArray[np.float64]) -> None:
-        """Station ``i`` moved to ``xy``."""
-        self.moved += [self.xy[i].copy(), np.array(xy, dtype=np.float64)]
-        self.xy[i] = xy
+    def put(
+        self,
+        i: int,
+        xy: NDArray[np.float64],
+        near: tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]] | None = None,
+    ) -> None:
+        """Station ``i`` moved to ``xy``; ``near``: the points (:meth:`Judged.near`) of where it was or
+        where it goes, with a slack of the move's length or more, if already at hand."""
+        old = self.xy[i].copy()
+        new = np.array(xy, dtype=np.float64)
+        if near is None:
+            near = self.judged.near(float(old[0]), float(old[1]), float(np.hypot(*(new - old))))[:3]
+        idx, pts, r = near
+        flat = self.seen.ravel()
+        flat[idx[np.hypot(pts[:, 0] - old[0], pts[:, 1] - old[1]) <= r * RIM]] -= 1
+        flat[idx[np.hypot(pts[:, 0] - new[0], pts[:, 1] - new[1]) <= r * RIM]] += 1
+        self.xy[i] = new
+
+    def add(self, stations: NDArray[np.float64]) -> None:
+        """Stations added to the plan."""
+        self.xy = np.vstack([self.xy, np.asarray(stations, dtype=np.float64).reshape(-1, 2)])
+        self.seen = self.seen.astype(count_type(len(self.xy)), copy=False)
+        self.seen += self.judged.counts(stations)
 
     def unseen(self) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
-        """The judged points no station sees (as :meth:`Judged.unseen`), re-checked only near where
-        stations left or came to: elsewhere no nearest station changed."""
-        judged, survey = self.judged, self.survey
-        if self.moved:
-            windows = [judged.window(float(x), float(y), 0.0)[:2] for x, y in self.moved]
-            size = sum((rs.stop - rs.start) * (cs.stop - cs.start) for rs, cs in windows)
-            if size >= judged.cells.size:  # footprints as large as the lake: check it all at once
-                cells = np.arange(judged.cells.size)
-            else:
-                flat = [(rr * survey.surveyed.shape[1] + cc).ravel() for rr, cc in (np.mgrid[w] for w in windows)]
-                cells = judged.index[np.unique(np.concatenate(flat))]
-                cells = cells[cells >= 0]
-            self.miss[cells] = judged.missed(cKDTree(self.xy), cells)
-            self.moved = []
-        return judged.at(self.miss)
+        """The judged points no station sees (as :meth:`Judged.unseen`)."""
+        return self.judged.at(self.seen == 0)
 
-    def others(self, i: int, x: float, y: float, reach: float) -> NDArray[np.float64]:
-        """Stations other than ``i`` within ``reach`` of (x, y)."""
-        near = np.hypot(self.xy[:, 0] - x, self.xy[:, 1] - y) <= reach
-        near[i] = False
-        return self.xy[near]
-
-    def around(self, i: int, slack: float) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.bool_]]:
-        """Points station ``i`` could see from within ``slack`` of where it is, their radii, and
-        whether another station sees them."""
+    def around(
+        self, i: int, slack: float
+    ) -> tuple[
+        NDArray[np.float64],
+        NDArray[np.float64],
+        NDArray[np.bool_],
+        tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64]],
+    ]:
+        """Points station ``i`` could see from within ``slack`` of where it is (|p − s| ≤ r_p + slack),
+        their radii, whether another station sees them, and the points for :meth:`put` of a move
+        within ``slack``."""
         x, y = self.xy[i]
-        pts, r, local = self.judged.seeable(x, y, slack)
-        other = self.others(i, x, y, local + slack + local)  # a station farther sees none of them
-        if len(other) == 0:
-            return pts, r, np.zeros(len(pts), dtype=bool)
-        d, _ = cKDTree(other).query(pts)
-        return pts, r, d <= r * RIM
+        idx, pts, r, _ = self.judged.near(float(x), float(y), slack)
+        d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+        other = self.seen.ravel()[idx] - (d <= r * RIM) > 0
+        keep = d <= r + slack
+        return pts[keep], r[keep], other[keep], (idx, pts, r)
 
     def move(self, i: int) -> int:
         """Station ``i`` moved (at most MOVE_REACH cells along each axis) so that it sees as many
         unseen points near it as it can while still seeing every point only it sees; returns how
         many it newly sees. Unseen points are taken all at once if possible, else greedily,
         nearest to being seen first, each kept if a shift that sees it and all taken before
-        exists (:meth:`_shift`).
+        exists; the shift is then the one :meth:`_shift` gives for all those taken.
         """
         cell = self.cell
         reach = MOVE_REACH * cell
-        pts, r, other = self.around(i, math.sqrt(2.0) * reach)
+        pts, r, other, near = self.around(i, math.sqrt(2.0) * reach)
         s = self.xy[i]
         vec = s - pts
         d = np.hypot(vec[:, 0], vec[:, 1])
@@ -300,42 +366,62 @@ class _Plan:
             return 0
         needed = np.flatnonzero(mine & ~other & (r - d < math.sqrt(2.0) * reach))
         gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[:MOVE_GAPS]]
-        taken: list[int] = []
-        shift = self._shift(s, pts[np.concatenate([needed, gaps])], r[np.concatenate([needed, gaps])])
-        if shift is not None:  # all of them at once
-            taken, gaps = [int(g) for g in gaps], gaps[:0]
-        for g in gaps:
-            rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
-            trial = self._shift(s, pts[rows], r[rows])
-            if trial is not None:
-                taken.append(int(g))
-                shift = trial
-        if shift is None:
-            return 0
-        new = s + shift
+        held = r - SHIFT_SLACKS[-1] * cell  # the discs of the least slack: a shift exists iff they meet
+        rows = np.concatenate([needed, gaps])
+        least = nearest_in_discs(s, pts[rows], held[rows], reach)
+        if least is not None:  # all of them at once
+            taken = [int(g) for g in gaps]
+        else:
+            taken, point = [], None  # point: one that sees all those taken (least: the nearest s, if known)
+            for g in gaps:
+                rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
+                seen = None if point is None else _seeing(point, pts[g], held[g], pts[rows], held[rows], s, reach)
+                if seen is not None:
+                    least = None  # a point found cheaply, not the one nearest s
+                else:
+                    seen = nearest_in_discs(s, pts[rows], held[rows], reach)
+                    least = least if seen is None else seen
+                if seen is not None:
+                    taken.append(int(g))
+                    point = seen
+            if not taken:
+                return 0
+        keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
+        new = s + self._shift(s, pts[keep], r[keep], least)
         if not self.survey.over_water(new[None, :])[0]:
             return 0
-        keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
         if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
             return 0
-        self.put(i, new)
+        self.put(i, new, near)
         gaps_all = ~other & ~mine
         return int(np.count_nonzero(np.hypot(*(pts[gaps_all] - new).T) <= r[gaps_all] * RIM))
 
-    def _shift(
+    def _least(
         self, s: NDArray[np.float64], pts: NDArray[np.float64], r: NDArray[np.float64]
     ) -> NDArray[np.float64] | None:
+        """The point nearest s (each axis at most MOVE_REACH cells away) with |x − p| ≤ r_p − t for every
+        point at the least slack t of SHIFT_SLACKS; None if there is none (:func:`.discs.nearest_in_discs`:
+        exact)."""
+        return nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, MOVE_REACH * self.cell)
+
+    def _shift(
+        self,
+        s: NDArray[np.float64],
+        pts: NDArray[np.float64],
+        r: NDArray[np.float64],
+        least: NDArray[np.float64] | None,
+    ) -> NDArray[np.float64]:
         """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
-        every point, at the largest slack t of SHIFT_SLACKS that allows one; None if not even t ≈ 0
-        does (:func:`.discs.nearest_in_discs`: exact)."""
+        every point, at the largest slack t of SHIFT_SLACKS that allows one; ``least``: :meth:`_least`
+        of them if at hand (one exists)."""
         half = MOVE_REACH * self.cell
-        least = nearest_in_discs(s, pts, r - SHIFT_SLACKS[-1] * self.cell, half)
-        if least is None:  # the discs only shrink as the slack grows
-            return None
-        for t in SHIFT_SLACKS[:-1]:
+        for t in SHIFT_SLACKS[:-1]:  # the discs only shrink as the slack grows
             x = nearest_in_discs(s, pts, r - t * self.cell, half)
             if x is not None:
                 return x - s
+        if least is None:
+            least = self._least(s, pts, r)
+        assert least is not None
         return least - s
 
     def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
@@ -351,10 +437,10 @@ class _Plan:
             new_a = sa + (g - sa) / dist[a] * (gap + 1e-3 * self.cell)
             if not self.survey.over_water(new_a[None, :])[0]:
                 continue
-            pts, r, other = self.around(int(a), 2.0 * reach)
+            pts, r, other, near_a = self.around(int(a), 2.0 * reach)  # a move of 2 MOVE_REACH at most
             only = ~other & (np.hypot(*(pts - sa).T) <= r * RIM)
             lost = only & (np.hypot(*(pts - new_a).T) > r * RIM)
-            self.put(int(a), new_a)
+            self.put(int(a), new_a, near_a)
             if not lost.any():
                 return True
             lost_pts, lost_r = pts[lost], r[lost]
@@ -365,14 +451,18 @@ class _Plan:
                 sb = self.xy[b]
                 if np.any(np.hypot(*(lost_pts - sb).T) - lost_r > math.sqrt(2.0) * reach):
                     continue
-                pb, rb, ob = self.around(int(b), math.sqrt(2.0) * reach)
+                pb, rb, ob, near_b = self.around(int(b), math.sqrt(2.0) * reach)
                 db = np.hypot(*(pb - sb).T)
                 keep = (db <= rb * RIM) & ~ob & (rb - db < math.sqrt(2.0) * reach)
-                shift = self._shift(sb, np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r]))
-                if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
-                    self.put(int(b), sb + shift)
+                pk, rk = np.vstack([pb[keep], lost_pts]), np.concatenate([rb[keep], lost_r])
+                least = self._least(sb, pk, rk)
+                if least is None:
+                    continue
+                nb = sb + self._shift(sb, pk, rk, least)
+                if self.survey.over_water(nb[None, :])[0]:
+                    self.put(int(b), nb, near_b)
                     return True
-            self.put(int(a), sa)
+            self.put(int(a), sa, near_a)
         return False
 
     def settle(self, tick: Callable[[int], None]) -> int:
@@ -415,9 +505,7 @@ class _Plan:
             self.pair_move(g, float(rg))
         xy, radii, centre = self.unseen()
         if centre.any():
-            added = self.survey.snap_to_navigable(xy[centre])
-            self.xy = np.vstack([self.xy, added])
-            self.moved += list(added)
+            self.add(self.survey.snap_to_navigable(xy[centre]))
             xy, radii, centre = self.unseen()
         return len(xy)
 
@@ -425,13 +513,41 @@ class _Plan:
         return self.xy.copy()
 
 
+def _seeing(
+    point: NDArray[np.float64],
+    g: NDArray[np.float64],
+    rg: float,
+    centres: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    s: NDArray[np.float64],
+    half: float,
+) -> NDArray[np.float64] | None:
+    """A point within ``half`` of s along each axis and within every disc (centres, radii; (g, rg)
+    among them), found cheaply from ``point``: ``point`` itself, else its projection just inside
+    (g, rg); None when neither is (which proves nothing). A point found proves the discs and the
+    box meet, so :func:`.discs.nearest_in_discs` would find one too."""
+    gap = math.hypot(*(point - g))
+    if gap > rg:
+        if rg <= 0.0:
+            return None
+        point = g + (point - g) * (rg * (1.0 - 1e-9) / gap)
+    inside = np.all(np.abs(point - s) <= half) and np.all(np.hypot(*(centres - point).T) <= radii)
+    return point if inside else None
+
+
+def count_type(stations: int) -> type[np.int16] | type[np.int32]:
+    """The integer type that holds how many of ``stations`` see a point."""
+    return np.int16 if stations < np.iinfo(np.int16).max else np.int32
+
+
 def hold_between(
     judged: Judged, stations: NDArray[np.float64], *, advance: Callable[[int], None] | None = None
-) -> NDArray[np.float64]:
+) -> tuple[NDArray[np.float64], int]:
     """``stations`` moved to see as many judged points (centres and k×k sub-grids) as the local
     search can, every point a station alone sees kept seen (see the module text), and every cell
     centre seen: one the moves do not bring back gets a station (a shaken round may add at most
-    ROUND_EXTRA of the stations). ``advance(n)`` is told of the steps done (STEPS in all)."""
+    ROUND_EXTRA of the stations); and how many judged points they leave unseen. ``advance(n)`` is
+    told of the steps done (STEPS in all)."""
     from lakecover_planner.core.stations.adaptive import refine  # adaptive imports this module
 
     tick = advance or (lambda _n: None)
@@ -455,7 +571,7 @@ def hold_between(
         current = plan.stations()
         if gaps < best_gaps and len(current) <= limit:
             best, best_gaps = current, gaps
-    return best
+    return best, best_gaps
 
 
 def _one_per_patch(pts: NDArray[np.float64], pitch: float) -> NDArray[np.intp]:

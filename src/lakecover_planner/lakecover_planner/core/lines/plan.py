@@ -29,7 +29,7 @@ from lakecover_planner.core.lines.detour import detours
 from lakecover_planner.core.lines.dubins import shortest_length
 from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
-from lakecover_planner.core.lines.rings import shore_rings
+from lakecover_planner.core.lines.rings import FITS, shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
 from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, free_to_turn, via_headings
 from lakecover_planner.core.route import order_stations
@@ -39,7 +39,9 @@ REPAIR_ROUNDS = 2
 INSERT_TURN_RADII = 2.0  # a turn passes over a repair point if that costs at most this many ρ more ...
 INSERT_FOOTPRINTS = 1.0  # ... plus this many of the largest footprint radius (the shorter plan is kept)
 NEAR_TURNS = 3  # turns costed for each repair point
-RING_COUNTS = (0, 1_000_000)  # shore rings tried: none, or inward until nothing is left
+# shore rings tried (how many, how many times each is placed again nearer to the cells it missed, see
+# rings.shore_rings): none, inward until nothing is left with and without refits (large plans: the last)
+RING_PATTERNS = ((0, 0), (1_000_000, FITS), (1_000_000, 0))
 LARGE_PLAN_CELLS = 300_000  # beyond this many surveyed cells only the ring pattern is tried, without detours
 MIN_REST_CELLS = 20  # patches left by the rings smaller than this (or than a footprint) go to repair
 NEAR_SPOTS = (0.3, 0.6, 0.9)  # a repair run may aim this share of the smallest footprint away from a repair point ...
@@ -190,15 +192,15 @@ def line_patterns(
     step: float,
     say: Callable[[str], None],
 ) -> list[list[CellPlan]]:
-    """Candidate line patterns, by cells: for each of ``RING_COUNTS``, that many shore rings and
+    """Candidate line patterns, by cells: for each of ``RING_PATTERNS``, that many shore rings and
     straight lines over the rest (large plans only try the last)."""
     xmin, ymin, _, _ = survey.bathy.bounds()
     anchor = start or (xmin, ymin)
     small = max(MIN_REST_CELLS, (2.0 * survey.r_min / abs(survey.bathy.dx)) ** 2)
     out = []
-    counts = RING_COUNTS if survey.surveyed.sum() <= LARGE_PLAN_CELLS else RING_COUNTS[-1:]
-    for count in counts:
-        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor, step)
+    patterns = RING_PATTERNS if survey.surveyed.sum() <= LARGE_PLAN_CELLS else RING_PATTERNS[-1:]
+    for count, fits in patterns:
+        rings, seen = shore_rings(survey, survey.surveyed, overlap, turn_radius, count, anchor, step, fits)
         rest = _without_small_patches(survey.surveyed & ~seen, small)
         cells = plan_lines(survey, overlap, turn_radius, within=rest) if rest.any() else []
         if rings:

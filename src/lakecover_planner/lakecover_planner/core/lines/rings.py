@@ -8,7 +8,10 @@ reaches that edge, and the next ring starts from the edge of what this one leave
 a spacing that follows the depth along the whole ring. Rings are smoothed over two turning
 radii, sampled at the path spacing, cut where the circle through a vertex and its neighbours
 is tighter than the turning radius or a segment leaves navigable water, and opened next to
-the start so that neighbouring rings begin side by side.
+the start so that neighbouring rings begin side by side. Where a ring misses an edge cell by
+less than its reach (the smoothing cut a bend or a corner, or the grid's ragged radii left a
+cell unseen just behind the last ring's swath edge: at overlap 0 nothing else would see it),
+it is placed again, nearer to the edge there (:func:`_pull_in`), up to ``FITS`` times.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ import contourpy
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
+from scipy.spatial import cKDTree
 
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.sweep import swept
@@ -27,6 +31,8 @@ MIN_RING_CELLS = 20  # stop once fewer cells than this are left to see
 EDGE_MARGIN_CELLS = 0.5  # a ring keeps this much (cells) nearer to the edge than its swath reaches
 SMOOTH_TURN_RADII = 2.0  # a ring is smoothed over this many turning radii
 SLACK = 0.05  # … and this fraction of the footprint, for the lakebed between it and the edge that is shallower
+FITS = 3  # times a ring is placed again nearer to the edge cells it missed (see _pull_in)
+FIT_MARGIN_CELLS = 0.25  # … reaching this much (cells) beyond each one's miss
 
 
 def shore_rings(
@@ -37,9 +43,11 @@ def shore_rings(
     count: int,
     anchor: tuple[float, float],
     step: float,
+    fits: int = FITS,
 ) -> tuple[list[NDArray[np.float64]], NDArray[np.bool_]]:
     """Up to ``count`` rings inward from the edge of ``mask`` (pieces, as polylines with a vertex
-    every ``step``, the path spacing) and the cells they see."""
+    every ``step``, the path spacing) and the cells they see; each ring is placed again up to
+    ``fits`` times nearer to the edge cells it missed."""
     b = survey.bathy
     h = min(abs(b.dx), abs(b.dy))
     seen = np.zeros_like(mask)
@@ -52,19 +60,64 @@ def shore_rings(
             break
         edge = todo & ~ndimage.binary_erosion(todo)
         dist, (ir, ic) = ndimage.distance_transform_edt(~edge, sampling=(abs(b.dy), abs(b.dx)), return_indices=True)
-        reach = np.maximum((1.0 - overlap) * (1.0 - SLACK) * survey.radius[ir, ic] - EDGE_MARGIN_CELLS * h, 0.5 * h)
-        f = ndimage.gaussian_filter(np.where(todo, dist - reach, -h), 1.0)
-        gen = contourpy.contour_generator(
-            x=xs, y=ys[::-1] if flip else ys, z=f[::-1] if flip else f, line_type=contourpy.LineType.Separate
-        )
-        new = [p for line in gen.lines(0.0) for p in _pieces(survey, np.asarray(line), turn_radius, step, anchor)]
+        base = (1.0 - overlap) * (1.0 - SLACK) * survey.radius - EDGE_MARGIN_CELLS * h  # at each edge cell
+        cut = np.zeros_like(base)  # how much nearer the ring must come to each edge cell than its reach
+        near = todo & (dist <= max(float(np.nanmax(base[edge])), 0.5 * h) + survey.r_max + 2 * h)  # all it can see
+        new: list[NDArray[np.float64]] = []
+        for fit in range(fits + 1):
+            reach = np.maximum(base - cut, 0.5 * h)[ir, ic]
+            f = ndimage.gaussian_filter(np.where(todo, dist - reach, -h), 1.0)
+            gen = contourpy.contour_generator(
+                x=xs, y=ys[::-1] if flip else ys, z=f[::-1] if flip else f, line_type=contourpy.LineType.Separate
+            )
+            got_new = [p for ln in gen.lines(0.0) for p in _pieces(survey, np.asarray(ln), turn_radius, step, anchor)]
+            if not got_new:  # keep the last placement that had pieces
+                break
+            new, got = got_new, np.zeros_like(seen)
+            for p in new:
+                got |= swept(survey, p, near)
+            if fit == fits or not _pull_in(survey, edge & ~got, edge, new, base, cut):
+                break
         if not new:
             break
-        near = todo & (dist <= float(reach[todo].max()) + survey.r_max + 2 * h)  # all a ring can see
-        for p in new:
-            seen |= swept(survey, p, near)
+        seen |= got
         pieces.extend(new)
     return pieces, seen
+
+
+def _pull_in(
+    survey: Survey,
+    missed: NDArray[np.bool_],
+    edge: NDArray[np.bool_],
+    new: list[NDArray[np.float64]],
+    base: NDArray[np.float64],
+    cut: NDArray[np.float64],
+) -> bool:
+    """Bring the ring nearer to the edge cells it misses by less than their reach (a ring
+    smoothed round a bend or a corner, or a cell left unseen just behind the last ring's swath
+    edge, where the grid's radii are ragged): the edge cells within a reach of each such cell
+    get their reach cut (in place, ``cut``) by its miss plus ``FIT_MARGIN_CELLS``, on top of
+    the cut it had. Misses by more than the reach are where a piece was cut off, not a bend,
+    and are left alone. False if there is none to fix."""
+    rows, cols = np.nonzero(missed)
+    if len(rows) == 0:
+        return False
+    b = survey.bathy
+    h = min(abs(b.dx), abs(b.dy))
+    xy = b.centres(rows, cols)
+    d, _ = cKDTree(np.vstack([polyline.densify(p, 0.25 * h)[0] for p in new])).query(xy)
+    miss = d - survey.radius[rows, cols]
+    reach = np.maximum(base[rows, cols], h)
+    fix = np.flatnonzero((miss > 0) & (miss <= reach))
+    if len(fix) == 0:
+        return False
+    er, ec = np.nonzero(edge)
+    tree = cKDTree(b.centres(er, ec))
+    want = cut[rows, cols] + miss + FIT_MARGIN_CELLS * h  # from the cuts before this call, not those made in it
+    for k, near in zip(fix, tree.query_ball_point(xy[fix], reach[fix]), strict=True):
+        idx = np.asarray(near, dtype=np.intp)
+        cut[er[idx], ec[idx]] = np.maximum(cut[er[idx], ec[idx]], want[k])
+    return True
 
 
 def _pieces(

@@ -3,6 +3,7 @@ constant depth, and shore rings placed again nearer to the edge cells they misse
 (core/lines/rings), against answers worked out by hand."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -11,8 +12,10 @@ from scipy import ndimage
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.pattern import plan_region
+from lakecover_planner.core.lines.plan import _rank
 from lakecover_planner.core.lines.rings import EDGE_MARGIN_CELLS, FIT_MARGIN_CELLS, SLACK, _pull_in, shore_rings
 from lakecover_planner.core.lines.sweep import sweep_report, swept
+from lakecover_planner.core.lines.tour import Drive
 from lakecover_planner.core.survey import make_survey
 
 TAN = math.degrees(math.atan(0.5))  # half angle with tanθ = 0.5: depth 10 gives r = 5
@@ -79,3 +82,15 @@ def test_refitting_the_first_ring_of_a_square_pond_sees_the_edge_cells_it_missed
     assert len(fitted) == 1 and np.all(polyline.bend_radii(fitted[0]) >= 1.0)
     # pulled in only near the corners: the ring is no more than 10 % longer
     assert polyline.length(plain[0]) < polyline.length(fitted[0]) < 1.1 * polyline.length(plain[0])
+
+
+def test_a_candidate_drive_with_fewer_sharp_corners_is_kept_before_a_shorter_one():
+    def drive(length: float, sharp: int) -> SimpleNamespace:
+        d = Drive(1.0, xy=[np.array([[0.0, 0.0], [length, 0.0]])])
+        d.sharp_corners = sharp
+        return SimpleNamespace(drive=d)
+
+    shorter_sharp, longer_smooth, longest_smooth = drive(10.0, 1), drive(12.0, 0), drive(13.0, 0)
+    ranked = sorted([shorter_sharp, longest_smooth, longer_smooth], key=_rank)
+    assert ranked == [longer_smooth, longest_smooth, shorter_sharp]
+    assert _rank(longer_smooth) == (0, 12.0)

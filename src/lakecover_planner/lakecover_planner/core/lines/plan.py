@@ -251,11 +251,17 @@ def _drive_and_repair(
     best: tuple[Driver, NDArray[np.bool_]] | None = None
     for got, got_seen in tries:
         got_seen = _repair_runs(survey, got, got_seen, say)
-        if best is None or got.drive.length() < best[0].drive.length():
+        if best is None or _rank(got) < _rank(best[0]):
             best = (got, got_seen)
     assert best is not None
     drv, seen = best
     return drv, seen, before
+
+
+def _rank(drv: Driver) -> tuple[int, float]:
+    """How candidate drives compare: fewer sharp corners first (a corner the boat cannot
+    drive), then shorter."""
+    return drv.drive.sharp_corners, drv.drive.length()
 
 
 def _nudged(
@@ -401,15 +407,16 @@ def repairs_on_the_way(
 def plan_lines_path(
     opts: dict[str, Any], survey: Survey, start: tuple[float, float] | None, say: Callable[[str], None]
 ) -> tuple[Driver, NDArray[np.bool_], list[Holiday], float]:
-    """Lines, the drivable path through them and its repair runs (the shortest of the candidate
-    patterns, each driven in full); the seen mask and the holidays the sweep left before repair."""
+    """Lines, the drivable path through them and its repair runs (of the candidate patterns, each
+    driven in full, the one with the fewest sharp corners, then the shortest); the seen mask and
+    the holidays the sweep left before repair."""
     rho = opts['turn_radius']
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
     step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
     best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None
     for cells in line_patterns(survey, opts['overlap'], rho, start, step, say):
         got = _drive_and_repair(survey, cells, start, rho, step, say)
-        if best is None or got[0].drive.length() < best[0].drive.length():
+        if best is None or _rank(got[0]) < _rank(best[0]):
             best = got
     assert best is not None
     drv, seen, before = best

@@ -80,8 +80,12 @@ def test_refitting_the_first_ring_of_a_square_pond_sees_the_edge_cells_it_missed
     missed3 = edge & ~seen3
     assert missed3.sum() < missed0.sum() and not (missed3 & ~corners).any()  # at most the corner cells are left
     assert len(fitted) == 1 and np.all(polyline.bend_radii(fitted[0]) >= 1.0)
-    # pulled in only near the corners: the ring is no more than 10 % longer
-    assert polyline.length(plain[0]) < polyline.length(fitted[0]) < 1.1 * polyline.length(plain[0])
+    # pulled in only near the corners: along the middle of the bottom side (x = 21 … 41, more than a reach
+    # plus the corner's missed cells away from them) both rings lie at y = 1.5 + 4.25 = 5.75
+    for ring in (plain[0], fitted[0]):
+        mid = ring[(np.abs(ring[:, 0] - 31.0) < 10.0) & (ring[:, 1] < 20.0)]
+        assert len(mid) and mid[:, 1] == pytest.approx(1.5 + reach, abs=1e-6)
+    assert polyline.length(fitted[0]) > polyline.length(plain[0])
 
 
 def test_a_candidate_drive_with_fewer_sharp_corners_is_kept_before_a_shorter_one():

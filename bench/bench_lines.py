@@ -55,6 +55,9 @@ def survey_of(case: str):
 
 
 def run_lines(case: str, overlap: float) -> dict:
+    import numpy as np
+
+    from lakecover_planner.core.lines import polyline
     from lakecover_planner.core.lines.dubins import shortest_length
     from lakecover_planner.core.lines.plan import min_turn_radius, plan_lines_path
     from lakecover_planner.core.lines.sweep import l_star, sweep_report
@@ -81,8 +84,8 @@ def run_lines(case: str, overlap: float) -> dict:
         'per_l_star': length / l_star(survey),
         'turning_share': drv.drive.turning_length / length,
         'min_turn_radius': min_turn_radius(xy),
-        'min_r_dubins': min_turn_radius(xy, drv.drive.arrays()[2]),
-        'sharp_corners': drv.drive.sharp_corners,
+        'sharp_corners': int(np.sum(polyline.bend_radii(xy) < o['turn_radius'] * (1 - 1e-6))),
+        'unreachable': int(drv.unreachable.sum()),
         'time_s': elapsed,
     }
 
@@ -197,7 +200,7 @@ def main() -> None:
     )
     head = (
         f'{"case":8} {"overlap":>7} {"cover%":>7} {"lines":>5} {"path/L*":>7} {"/floor":>6} {"turn%":>6} {"min R":>7} '
-        f'{"R Dub.":>7} '
+        f'{"unreach":>7} '
         f'{"sharp":>5} {"holid.":>6} {"bound":>6} '
         f'{"mower/L*":>8} {"(lines)":>7} {"lines h":>8} {"stations h":>10} {"ratio":>6} '
         f'{"time s":>6}'
@@ -218,7 +221,7 @@ def main() -> None:
             print(
                 f'{case:8} {overlap:7.1f} {100 * r["coverage"]:7.2f} {r["lines"]:5d} {r["per_l_star"]:7.3f} '
                 f'{r["per_l_star"] * (1 - overlap):6.3f} '
-                f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["min_r_dubins"]:7.3g} '
+                f'{100 * r["turning_share"]:6.1f} {r["min_turn_radius"]:7.3g} {r["unreachable"]:7d} '
                 f'{r["sharp_corners"]:5d} '
                 f'{r["holidays_before_repair"]:6d} {bound:6.3f} '
                 f'{m["per_l_star"]:8.3f} {m["lines_only_per_l_star"]:7.3f} '
@@ -231,7 +234,6 @@ def main() -> None:
                 'length against its overlap floor (<= 1.10)': r['per_l_star'] * (1 - overlap) <= 1.10,
                 f'1.10 L* within reach of these lines (bound {bound:.3f})': bound <= 1.10,
                 'turns': r['min_turn_radius'] >= o['turn_radius'] * (1 - 1e-6),
-                'turns away from sharp corners': r['min_r_dubins'] >= o['turn_radius'] * (1 - 1e-6),
             }
             verdicts.append(
                 f'{case} overlap {overlap}: ' + ', '.join(f'{k} {"met" if v else "NOT met"}' for k, v in met.items())
@@ -243,8 +245,9 @@ def main() -> None:
         'columns: path/L* ours; mower/L*: constant spacing 2 r_min (1 - overlap) driven with Dubins turns, '
         '(lines): its straight lines alone; lines h / stations h: boat time at 1.5 units/s '
         '(stations: adaptive tour + 10 s dwell each); ratio = lines / stations; min R: smallest radius through three '
-        'consecutive path samples, R Dub.: the same away from the sharp corners; sharp: corners where no Dubins piece '
-        'stayed on water; /floor: path / (L* / (1 - overlap)); bound: the kept lines as driven plus the least their '
+        'consecutive path samples; unreach: surveyed cells no drivable path reaches at the turning radius (left '
+        'unseen); sharp: path samples bending tighter than the turning radius (0 by construction); '
+        '/floor: path / (L* / (1 - overlap)); bound: the kept lines as driven plus the least their '
         "turns can cost (the shortest Dubins path from each line end to the next line's start in the order driven, "
         'no pull-back, water ignored), per L*: what this pattern costs with ideal turns and no holiday to repair; not '
         'a proof that no other pattern is shorter (fewer, longer lines turn less), but the turning radius forces it '

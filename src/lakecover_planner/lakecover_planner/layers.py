@@ -193,5 +193,5 @@ def lines_caption(plan: LinesPlan) -> str:
         f'shallows left out: {area_text(plan.survey.excluded_area, u)}',
     ]
     if plan.sharp_corners:
-        lines.append(f'{plan.sharp_corners:,} sharp corners bend tighter than the turn radius (straight legs on water)')
+        lines.append(f'{plan.sharp_corners:,} path samples bend tighter than the turn radius')
     return '\n'.join(lines)

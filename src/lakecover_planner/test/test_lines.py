@@ -145,8 +145,9 @@ def test_an_island_splits_the_area_and_no_line_or_turn_crosses_land_or_shallows(
     rep = plan.report()
     assert rep['path_length'] == pytest.approx(polyline.length(plan.path))
     assert rep['survey_time_s'] == pytest.approx(rep['path_length'] / 1.5)
-    # every bend of the path is at least the turning radius, except at the corners it counts as sharp
-    assert rep['min_turn_radius_away_from_sharp_corners'] >= 3.0 * (1 - 1e-6)
+    # every bend of the path is at least the turning radius: no sharp corner anywhere
+    assert rep['min_turn_radius'] >= 3.0 * (1 - 1e-6) and rep['sharp_corners'] == 0
+    assert rep['unreachable_at_turn_radius_cells'] == 0
     # the lines reported are the ones driven: the ends of each, and every vertex of one bent by a
     # nudge, are samples of the path (whose waypoints include every line end)
     from scipy.spatial import cKDTree
@@ -273,7 +274,7 @@ def test_constant_depth_rectangle_is_n_lines_and_n_minus_1_half_circles():
     assert parts['line'] == pytest.approx(4 * 59.0) and parts['turn'] == pytest.approx(3 * half)
     assert drv.drive.length() == pytest.approx(4 * 59.0 + 3 * half) == sum(parts.values())
     assert drv.drive.turning_length == pytest.approx(3 * math.pi * rho)  # on the arcs themselves
-    assert drv.drive.sharp_corners == 0
+    assert polyline.bend_radii(drv.drive.arrays()[0]).min() == pytest.approx(rho)  # the half circles
     assert sweep_report(survey, swept(survey, drv.drive.arrays()[0])).coverage == 1.0
 
 

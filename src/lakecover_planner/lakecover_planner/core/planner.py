@@ -376,16 +376,27 @@ def _lines_plan(
     """The lines mode (core/lines): the drivable covering path, georeferenced like the station tour."""
     drv, seen, before, step = plan_lines_path(opts, survey, start, say)
     coverage = sweep_report(survey, seen)
-    if coverage.unseen_cells:
-        warnings.append(f'{coverage.unseen_cells} surveyed cells are seen by no part of the path')
+    stuck = int(drv.unreachable.sum())
+    if stuck:
+        warnings.append(
+            f'{stuck} surveyed cells ({stuck * survey.bathy.cell_area:.4g} {_area_units(survey.bathy)}) are '
+            f'unreachable at turn radius {opts["turn_radius"]:g}: no path bending no tighter than that reaches a '
+            'point that sees them'
+        )
         warn(say, warnings[-1])
+    if coverage.unseen_cells > stuck:
+        warnings.append(f'{coverage.unseen_cells - stuck} surveyed cells are seen by no part of the path')
+        warn(say, warnings[-1])
+    for note in drv.notes:
+        warnings.append(note)
+        warn(say, note)
     xy, _, kind, waypoint = drv.drive.arrays()
     datum, map_route, route_lonlat = _georeference(survey.bathy, xy)
     d = drv.drive
     return LinesPlan(
         opts, survey, start, xy, kind, waypoint, d.lines, coverage, seen, before,
-        d.turning_length, d.sharp_corners, step, time.perf_counter() - t0, datum, map_route, route_lonlat,
-        navigable_grid(survey, datum), tuple(warnings),
+        d.turning_length, step, time.perf_counter() - t0, datum, map_route, route_lonlat,
+        navigable_grid(survey, datum), tuple(warnings), stuck,
     )  # fmt: skip
 
 

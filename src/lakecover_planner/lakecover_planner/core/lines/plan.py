@@ -31,7 +31,8 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import HEADINGS, SHARP, Drive, Driver, drive_lines, free_to_turn, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, free_to_turn, via_headings
+from lakecover_planner.core.passage import water_leg
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
 
@@ -56,14 +57,13 @@ class LinesPlan:
     survey: Survey
     start: tuple[float, float] | None
     path: NDArray[np.float64]  # N×2 grid units, every ``spacing``
-    kind: NDArray[np.int8]  # tour.LINE on a survey line, TURN on a Dubins connection, SHARP on a straight leg
+    kind: NDArray[np.int8]  # tour.LINE on a survey line, TURN on a connection
     waypoint: NDArray[np.bool_]  # line ends and points along the turns (for the WPL mission)
     lines: list[NDArray[np.float64]]  # survey lines as driven (polylines)
     coverage: SweepReport
     seen: NDArray[np.bool_]
     holidays_before_repair: list[Holiday]
     turning_length: float
-    sharp_corners: int
     spacing: float
     planning_time_s: float
     datum: Datum | None
@@ -71,6 +71,13 @@ class LinesPlan:
     route_lonlat: NDArray[np.float64] | None
     navigable: WaterGrid
     warnings: tuple[str, ...] = ()  # what a surveyor must know before trusting the plan (planner.warnings)
+    unreachable_at_turn_radius: int = 0  # surveyed cells unseen because no drivable path reaches a point seeing them
+
+    @property
+    def sharp_corners(self) -> int:
+        """Path samples where it bends tighter than the turning radius: 0 by construction (every
+        connection is Dubins pieces or arcs of that radius, checked on water), counted to show it."""
+        return int(np.sum(polyline.bend_radii(self.path) < self.options['turn_radius'] * (1 - 1e-6)))
 
     @property
     def length(self) -> float:
@@ -107,9 +114,9 @@ class LinesPlan:
             f'{rep["units"]} ({rep["path_per_l_star"]:.3f} L*), turning {100 * rep["turning_share"]:.1f} %'
         )
 
-    def min_turn_radius(self, away_from_sharp_corners: bool = False) -> float:
+    def min_turn_radius(self) -> float:
         """Smallest radius of the circle through three consecutive path samples (inf if straight)."""
-        return min_turn_radius(self.path, self.kind if away_from_sharp_corners else None)
+        return min_turn_radius(self.path)
 
     def report(self) -> dict[str, Any]:
         o = self.options
@@ -134,8 +141,8 @@ class LinesPlan:
             'path_per_l_star': length / self.coverage.l_star,
             'turning_share': self.turning_length / length if length else 0.0,
             'min_turn_radius': self.min_turn_radius(),
-            'min_turn_radius_away_from_sharp_corners': self.min_turn_radius(away_from_sharp_corners=True),
             'sharp_corners': self.sharp_corners,
+            'unreachable_at_turn_radius_cells': self.unreachable_at_turn_radius,
             'path_spacing': self.spacing,
             'closed': bool(o['closed']),
             'speed': o['speed'],
@@ -146,14 +153,9 @@ class LinesPlan:
         }
 
 
-def min_turn_radius(path: NDArray[np.float64], kind: NDArray[np.int8] | None = None) -> float:
-    """Smallest radius of the circle through three consecutive path samples (inf on a straight
-    path); with ``kind``, leaving out the straight legs with sharp corners and their corners."""
+def min_turn_radius(path: NDArray[np.float64]) -> float:
+    """Smallest radius of the circle through three consecutive path samples (inf on a straight path)."""
     r = polyline.bend_radii(path)
-    if kind is not None and len(r):
-        sharp = kind == SHARP
-        sharp[:-1] |= sharp[1:]  # the corner where a sharp leg begins
-        r = r[~(sharp[:-2] | sharp[1:-1] | sharp[2:])]
     return float(r.min()) if len(r) else math.inf
 
 
@@ -249,11 +251,16 @@ def _drive_and_repair(
     best: tuple[Driver, NDArray[np.bool_]] | None = None
     for got, got_seen in tries:
         got_seen = _repair_runs(survey, got, got_seen, say)
-        if best is None or got.drive.length() < best[0].drive.length():
+        if best is None or _cost(got) < _cost(best[0]):
             best = (got, got_seen)
     assert best is not None
     drv, seen = best
     return drv, seen, before
+
+
+def _cost(drv: Driver) -> tuple[int, float]:
+    """What ranks candidate drives: first the cells they leave unreachable, then their length."""
+    return int(drv.unreachable.sum()), drv.drive.length()
 
 
 def _nudged(
@@ -290,10 +297,12 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
     """Repair runs from the end of the drive to the holidays it left (``REPAIR_ROUNDS`` rounds):
     to each repair point, or a point near it that sees the same unseen cells (:func:`repair_spots`),
     by the shortest Dubins piece on water that leaves the boat free to turn, else along the
-    water path to the first of the nearest spots reached without a sharp corner; returns the
-    cells seen after them."""
+    water path to the first of the nearest spots reached (:func:`_smoothest_run`); a point no
+    drivable path reaches is left out, and the cells it was to see are the drive's
+    ``unreachable`` ones. Returns the cells seen after them."""
+    given_up = np.zeros_like(seen)
     for _ in range(REPAIR_ROUNDS):
-        pts = repair_points(survey, seen)
+        pts = repair_points(survey, seen | given_up)
         if len(pts) == 0:
             break
         say(f'{len(holidays(survey, seen))} holidays: {len(pts)} repair points')
@@ -301,15 +310,25 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
         drv.part = 'repair'
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
-            spots = repair_spots(survey, drv, p, seen)
+            spots = repair_spots(survey, drv, p, seen | given_up)
             got = _arrival(drv, spots)
             if got is not None:
                 drv.add_turn(*got)
                 continue
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            drv.drive = _smoothest_run(drv, spots[:FALLBACK_SPOTS] or [p], nxt)
+            if not _smoothest_run(drv, spots[:FALLBACK_SPOTS] or [p], nxt):
+                given_up |= _unseen_near(survey, p, seen)
         seen = swept(survey, drv.drive.arrays()[0])
+    drv.unreachable = given_up & ~seen
+    if drv.unreachable.any():
+        say(f'{int(drv.unreachable.sum())} unseen cells no drivable path reaches at turn radius {drv.radius:g}')
     return seen
+
+
+def _unseen_near(survey: Survey, p: NDArray[np.float64], seen: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The surveyed cells not in ``seen`` that a pass over P sees (within their footprints)."""
+    xy = survey.bathy.centres(*np.indices(seen.shape).reshape(2, -1)).reshape(*seen.shape, 2)
+    return survey.surveyed & ~seen & (np.hypot(xy[..., 0] - p[0], xy[..., 1] - p[1]) <= np.nan_to_num(survey.radius))
 
 
 def repair_spots(
@@ -354,19 +373,18 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
     return next((piece for piece in got if free_to_turn(drv, piece[0][-1])), got[0])
 
 
-def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> Drive:
-    """The drive on to the first of ``spots`` it reaches along the water path without a sharp
-    corner (else on to the first of them), heading on toward ``nxt``."""
-    start = drv.drive
-    first: Drive | None = None
-    for q in spots:
-        drv.drive = start.copy()
-        drv.go_to(np.array([q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])]), free_heading=True)
-        if drv.drive.sharp_corners == start.sharp_corners:
-            return drv.drive
-        first = first or drv.drive
-    assert first is not None
-    return first
+def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> bool:
+    """Drive on to the first of ``spots`` it reaches along the water path with Dubins pieces,
+    heading on toward ``nxt``, else to the one a curvature-constrained search reaches (any
+    heading, free to turn there); False, with the drive as it was, if none is reached."""
+    goals = np.array([[q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])] for q in spots])
+    if any(drv.go_to(q, free_heading=True, search=False) for q in goals):
+        return True
+    here = drv.drive.pose()
+    found = drv.curve(here, goals, free=True, via=water_leg(drv.survey, drv.nav, here[:2], goals[0, :2]))
+    if found is not None:
+        drv.add_turn(found.poses, found.turning_length)
+    return found is not None
 
 
 def repairs_on_the_way(
@@ -407,11 +425,11 @@ def plan_lines_path(
     best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None
     for cells in line_patterns(survey, opts['overlap'], rho, start, step, say):
         got = _drive_and_repair(survey, cells, start, rho, step, say)
-        if best is None or got[0].drive.length() < best[0].drive.length():
+        if best is None or _cost(got[0]) < _cost(best[0]):
             best = got
     assert best is not None
     drv, seen, before = best
     say(f'kept the pattern with {len(drv.drive.lines)} lines: path {drv.drive.length():.6g}')
     if opts['closed'] and start is not None:
-        drv.go_to(np.array([start[0], start[1], drv.drive.pose()[2]]))
+        drv.go_home(start)
     return drv, seen, before, step

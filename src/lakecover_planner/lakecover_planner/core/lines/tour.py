@@ -8,7 +8,9 @@ stays on navigable water, trying every Dubins word, not just the shortest, so a 
 the other way round (a pull-back costs ``TRIM_COST`` of the line it drops rather than saving
 it: the end it leaves unseen costs a nudge or a repair run); failing all of them the boat
 follows the shortest water path (passage), with Dubins pieces between its pass points where
-they stay on water and straight legs, whose corners are counted as sharp, where not.
+they stay on water, and where one does not, a curvature-constrained search (:mod:`.curvepath`)
+from the pulled-back ends finds the way. A line no drivable path reaches is left out (its
+cells go to repair runs), so no bend of the path is ever tighter than the turning radius.
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ from numpy.typing import NDArray
 
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.curvepath import CurvePath, search
 from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
@@ -30,13 +33,14 @@ from lakecover_planner.core.survey import Survey
 
 TRIMS = (0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0)  # line-end pull-backs tried for a turn, in turning radii
 TRIM_COST = 0.1  # a turn's cost counts this share of the line its pull-backs drop (their ends need repair)
-LINE, TURN, SHARP = 0, 1, 2  # sample kinds: on a line, on a Dubins connection, on a straight leg with sharp corners
+LINE, TURN = 0, 1  # sample kinds: on a survey line, on a connection (Dubins pieces, arcs of the turning radius)
 # parts of the path, by what they are for: straight survey lines, shore rings, turns from one line
 # onto the next, transits (from the start, between cells, wherever a turn had to follow the water
 # path), repair runs to holidays and detours spliced in toward them (see detour), the length nudges add (see nudge)
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
 CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
+ESCAPE_EXPANSIONS = 300  # search budget for a way from a line end to where the boat can turn (see can_leave)
 
 
 @dataclass
@@ -49,7 +53,6 @@ class Drive:
     kind: list[NDArray[np.int8]] = field(default_factory=list)
     waypoint: list[NDArray[np.bool_]] = field(default_factory=list)
     turning_length: float = 0.0  # on the turning circles
-    sharp_corners: int = 0  # corners where no Dubins piece stayed on water
     lines: list[NDArray[np.float64]] = field(default_factory=list)  # survey lines as driven (polylines)
     parts: dict[str, float] = field(default_factory=dict)  # path length by part (see PARTS)
 
@@ -121,7 +124,6 @@ class Drive:
             list(self.kind),
             list(self.waypoint),
             self.turning_length,
-            self.sharp_corners,
             list(self.lines),
             dict(self.parts),
         )
@@ -149,6 +151,8 @@ class Driver:
         self.drive = Drive(step)
         self.part = 'transit'  # what go_to's connections count as (see PARTS)
         self.joins: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []  # (line end, next start) of each turn
+        self.unreachable = np.zeros(survey.surveyed.shape, dtype=bool)  # unseen cells no drivable path reaches
+        self.notes: list[str] = []  # what the drive could not do at this turning radius (for the plan's warnings)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -179,29 +183,56 @@ class Driver:
         self.drive.add(poses, kind, wp, part or self.part)
         self.drive.turning_length += turning
 
-    def go_to(self, q: NDArray[np.float64], free_heading: bool = False) -> None:
+    def go_to(self, q: NDArray[np.float64], free_heading: bool = False, search: bool = True) -> bool:
         """From the current pose to pose Q: a Dubins curve if it stays on water, else along the
         water path, with Dubins pieces between its pass points (each passed in whichever of
-        ``HEADINGS`` directions gives the shortest piece on water) and straight legs where none
-        stays on water. With ``free_heading`` Q's heading is free too."""
+        ``HEADINGS`` directions gives the shortest piece on water); where none stays on water,
+        with ``search``, the rest of the way is searched for (:meth:`curve`, from the last pass
+        point reached, else from the pose it set out from). With ``free_heading`` Q's heading is
+        free too. False, with the drive as it was, if no drivable path was found."""
         got = self.reach(q, free_heading)
         if got is not None:
             self.add_turn(*got)
-            return
+            return True
         a, b = self.drive.pose()[:2], q[:2]
         pts = [a] if leg_is_clear(self.survey, self.nav, a, b) else [a, *water_leg(self.survey, self.nav, a, b)]
         pts.append(b)
+        before = self.drive.copy()
         for i in range(1, len(pts)):
             last = i == len(pts) - 1
-            m, n = pts[i - 1], pts[i] if last else pts[i + 1]
+            n = pts[i] if last else pts[i + 1]
             yaw = q[2] if last else math.atan2(n[1] - pts[i][1], n[0] - pts[i][0])
-            target = np.array([*pts[i], yaw])
-            got = self.reach(target, free_heading or not last)
-            if got is None:
-                self.drive.sharp_corners += 1
-                self.add_turn(self.straight(np.array([*m, self.drive.pose()[2]]), target), 0.0, SHARP)
-            else:
+            got = self.reach(np.array([*pts[i], yaw]), free_heading or not last)
+            if got is not None:
                 self.add_turn(*got)
+                continue
+            found = self.curve(self.drive.pose(), q, free_heading, np.array(pts[i - 1 :])) if search else None
+            if found is None and i > 1 and search:
+                self.drive = before.copy()
+                found = self.curve(self.drive.pose(), q, free_heading, np.array(pts))
+            if found is None:
+                self.drive = before
+                return False
+            self.add_turn(found.poses, found.turning_length)
+            return True
+        return True
+
+    def curve(
+        self,
+        starts: NDArray[np.float64],
+        goals: NDArray[np.float64],
+        free: bool = False,
+        via: NDArray[np.float64] | None = None,
+        start_costs: NDArray[np.float64] | None = None,
+        goal_costs: NDArray[np.float64] | None = None,
+    ) -> CurvePath | None:
+        """A path of bends ≥ the turning radius on water from one of the poses ``starts`` to one of
+        ``goals`` (:func:`.curvepath.search`; a free-heading goal is reached free to turn), or None."""
+        found = search(
+            self.survey, self.nav, starts, goals, self.radius, self.drive.step, free=free,
+            start_costs=start_costs, goal_costs=goal_costs, arrive=lambda pose: free_to_turn(self, pose), via=via,
+        )  # fmt: skip
+        return found if found is not None and self.clear(found.poses) else None
 
     def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
         """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
@@ -217,6 +248,17 @@ class Driver:
             return None
         got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
         return next((piece for piece in got if free_to_turn(self, piece[0][-1])), got[0]) if free else got[0]
+
+    def go_home(self, home: tuple[float, float]) -> bool:
+        """Back to ``home`` facing as the boat does now, else in any heading; False (and a note) if
+        no drivable path reaches it."""
+        q = np.array([home[0], home[1], self.drive.pose()[2]])
+        if self.go_to(q) or self.go_to(q, free_heading=True):
+            return True
+        self.notes.append(
+            f'the path does not return to the start: no path bending no tighter than {self.radius:g} reaches it'
+        )
+        return False
 
     def add_line(self, poly: NDArray[np.float64]) -> None:
         """Drive a survey line (a polyline): waypoints at its ends, and along it if it bends."""
@@ -242,6 +284,27 @@ def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
         if drv.clear(ring):
             return True
     return False
+
+
+def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:
+    """Whether from one of the poses (K×3: a line end, pulled back) a path of bends ≥ the turning
+    radius on water reaches a pose free to turn (:func:`free_to_turn`: then it can go on anywhere)."""
+    if any(free_to_turn(drv, p) for p in poses):
+        return True
+    return search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
+                  stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+
+
+def _drivable(drv: Driver, poly: NDArray[np.float64]) -> bool:
+    """Whether the boat can leave the line at both ends (pulled back as a turn may pull them,
+    :data:`TRIMS`): driven to an end it cannot leave, it could not go on, and arriving at one it
+    cannot leave backwards it could not have come from anywhere. A line that fails is left out
+    (its cells go to repair runs)."""
+    if not _moves(poly):
+        return True
+    ends, _ = _trimmed(poly, drv.radius, at_end=True)
+    starts, _ = _trimmed(poly[::-1], drv.radius, at_end=True)
+    return all(can_leave(drv, np.array([_end_pose(e) for e in side])) for side in (ends, starts))
 
 
 def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:
@@ -276,7 +339,7 @@ def drive_lines(
         r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))
         nav[r[0], c[0]] = True  # the dock's own cell
     drv.nav = nav
-    lines = [ln for c in cells for ln in c.lines]
+    lines = [ln for c in cells for ln in c.lines if _drivable(drv, ln.polyline())]
     ends = np.array([[ln.a, ln.b] for ln in lines], dtype=np.float64).reshape(-1, 2, 2)
     outward = np.array([[_unit(_end_pose(ln.polyline()[::-1])[2]), _unit(_end_pose(ln.polyline())[2])] for ln in lines])
     pending: NDArray[np.float64] | None = None  # the line being driven, not yet joined to the next
@@ -287,7 +350,10 @@ def drive_lines(
                 here = np.asarray(start, dtype=np.float64)
                 first = np.array([*here, math.atan2(line[0, 1] - here[1], line[0, 0] - here[0])])
                 drv.drive.add(first[None, :], TURN, np.array([True]), 'transit')
-                drv.go_to(_start_pose(line))
+                got = _enter(drv, line)
+                if got is None:  # no drivable path reaches it: the next line is tried first
+                    continue
+                line = got
             pending = line
         else:
             here = None if via is None else via.get(len(drv.joins))
@@ -300,8 +366,7 @@ def drive_lines(
         return drv
     drv.add_line(pending)
     if closed and start is not None:
-        home = np.asarray(start, dtype=np.float64)
-        drv.go_to(np.array([*home, drv.drive.pose()[2]]))
+        drv.go_home(start)
     return drv
 
 
@@ -350,9 +415,55 @@ def _join(
         drv.add_line(end)
         drv.add_turn(*got, part='turn')
         return begin
+    before = drv.drive.copy()
     drv.add_line(pending)
-    drv.go_to(_start_pose(nxt))
-    return nxt
+    if drv.go_to(_start_pose(nxt), search=False):
+        return nxt
+    drv.drive = before
+    ends, end_costs = _trimmed(pending, drv.radius, at_end=True)
+    begins, begin_costs = _trimmed(nxt, drv.radius, at_end=False)
+    found = drv.curve(
+        np.array([_end_pose(e) for e in ends]), np.array([_start_pose(b) for b in begins]),
+        start_costs=end_costs, goal_costs=begin_costs,
+    )  # fmt: skip
+    if found is None:  # no drivable path from this line onto the next: one of them is left out, its cells go to repair
+        if not drv.drive.xy:
+            return nxt
+        got = _enter(drv, nxt)  # from where the boat is now, the start of this line (a dead end, maybe)
+        return pending if got is None else got
+    drv.add_line(ends[found.start])
+    drv.add_turn(found.poses, found.turning_length)
+    return begins[found.goal]
+
+
+def _enter(drv: Driver, line: NDArray[np.float64]) -> NDArray[np.float64] | None:
+    """Drive from the current pose onto the line's start (pulled back as a turn's may be, where
+    the start itself cannot be reached); the line as it will be driven, or None (left as it was)
+    where no drivable path reaches it."""
+    if drv.go_to(_start_pose(line), search=False):
+        return line
+    begins, costs = _trimmed(line, drv.radius, at_end=False)
+    found = drv.curve(drv.drive.pose(), np.array([_start_pose(b) for b in begins]), goal_costs=costs)
+    if found is None:
+        return None
+    drv.add_turn(found.poses, found.turning_length)
+    return begins[found.goal]
+
+
+def _trimmed(
+    poly: NDArray[np.float64], radius: float, at_end: bool
+) -> tuple[list[NDArray[np.float64]], NDArray[np.float64]]:
+    """The polyline with its end (or start) pulled back by each of ``TRIMS`` turning radii that
+    leaves half of it, and what each pull-back costs a turn (``TRIM_COST`` of the length dropped)."""
+    total = polyline.length(poly)
+    out, costs = [], []
+    for trim in TRIMS:
+        t = trim * radius
+        if t > 0 and 2 * t > total:
+            break
+        out.append(poly if t == 0 else polyline.cut(poly, 0.0, t) if at_end else polyline.cut(poly, t, 0.0))
+        costs.append(TRIM_COST * t)
+    return out, np.array(costs)
 
 
 def _turn_via(

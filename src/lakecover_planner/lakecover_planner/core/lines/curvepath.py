@@ -35,10 +35,11 @@ from lakecover_planner.core.passage import SAMPLES_PER_CELL
 from lakecover_planner.core.survey import Survey
 
 ARC_BINS = 16  # a primitive turns 2π/ARC_BINS (22.5°); headings are merged in bins that wide
-EXPANSIONS = 6000  # nodes expanded at most per search (the time budget)
+EXPANSIONS = 1000  # nodes expanded at most per search (the time budget; the paths found on test ponds took 1–40)
 SHOT_REACH = 6.0  # Dubins shots to the goals are tried from nodes this many ρ or less from one ...
 SHOT_EVERY = 8  # ... that come nearer a goal than any shot from before, or after this many expansions without one
-SHOT_WORDS = 2  # ... the shortest this many words to each goal pose
+SHOT_WORDS = 2  # ... the shortest this many words to each goal pose, of which ...
+SHOT_CHECKS = 4  # ... the cheapest this many are checked on water
 FREE_HEADINGS = 8  # a goal whose heading is free is tried in this many directions (and the one from the node)
 MARGIN_RADII = 4.0  # the search window reaches this many ρ (and two cells) beyond the starts, goals and ``via``
 
@@ -272,7 +273,7 @@ def _shot(
         for yaw in yaws:
             for path in all_paths(tuple(p), (float(goals[i, 0]), float(goals[i, 1]), yaw), radius)[:SHOT_WORDS]:
                 cands.append((path.length + float(g_cost[i]), int(i), path))
-    for _, i, path in sorted(cands, key=lambda c: c[0]):
+    for _, i, path in sorted(cands, key=lambda c: c[0])[:SHOT_CHECKS]:
         sampled = path.sample(step)
         if clear(sampled) and (not free or arrive is None or arrive(sampled[-1])):
             return sampled, path.turning_length, i

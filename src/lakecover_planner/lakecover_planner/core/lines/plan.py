@@ -31,7 +31,7 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, free_to_turn, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, leaving, via_headings
 from lakecover_planner.core.passage import water_leg
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
@@ -358,8 +358,8 @@ def repair_spots(
 
 def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], float] | None:
     """The shortest Dubins piece on water from the drive's pose to one of ``spots`` (in any of
-    ``HEADINGS`` directions) that leaves the boat free to turn (:func:`free_to_turn`), else the
-    shortest one; None if none stays on water."""
+    ``HEADINGS`` directions) that leaves the boat free to turn (:func:`.tour.free_to_turn`), else one
+    from whose end it can get to where it can (:func:`.tour.leaving`); None if there is none."""
     here = drv.drive.pose()
     got = [
         piece
@@ -370,7 +370,7 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
     if not got:
         return None
     got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
-    return next((piece for piece in got if free_to_turn(drv, piece[0][-1])), got[0])
+    return leaving(drv, got)
 
 
 def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> bool:

@@ -40,7 +40,8 @@ LINE, TURN = 0, 1  # sample kinds: on a survey line, on a connection (Dubins pie
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')
 HEADINGS = 8  # directions tried where the heading at a point is free
 CIRCLE_SAMPLES = 32  # a turning circle is checked on water as a polygon of this many sides
-ESCAPE_EXPANSIONS = 300  # search budget for a way from a line end to where the boat can turn (see can_leave)
+ESCAPE_EXPANSIONS = 150  # search budget for a way from a line end to where the boat can turn (see can_leave)
+LEAVE_TRIES = 2  # arrivals not free to turn that are searched for a way on (see leaving)
 
 
 @dataclass
@@ -236,8 +237,8 @@ class Driver:
 
     def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
         """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
-        ``HEADINGS`` directions, the shortest that leaves the boat free to turn (:func:`free_to_turn`:
-        a pass point at the shore reached facing the land is a dead end), else the shortest."""
+        ``HEADINGS`` directions, the one :func:`leaving` picks (a pass point at the shore reached
+        facing the land is a dead end)."""
         p = self.drive.pose()
         got = [
             piece
@@ -247,7 +248,7 @@ class Driver:
         if not got:
             return None
         got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
-        return next((piece for piece in got if free_to_turn(self, piece[0][-1])), got[0]) if free else got[0]
+        return leaving(self, got) if free else got[0]
 
     def go_home(self, home: tuple[float, float]) -> bool:
         """Back to ``home`` facing as the boat does now, else in any heading; False (and a note) if
@@ -284,6 +285,17 @@ def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
         if drv.clear(ring):
             return True
     return False
+
+
+def leaving(
+    drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]
+) -> tuple[NDArray[np.float64], float] | None:
+    """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
+    of the ``LEAVE_TRIES`` shortest from whose end it can get to where it is (:func:`can_leave`), else None."""
+    free = next((piece for piece in pieces if free_to_turn(drv, piece[0][-1])), None)
+    if free is not None:
+        return free
+    return next((piece for piece in pieces[:LEAVE_TRIES] if can_leave(drv, piece[0][-1:])), None)
 
 
 def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:

@@ -1,0 +1,114 @@
+"""Curvature-constrained connections (core/lines/curvepath.py) and the lines plan that uses them:
+no bend tighter than the turning radius anywhere, and what no drivable path reaches reported."""
+
+import math
+
+import numpy as np
+import pytest
+
+from lakecover_planner.core.bathymetry import Bathymetry
+from lakecover_planner.core.lines import polyline
+from lakecover_planner.core.lines.curvepath import search
+from lakecover_planner.core.lines.dubins import all_paths
+from lakecover_planner.core.lines.tour import Driver, chords_on_water, free_to_turn
+from lakecover_planner.core.planner import make_plan
+from lakecover_planner.core.survey import make_survey
+
+
+def _walled_pond():
+    """60 m × 60 m of 5 m water (1 m cells, cell edges on whole metres) with a land wall x 28..32, y 20..40."""
+    depth = np.full((60, 60), 5.0)
+    depth[20:40, 28:32] = np.nan  # rows 20..39 are y 40..20 (row r spans y 59 - r .. 60 - r)
+    return make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'walled'), half_angle_deg=45.0)
+
+
+def test_search_goes_round_a_wall_that_every_dubins_word_crosses():
+    survey = _walled_pond()
+    nav = survey.station_water
+    rho, step = 3.0, 0.75
+    start, goal = (10.0, 30.0, 0.0), (50.0, 30.0, 0.0)  # facing each other's way across the wall
+    # every Dubins word from start to goal (straight, S-bends: d = 40 > 4ρ, so no RLR/LRL) leaves the water
+    words = all_paths(start, goal, rho)
+    assert {p.word for p in words} == {'LSL', 'RSR', 'LSR', 'RSL'}
+    assert not any(chords_on_water(survey, nav, p.sample(step)[:, :2]).all() for p in words)
+    found = search(survey, nav, np.array([start]), np.array([goal]), rho, step)
+    assert found is not None and found.start == 0 and found.goal == 0
+    poses = found.poses
+    assert poses[0] == pytest.approx(start)
+    assert poses[-1, :2] == pytest.approx(goal[:2]) and math.cos(poses[-1, 2]) == pytest.approx(1.0)
+    assert chords_on_water(survey, nav, poses[:, :2]).all()  # as published: every chord on water
+    assert polyline.bend_radii(poses[:, :2]).min() >= rho * (1 - 1e-6)
+    assert np.all(np.hypot(*np.diff(poses[:, :2], axis=0).T) <= step + 1e-9)
+    length = polyline.length(poses[:, :2])
+    # it passes the wall's end (y ≥ 40 or ≤ 20 over x 28..32): at least 2·|(10, 30) → (28, 40)| + 4 long;
+    # and a path by hand, L90 · 5 north · R90 · 28 east at y = 41 · R90 · 5 south · L90, is 2πρ + 38 long
+    assert 2 * math.hypot(18.0, 10.0) + 4.0 < length <= 1.1 * (2 * math.pi * rho + 38.0)
+    # the length on the turning circles is ρ times the heading turned through
+    turned = np.sum(np.abs(np.diff(np.unwrap(poses[:, 2]))))
+    assert found.turning_length == pytest.approx(rho * turned, rel=1e-6)
+
+
+def test_search_gives_up_on_a_goal_inside_a_basin_narrower_than_the_turning_circle():
+    depth = np.full((60, 60), 5.0)
+    depth[:30, :] = np.nan
+    depth[:30, 28:32] = 5.0  # a pocket 4 m wide (< 2ρ = 6) and 30 m long, open to the south (y 30)
+    survey = make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'pocket'), half_angle_deg=45.0)
+    nav = survey.station_water
+    # into the pocket, facing its end: a straight Dubins piece gets there, but no turn fits after it
+    start, goal = np.array([[30.0, 10.0, math.pi / 2]]), np.array([[30.0, 50.0, 0.0]])
+    straight_in = all_paths(tuple(start[0]), (30.0, 50.0, math.pi / 2), 3.0)[0]
+    assert straight_in.word in ('LSL', 'RSR') and chords_on_water(survey, nav, straight_in.sample(0.75)[:, :2]).all()
+    assert search(survey, nav, start, goal, 3.0, 0.75) is None  # heading east at the point: never on water
+    drv = Driver(survey, 3.0, 0.75)
+    assert search(survey, nav, start, goal, 3.0, 0.75, free=True, arrive=lambda p: free_to_turn(drv, p)) is None
+
+
+def test_the_lines_pond_is_driven_with_no_bend_tighter_than_the_turning_radius(tmp_path):
+    """The lines pond of test_maps_and_interrupts (ρ = 3 m on 2 m cells, an island 1 m from
+    line ends, shallow shelves): its first line's start and the lines the island cuts have no Dubins
+    piece on water onto them (it had 3 sharp corners); now every bend is ≥ ρ and every surveyed cell is seen."""
+    d = np.full((30, 40), 4.0)  # 4 m deep: r = 4 m at θ = 45°
+    d[0, :] = d[12:16, 18:22] = -1.0  # land along the top, an island
+    d[1:, 39], d[1:, 0] = 3.0, 1.0  # shelves shallower than the nav depth 3.5 m: seen from deeper water, and not
+    np.save(tmp_path / 'pond.npy', d)
+    plan = make_plan(
+        {'bathymetry': str(tmp_path / 'pond.npy'), 'cell_size': 2.0, 'nodata': '-1', 'start_x': 10.0,
+         'start_y': 10.0, 'half_angle_deg': 45.0, 'nav_depth': 3.5, 'mode': 'lines', 'turn_radius': 3.0}
+    )  # fmt: skip
+    rep = plan.report()
+    assert rep['sharp_corners'] == 0 and rep['min_turn_radius'] >= 3.0 * (1 - 1e-6)
+    assert polyline.bend_radii(plan.path).min() >= 3.0 * (1 - 1e-6)
+    assert rep['coverage'] == 1.0 and rep['unreachable_at_turn_radius_cells'] == 0
+    assert chords_on_water(plan.survey, plan.survey.station_water, plan.path).all()
+    assert not any('unreachable at turn radius' in w for w in plan.warnings)
+
+
+def test_a_pocket_narrower_than_the_turning_circle_is_reported_unreachable_not_driven_with_a_corner(tmp_path):
+    """A 4 m wide, 10 m deep pocket off a 40 m × 20 m pond, ρ = 3 m, footprint radius 2 m
+    (2 m deep, θ = 45°). A path with bends ≥ ρ that enters a strip narrower than 2ρ and comes out
+    again reaches at most ρ(1 − cos asin(w/2ρ)) = 0.76 m into it (its turns out to either side
+    each use at most w/2 across), so it sees at most 2.76 m in: the 28 cells 3.5–9.5 m in (rows
+    0–6) are unreachable; all the rest of the pond is seen."""
+    d = np.full((30, 40), 2.0)
+    d[:10, :] = np.nan
+    d[:10, 18:22] = 2.0  # the pocket: x 18..22, y 20..30 (row r spans y 29 - r .. 30 - r)
+    np.save(tmp_path / 'pocket.npy', d)
+    plan = make_plan(
+        {'bathymetry': str(tmp_path / 'pocket.npy'), 'nodata': 'nan', 'start_x': 10.0, 'start_y': 10.0,
+         'half_angle_deg': 45.0, 'mode': 'lines', 'turn_radius': 3.0}
+    )  # fmt: skip
+    rep = plan.report()
+    unseen = plan.survey.surveyed & ~plan.seen
+    pocket = np.zeros(d.shape, dtype=bool)
+    pocket[:10, 18:22] = True
+    deep = np.zeros(d.shape, dtype=bool)
+    deep[:7, 18:22] = True
+    assert deep.sum() == 28
+    assert np.all(unseen[deep]) and not np.any(unseen & ~pocket)  # the deep pocket unseen, everything else seen
+    assert rep['unreachable_at_turn_radius_cells'] == rep['unseen_cells'] == int(unseen.sum())
+    assert 28 <= rep['unseen_cells'] <= 40
+    assert rep['sharp_corners'] == 0 and rep['min_turn_radius'] >= 3.0 * (1 - 1e-6)
+    assert chords_on_water(plan.survey, plan.survey.station_water, plan.path).all()
+    n = rep['unseen_cells']
+    assert f'{n} surveyed cells ({n} m²) are unreachable at turn radius 3: ' in ' | '.join(plan.warnings)
+    assert not any('seen by no part of the path' in w for w in plan.warnings)

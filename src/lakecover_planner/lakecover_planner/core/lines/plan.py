@@ -359,7 +359,7 @@ def repair_spots(
 def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.float64], float] | None:
     """The shortest Dubins piece on water from the drive's pose to one of ``spots`` (in any of
     ``HEADINGS`` directions) that leaves the boat free to turn (:func:`.tour.free_to_turn`), else one
-    from whose end it can get to where it can (:func:`.tour.leaving`); None if there is none."""
+    from whose end it can get to such a pose (:func:`.tour.leaving`); None if there is none."""
     here = drv.drive.pose()
     got = [
         piece

@@ -287,11 +287,9 @@ def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
     return False
 
 
-def leaving(
-    drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]
-) -> tuple[NDArray[np.float64], float] | None:
+def leaving(drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]) -> tuple[NDArray[np.float64], float] | None:
     """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
-    of the ``LEAVE_TRIES`` shortest from whose end it can get to where it is (:func:`can_leave`), else None."""
+    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None."""
     free = next((piece for piece in pieces if free_to_turn(drv, piece[0][-1])), None)
     if free is not None:
         return free

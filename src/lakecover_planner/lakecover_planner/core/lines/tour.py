@@ -312,9 +312,12 @@ def _drivable(drv: Driver, poly: NDArray[np.float64]) -> bool:
     (its cells go to repair runs)."""
     if not _moves(poly):
         return True
-    ends, _ = _trimmed(poly, drv.radius, at_end=True)
-    starts, _ = _trimmed(poly[::-1], drv.radius, at_end=True)
-    return all(can_leave(drv, np.array([_end_pose(e) for e in side])) for side in (ends, starts))
+    for way in (poly, poly[::-1]):
+        if not free_to_turn(drv, _end_pose(way)):  # else every pull-back of the end is tried (costlier)
+            ends, _ = _trimmed(way, drv.radius, at_end=True)
+            if not can_leave(drv, np.array([_end_pose(e) for e in ends])):
+                return False
+    return True
 
 
 def chords_on_water(survey: Survey, nav: NDArray[np.bool_], pts: NDArray[np.float64]) -> NDArray[np.bool_]:

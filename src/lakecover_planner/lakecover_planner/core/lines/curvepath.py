@@ -157,12 +157,13 @@ def search(
     stop: Callable[[NDArray[np.float64]], bool] | None = None,
     budget: int = EXPANSIONS,
 ) -> CurvePath | None:
-    """The path of least length + costs found from one of the ``starts`` (S×3 poses) to one of
-    the ``goals`` (G×3 poses; with ``free`` any heading at their points) on ``nav`` water with
-    every bend ≥ ``radius``; ``arrive`` (if given) must hold for the pose it ends on, for a free
-    goal (e.g. that the boat can turn there); ``via``: points (e.g. a water path) the window
-    is to hold too; with ``stop`` (and no goals) the path ends on the first pose expanded for
-    which it holds (goal −1). None if nothing is found within ``budget`` expansions."""
+    """A short path (the first the search finds; length + costs, not always the least) from one of
+    the ``starts`` (S×3 poses) to one of the ``goals`` (G×3 poses; with ``free`` any heading at
+    their points) on ``nav`` water with every bend ≥ ``radius``; ``arrive`` (if given) must hold
+    for the pose it ends on, for a free goal (e.g. that the boat can turn there); ``via``: points
+    (e.g. a water path) the window is to hold too; with ``stop`` (and no goals) the path ends on
+    the first pose expanded for which it holds (goal −1). None if nothing is found within
+    ``budget`` expansions."""
     starts = np.atleast_2d(np.asarray(starts, dtype=np.float64))
     goals = np.atleast_2d(np.asarray(goals, dtype=np.float64))
     s_cost = np.zeros(len(starts)) if start_costs is None else np.asarray(start_costs, dtype=np.float64)

@@ -316,7 +316,7 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
                 drv.add_turn(*got)
                 continue
             nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            if not _smoothest_run(drv, spots[:FALLBACK_SPOTS] or [p], nxt):
+            if not _smoothest_run(drv, spots or [p], nxt):
                 given_up |= _unseen_near(survey, p, seen)
         seen = swept(survey, drv.drive.arrays()[0])
     drv.unreachable = given_up & ~seen
@@ -374,11 +374,12 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
 
 
 def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> bool:
-    """Drive on to the first of ``spots`` it reaches along the water path with Dubins pieces,
-    heading on toward ``nxt``, else to the one a curvature-constrained search reaches (any
-    heading, free to turn there); False, with the drive as it was, if none is reached."""
+    """Drive on to the first of the ``FALLBACK_SPOTS`` first ``spots`` it reaches along the water
+    path with Dubins pieces, heading on toward ``nxt``, else to the one of them all a
+    curvature-constrained search reaches (any heading, free to turn there); False, with the
+    drive as it was, if none is reached."""
     goals = np.array([[q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])] for q in spots])
-    if any(drv.go_to(q, free_heading=True, search=False) for q in goals):
+    if any(drv.go_to(q, free_heading=True, search=False) for q in goals[:FALLBACK_SPOTS]):
         return True
     here = drv.drive.pose()
     found = drv.curve(here, goals, free=True, via=water_leg(drv.survey, drv.nav, here[:2], goals[0, :2]))

@@ -377,7 +377,8 @@ def drive_lines(
             raise LakecoverError('no survey line fits the area and there is no start to run to it from: give a start')
         drv.drive.add(np.array([[*start, 0.0]]), TURN, np.array([True]), 'transit')
         return drv
-    drv.add_line(pending)
+    ends, _ = _trimmed(pending, drv.radius, at_end=True)  # the last end pulled back where the boat could not go on
+    drv.add_line(next((e for e in ends if can_leave(drv, _end_pose(e)[None, :])), pending))
     if closed and start is not None:
         drv.go_home(start)
     return drv

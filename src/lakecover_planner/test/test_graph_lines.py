@@ -58,6 +58,12 @@ def test_lines_mode_publishes_the_drivable_path_and_replans_on_its_parameters(po
             (good,) = probe.set_parameters('lakecover_planner', {'overlap': 0.3})
             assert good.successful
             assert probe.spin_until(lambda: len(paths) >= 2, timeout=90), node.output
-            # more overlap, closer lines: a longer path over the same pond
-            again = np.array([[p.pose.position.x, p.pose.position.y] for p in paths[-1].poses])
-            assert np.hypot(*np.diff(again, axis=0).T).sum() > np.hypot(*np.diff(xy, axis=0).T).sum()
+
+            def latest():
+                return {kv.key: kv.value for kv in diags[-1].status[0].values}
+
+            # more overlap, closer lines: more of them over the same pond (not always a longer path: with
+            # lines 10 % apart the pond's corners take repair runs that bend no tighter than the turn radius)
+            assert probe.spin_until(lambda: float(latest()['overlap']) == 0.3, timeout=30), node.output
+            assert int(latest()['lines']) > int(values['lines'])
+            assert float(latest()['line_length']) > float(values['line_length'])

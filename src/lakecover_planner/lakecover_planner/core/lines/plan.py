@@ -303,6 +303,9 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
     given_up = np.zeros_like(seen)
     for _ in range(REPAIR_ROUNDS):
         pts = repair_points(survey, seen | given_up)
+        if len(pts) and drv.leave_end():  # the sweep ended where the boat could not go on: pulled back
+            seen = swept(survey, drv.drive.arrays()[0])
+            pts = repair_points(survey, seen | given_up)
         if len(pts) == 0:
             break
         say(f'{len(holidays(survey, seen))} holidays: {len(pts)} repair points')

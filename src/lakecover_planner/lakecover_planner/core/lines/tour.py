@@ -250,6 +250,26 @@ class Driver:
         got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
         return leaving(self, got) if free else got[0]
 
+    def leave_end(self) -> bool:
+        """Pull the end of the drive back (by the first of ``TRIMS`` that does) where it is a survey
+        line's end the boat could not go on from (before repair runs set out from it); whether it did."""
+        d = self.drive
+        if not d.kind or d.kind[-1][0] != LINE or len(d.xy[-1]) < 2 or can_leave(self, d.pose()[None, :]):
+            return False
+        ends, _ = _trimmed(d.xy[-1], self.radius, at_end=True)
+        cut = next((e for e in ends[1:] if can_leave(self, _end_pose(e)[None, :])), None)
+        if cut is None:
+            return False
+        kept = int(np.sum(polyline.arc_lengths(d.xy[-1]) < polyline.length(cut) - 1e-9))
+        part = 'ring' if len(d.lines[-1]) > 2 else 'line'
+        d.parts[part] -= polyline.length(d.xy[-1]) - polyline.length(cut)
+        d.lines[-1] = polyline.cut(d.lines[-1], 0.0, polyline.length(d.lines[-1]) - polyline.length(cut))
+        d.xy[-1] = np.vstack([d.xy[-1][:kept], cut[-1:]])
+        d.yaw[-1] = np.append(d.yaw[-1][:kept], _end_pose(cut)[2])
+        d.kind[-1] = d.kind[-1][: kept + 1]
+        d.waypoint[-1] = np.append(d.waypoint[-1][:kept], True)
+        return True
+
     def go_home(self, home: tuple[float, float]) -> bool:
         """Back to ``home`` facing as the boat does now, else in any heading; False (and a note) if
         no drivable path reaches it."""
@@ -377,8 +397,7 @@ def drive_lines(
             raise LakecoverError('no survey line fits the area and there is no start to run to it from: give a start')
         drv.drive.add(np.array([[*start, 0.0]]), TURN, np.array([True]), 'transit')
         return drv
-    ends, _ = _trimmed(pending, drv.radius, at_end=True)  # the last end pulled back where the boat could not go on
-    drv.add_line(next((e for e in ends if can_leave(drv, _end_pose(e)[None, :])), pending))
+    drv.add_line(pending)
     if closed and start is not None:
         drv.go_home(start)
     return drv

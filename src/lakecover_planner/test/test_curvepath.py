@@ -112,3 +112,20 @@ def test_a_pocket_narrower_than_the_turning_circle_is_reported_unreachable_not_d
     n = rep['unseen_cells']
     assert f'{n} surveyed cells ({n} m²) are unreachable at turn radius 3: ' in ' | '.join(plan.warnings)
     assert not any('seen by no part of the path' in w for w in plan.warnings)
+
+
+def test_a_sweep_ending_facing_the_shore_is_pulled_back_to_where_the_boat_can_turn():
+    """A line east along y = 10 ending 0.5 m from the east shore (x = 40), ρ = 3: from x = 38 (the
+    first pull-back, 0.5ρ) a turn needs 3 m more east, so no path leaves; from x = 36.5 (ρ) a full
+    circle to the left fits (x ≤ 39.5), so the end moves there."""
+    depth = np.full((20, 40), 5.0)
+    survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'strip'), half_angle_deg=45.0)
+    drv = Driver(survey, 3.0, 0.75)
+    drv.add_line(np.array([[5.0, 10.0], [39.5, 10.0]]))
+    assert drv.leave_end()
+    xy, yaw, _, waypoint = drv.drive.arrays()
+    assert xy[-1] == pytest.approx([36.5, 10.0]) and yaw[-1] == pytest.approx(0.0) and waypoint[-1]
+    assert np.all(xy[:, 0] <= 36.5 + 1e-9) and drv.drive.length() == pytest.approx(31.5)
+    assert drv.drive.parts['line'] == pytest.approx(31.5)
+    assert drv.drive.lines[-1] == pytest.approx(np.array([[5.0, 10.0], [36.5, 10.0]]))
+    assert not drv.leave_end()  # it can be left now

@@ -261,8 +261,8 @@ class Driver:
         if cut is None:
             return False
         kept = int(np.sum(polyline.arc_lengths(d.xy[-1]) < polyline.length(cut) - 1e-9))
-        part = 'ring' if len(d.lines[-1]) > 2 else 'line'
-        d.parts[part] -= polyline.length(d.xy[-1]) - polyline.length(cut)
+        part = 'ring' if len(d.lines[-1]) > 2 and 'ring' in d.parts else 'line'  # a nudged line bends too
+        d.parts[part] = d.parts.get(part, 0.0) - (polyline.length(d.xy[-1]) - polyline.length(cut))
         d.lines[-1] = polyline.cut(d.lines[-1], 0.0, polyline.length(d.lines[-1]) - polyline.length(cut))
         d.xy[-1] = np.vstack([d.xy[-1][:kept], cut[-1:]])
         d.yaw[-1] = np.append(d.yaw[-1][:kept], _end_pose(cut)[2])

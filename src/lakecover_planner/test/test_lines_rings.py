@@ -12,7 +12,7 @@ from scipy import ndimage
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.pattern import plan_region
-from lakecover_planner.core.lines.plan import _rank
+from lakecover_planner.core.lines.plan import _cost
 from lakecover_planner.core.lines.rings import EDGE_MARGIN_CELLS, FIT_MARGIN_CELLS, SLACK, _pull_in, shore_rings
 from lakecover_planner.core.lines.sweep import sweep_report, swept
 from lakecover_planner.core.lines.tour import Drive
@@ -88,13 +88,13 @@ def test_refitting_the_first_ring_of_a_square_pond_sees_the_edge_cells_it_missed
     assert polyline.length(fitted[0]) > polyline.length(plain[0])
 
 
-def test_a_candidate_drive_with_fewer_sharp_corners_is_kept_before_a_shorter_one():
-    def drive(length: float, sharp: int) -> SimpleNamespace:
+def test_a_candidate_drive_that_leaves_fewer_cells_unreachable_is_kept_before_a_shorter_one():
+    def drive(length: float, unreachable: int) -> SimpleNamespace:
         d = Drive(1.0, xy=[np.array([[0.0, 0.0], [length, 0.0]])])
-        d.sharp_corners = sharp
-        return SimpleNamespace(drive=d)
+        return SimpleNamespace(drive=d, unreachable=np.arange(4) < unreachable)
 
-    shorter_sharp, longer_smooth, longest_smooth = drive(10.0, 1), drive(12.0, 0), drive(13.0, 0)
-    ranked = sorted([shorter_sharp, longest_smooth, longer_smooth], key=_rank)
-    assert ranked == [longer_smooth, longest_smooth, shorter_sharp]
-    assert _rank(longer_smooth) == (0, 12.0)
+    shorter_gives_up, longer_whole, longest_whole = drive(10.0, 1), drive(12.0, 0), drive(13.0, 0)
+    ranked = sorted([shorter_gives_up, longest_whole, longer_whole], key=_cost)
+    assert ranked == [longer_whole, longest_whole, shorter_gives_up]
+    assert _cost(longer_whole) == (0, 12.0)
+    assert _cost(shorter_gives_up) == (1, 10.0)

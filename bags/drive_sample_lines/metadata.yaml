@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: file
   custom_data: null
   duration:
-    nanoseconds: 114060000000
+    nanoseconds: 113351000000
   files:
   - duration:
-      nanoseconds: 114060000000
-    message_count: 11828
+      nanoseconds: 113351000000
+    message_count: 13623
     path: drive_sample_lines.mcap.zstd
     starting_time:
       nanoseconds_since_epoch: 1781000000000000000
-  message_count: 11828
+  message_count: 13623
   relative_file_paths:
   - drive_sample_lines.mcap.zstd
   ros_distro: rosbags
@@ -52,7 +52,7 @@ rosbag2_bagfile_information:
       type: nav_msgs/msg/OccupancyGrid
       type_description_hash: 
         RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7
-  - message_count: 5704
+  - message_count: 5668
     topic_metadata:
       name: /gps/raw
       offered_qos_profiles: "- avoid_ros_namespace_conventions: false\n  deadline:
@@ -63,7 +63,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/UInt8MultiArray
       type_description_hash: 
         RIHS01_5687e861b8d307a5e48b7515467ae7a5fc2daf805bd0ce6d8e9e604bade9f385
-  - message_count: 6121
+  - message_count: 7952
     topic_metadata:
       name: /radar/can_frames
       offered_qos_profiles: "- avoid_ros_namespace_conventions: false\n  deadline:

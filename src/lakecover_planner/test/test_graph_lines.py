@@ -62,8 +62,9 @@ def test_lines_mode_publishes_the_drivable_path_and_replans_on_its_parameters(po
             def latest():
                 return {kv.key: kv.value for kv in diags[-1].status[0].values}
 
-            # more overlap, closer lines: more of them over the same pond (not always a longer path: with
-            # lines 10 % apart the pond's corners take repair runs that bend no tighter than the turn radius)
+            # more overlap, closer lines: over the same flat pond the swept length grows as 1 / (1 − overlap),
+            # by 0.9 / 0.7 from 0.1 to 0.3 (not the line count: a pattern of shore rings may win at one overlap
+            # and straight lines at the other; not always the path: at 0.1 the corners take repair runs)
             assert probe.spin_until(lambda: float(latest()['overlap']) == 0.3, timeout=30), node.output
-            assert int(latest()['lines']) > int(values['lines'])
-            assert float(latest()['line_length']) > float(values['line_length'])
+            grown = float(latest()['line_length']) / float(values['line_length'])
+            assert grown == pytest.approx(0.9 / 0.7, rel=0.1)

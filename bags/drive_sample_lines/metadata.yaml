@@ -3,15 +3,15 @@ rosbag2_bagfile_information:
   compression_mode: file
   custom_data: null
   duration:
-    nanoseconds: 113351000000
+    nanoseconds: 123520000000
   files:
   - duration:
-      nanoseconds: 113351000000
-    message_count: 13623
+      nanoseconds: 123520000000
+    message_count: 15222
     path: drive_sample_lines.mcap.zstd
     starting_time:
       nanoseconds_since_epoch: 1781000000000000000
-  message_count: 13623
+  message_count: 15222
   relative_file_paths:
   - drive_sample_lines.mcap.zstd
   ros_distro: rosbags
@@ -52,7 +52,7 @@ rosbag2_bagfile_information:
       type: nav_msgs/msg/OccupancyGrid
       type_description_hash: 
         RIHS01_8d348150c12913a31ee0ec170fbf25089e4745d17035792a1ba94d6f0bc0cfc7
-  - message_count: 5668
+  - message_count: 6177
     topic_metadata:
       name: /gps/raw
       offered_qos_profiles: "- avoid_ros_namespace_conventions: false\n  deadline:
@@ -63,7 +63,7 @@ rosbag2_bagfile_information:
       type: std_msgs/msg/UInt8MultiArray
       type_description_hash: 
         RIHS01_5687e861b8d307a5e48b7515467ae7a5fc2daf805bd0ce6d8e9e604bade9f385
-  - message_count: 7952
+  - message_count: 9042
     topic_metadata:
       name: /radar/can_frames
       offered_qos_profiles: "- avoid_ros_namespace_conventions: false\n  deadline:

@@ -13,7 +13,14 @@ from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.pattern import plan_region
 from lakecover_planner.core.lines.plan import _cost
-from lakecover_planner.core.lines.rings import EDGE_MARGIN_CELLS, FIT_MARGIN_CELLS, SLACK, _pull_in, shore_rings
+from lakecover_planner.core.lines.rings import (
+    EDGE_MARGIN_CELLS,
+    FIT_MARGIN_CELLS,
+    SLACK,
+    _pieces,
+    _pull_in,
+    shore_rings,
+)
 from lakecover_planner.core.lines.sweep import sweep_report, swept
 from lakecover_planner.core.lines.tour import Drive
 from lakecover_planner.core.survey import make_survey
@@ -98,3 +105,24 @@ def test_a_candidate_drive_that_leaves_fewer_cells_unreachable_is_kept_before_a_
     assert ranked == [longer_whole, longest_whole, shorter_gives_up]
     assert _cost(longer_whole) == (0, 12.0)
     assert _cost(shorter_gives_up) == (1, 10.0)
+
+
+def test_last_bit_noise_in_a_contour_does_not_change_its_ring_pieces():
+    # numpy/scipy versions differ in the last bits of the smoothed field and so of its contour (about 1e-10 m
+    # at UTM coordinates); the pieces are rounded first, so a contour moved by 1e-10 gives the same pieces,
+    # bit for bit, while one moved by 1e-3 (a real change) gives different ones
+    survey = make_survey(_pond(42, 62), half_angle_deg=TAN)
+    t = np.linspace(0.0, 2.0 * math.pi, 241)
+    contour = np.column_stack([31.0 + 15.0 * np.cos(t), 21.0 + 12.0 * np.sin(t)])
+    contour[-1] = contour[0]
+
+    def pieces(line):
+        return _pieces(survey, line, 3.0, 0.5, (31.0, 9.0))
+
+    plain = pieces(contour)
+    assert plain and sum(polyline.length(p) for p in plain) > 2 * math.pi * 12.0
+    noisy = contour + np.random.default_rng(3).choice([-1e-10, 1e-10], size=contour.shape)
+    noisy[-1] = noisy[0]
+    assert all(np.array_equal(a, b) for a, b in zip(pieces(noisy), plain, strict=True))
+    moved = contour + 1e-3
+    assert not all(np.array_equal(a, b) for a, b in zip(pieces(moved), plain, strict=True))

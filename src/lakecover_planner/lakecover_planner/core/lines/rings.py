@@ -33,6 +33,8 @@ SMOOTH_TURN_RADII = 2.0  # a ring is smoothed over this many turning radii
 SLACK = 0.05  # … and this fraction of the footprint, for the lakebed between it and the edge that is shallower
 FITS = 3  # times a ring is placed again nearer to the edge cells it missed (see _pull_in)
 FIT_MARGIN_CELLS = 0.25  # … reaching this much (cells) beyond each one's miss
+QUANTUM_DIGITS = 6  # contours are rounded to these decimals (grid units): the last-bit noise of the smoothing
+# and contouring (it differs between numpy/scipy versions, 1e-10 m at UTM coordinates) must not change the plan
 
 
 def shore_rings(
@@ -127,6 +129,7 @@ def _pieces(
     tightly or leaves navigable water; pieces shorter than a turning radius are dropped."""
     if len(line) < 3 or polyline.length(line) < 2 * turn_radius:
         return []
+    line = np.round(line, QUANTUM_DIGITS)
     closed = bool(np.allclose(line[0], line[-1]))
     pts = polyline.resample(line, step)
     if closed:

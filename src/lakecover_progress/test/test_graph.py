@@ -22,7 +22,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.bag import read_bag
 from lakecover_common.graph_testing import NodeProcess, Probe
-from lakecover_common.messages import path_msg, path_poses
+from lakecover_common.messages import fix_fields, path_msg, path_poses
 from lakecover_common.params import load_ros_params
 from lakecover_common.play import BagPlayer
 from lakecover_planner.core.coverage import seen_counts
@@ -40,14 +40,31 @@ SECONDS = 60.0  # of the drive played, at RATE × its speed
 RATE = 4.0
 
 
+def boat_time(until):
+    """The boat time (s) a progress reports once it has every valid fix of the drive's first
+    ``until`` s: from the first valid fix's stamp to the last one's."""
+    stamps = []
+    t0 = None
+    for m in read_bag(DECODED, TOPICS[2:]):
+        t0 = m.stamp if t0 is None else t0
+        stamp, _, _, valid = fix_fields(m.msg)
+        if m.stamp - t0 <= until * 1e9 and valid:
+            stamps.append(stamp)
+    return (stamps[-1] - stamps[0]) / 1e9
+
+
 def play_drive(probe, node, start=0.0, seconds=SECONDS):
     """The plan and datum first (latched), once the node has them the fixes from ``start`` s
-    into the drive for ``seconds`` s, RATE × their speed."""
+    into the drive for ``seconds`` s, RATE × their speed; returns once the node's progress
+    counts the last of them (a loaded machine may hold the node back by seconds)."""
     progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
     BagPlayer(probe.node, DECODED, TOPICS[:2]).play(probe.spin_for)
     assert probe.spin_until(lambda: progress), node.output  # it publishes once it has both
     BagPlayer(probe.node, DECODED, TOPICS[2:], start=start, duration=seconds, rate=RATE).play(probe.spin_for)
-    probe.spin_for(1.5)  # a few publish periods after the last fix
+    want = boat_time(start + seconds)
+    caught_up = probe.spin_until(lambda: json.loads(progress[-1].data)['boat_time_s'] >= want - 1e-6, timeout=30.0)
+    assert caught_up, (json.loads(progress[-1].data), want, node.output)
+    probe.spin_for(1.0)  # a few publish periods more, for the other latched outputs
     return progress
 
 

@@ -1,14 +1,16 @@
-"""Route legs kept on navigable water: a wall with a gap, a wall without one, open water."""
+"""Route legs kept on navigable water: a wall with a gap, a wall without one, open water; the
+grid graph under them, with and without cutting the corners of land."""
 
 import itertools
 import math
 
 import numpy as np
 import pytest
+from scipy.sparse.csgraph import dijkstra
 
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.bathymetry import Bathymetry
-from lakecover_planner.core.passage import leg_is_clear, water_route
+from lakecover_planner.core.passage import grid_graph, leg_is_clear, water_route
 from lakecover_planner.core.survey import make_survey
 
 
@@ -54,3 +56,18 @@ def test_a_dock_on_the_shore_may_start_the_route():
     dock = np.array([15.5, 2.5])  # on the wall
     route = water_route(survey, np.array([dock, [10.5, 2.5]]), np.array([False, True]))
     assert np.array_equal(route.xy, [dock, [10.5, 2.5]])
+
+
+def test_the_grid_graph_cuts_a_corner_of_land_only_when_asked():
+    """Two water cells touching at a corner of two land cells (cells 2 m × 1 m): no step
+    between them, or one diagonal step of √5 m with ``cut_corners``; in an open 3 × 3 pond the
+    far corners are 2 diagonal steps apart either way."""
+    pinch = np.array([[True, False], [False, True]])
+    index, graph = grid_graph(pinch, 2.0, 1.0)
+    assert index.tolist() == [[0, -1], [-1, 1]] and graph.nnz == 0
+    _, graph = grid_graph(pinch, 2.0, 1.0, cut_corners=True)
+    assert dijkstra(graph, directed=False, indices=0)[1] == pytest.approx(math.sqrt(5.0))
+    for cut in (False, True):
+        index, graph = grid_graph(np.ones((3, 3), dtype=bool), 2.0, 1.0, cut_corners=cut)
+        assert graph.nnz == 20  # 12 orthogonal and 8 diagonal neighbour pairs, each once
+        assert dijkstra(graph, directed=False, indices=0)[index[2, 2]] == pytest.approx(2 * math.sqrt(5.0))

@@ -113,15 +113,20 @@ def _grid_path(
     return where[np.asarray(chain[::-1])]
 
 
-def grid_graph(free: NDArray[np.bool_], dx: float, dy: float) -> tuple[NDArray[np.int64], csr_matrix]:
-    """Node index of every free cell (−1 elsewhere) and the 8-connected graph over them
-    (edge weights: the step lengths in grid units; no corner of a blocked cell is cut)."""
+def grid_graph(
+    free: NDArray[np.bool_], dx: float, dy: float, *, cut_corners: bool = False
+) -> tuple[NDArray[np.int64], csr_matrix]:
+    """Node index of every free cell (−1 elsewhere) and the 8-connected graph over them, each
+    edge once (use it undirected; weights: the step lengths in grid units). No corner of a
+    blocked cell is cut, unless ``cut_corners``: a diagonal step between two free cells is then
+    allowed past blocked ones, so the distances can only be shorter (a search heuristic's
+    lower bound)."""
     index = np.full(free.shape, -1, dtype=np.int64)
     n = int(free.sum())
     index[free] = np.arange(n)
     src, dst, wgt = [], [], []
     for drow, dcol in ((0, 1), (1, 0), (1, 1), (1, -1)):
-        rows, cols = np.nonzero(_pair_mask(free, drow, dcol))
+        rows, cols = np.nonzero(_pair_mask(free, drow, dcol, cut_corners))
         src.append(index[rows, cols])
         dst.append(index[rows + drow, cols + dcol])
         wgt.append(np.full(len(rows), math.hypot(drow * dy, dcol * dx)))
@@ -129,15 +134,15 @@ def grid_graph(free: NDArray[np.bool_], dx: float, dy: float) -> tuple[NDArray[n
     return index, graph
 
 
-def _pair_mask(free: NDArray[np.bool_], drow: int, dcol: int) -> NDArray[np.bool_]:
-    """Cells whose neighbour at (+drow, +dcol) is free too; diagonals also need both
-    orthogonal neighbours free, so a path never cuts a corner of land."""
+def _pair_mask(free: NDArray[np.bool_], drow: int, dcol: int, cut_corners: bool) -> NDArray[np.bool_]:
+    """Cells whose neighbour at (+drow, +dcol) is free too; unless ``cut_corners``, diagonals
+    also need both orthogonal neighbours free, so a path never cuts a corner of land."""
     h, w = free.shape
     rs, rs_to = slice(0, h - drow), slice(drow, h)
     lo, hi = max(0, -dcol), w - max(0, dcol)
     cs, cs_to = slice(lo, hi), slice(lo + dcol, hi + dcol)
     pair = free[rs, cs] & free[rs_to, cs_to]
-    if drow and dcol:
+    if drow and dcol and not cut_corners:
         pair &= free[rs_to, cs] & free[rs, cs_to]
     ok = np.zeros_like(free)
     ok[rs, cs] = pair

@@ -26,12 +26,11 @@ from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import coo_matrix
 from scipy.sparse.csgraph import dijkstra
 
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.dubins import all_paths
-from lakecover_planner.core.passage import SAMPLES_PER_CELL
+from lakecover_planner.core.passage import SAMPLES_PER_CELL, grid_graph
 from lakecover_planner.core.survey import Survey
 
 ARC_BINS = 16  # a primitive turns 2π/ARC_BINS (22.5°); headings are merged in bins that wide
@@ -97,23 +96,10 @@ class _WaterDistance:
         self.rows = slice(int(min(r0)), int(max(r0)) + 1)
         self.cols = slice(int(min(c0)), int(max(c0)) + 1)
         self.bathy = b
-        self.wet = nav[self.rows, self.cols]
+        wet = nav[self.rows, self.cols]
         self.slack = math.hypot(b.dx, b.dy)  # a point is up to half a diagonal from its cell's centre, at each end
-        h, w = self.wet.shape
-        index = -np.ones((h + 2, w + 2), dtype=np.intp)  # a border of −1 round the window
-        index[1:-1, 1:-1][self.wet] = np.arange(int(self.wet.sum()))
-        self.index = index[1:-1, 1:-1]
-        src, dst, wts = [], [], []
-        for dr, dc in ((0, 1), (1, 0), (1, 1), (1, -1)):
-            a, bb = self.index, index[1 + dr : h + 1 + dr, 1 + dc : w + 1 + dc]
-            both = (a >= 0) & (bb >= 0)
-            src.append(a[both])
-            dst.append(bb[both])
-            wts.append(np.full(int(both.sum()), math.hypot(dr * b.dy, dc * b.dx)))
-        n = int(self.wet.sum())
-        s, d, wt = np.concatenate(src), np.concatenate(dst), np.concatenate(wts)
-        self.graph = coo_matrix((np.concatenate([wt, wt]), (np.concatenate([s, d]), np.concatenate([d, s]))), (n, n))
-        self.dist = np.full(n, math.inf)
+        self.index, self.graph = grid_graph(wet, b.dx, b.dy, cut_corners=True)
+        self.dist = np.full(int(wet.sum()), math.inf)
 
     def cells(self, xy: NDArray[np.float64]) -> NDArray[np.intp]:
         """Graph index of each point's cell (−1 outside the window or off water)."""
@@ -129,7 +115,8 @@ class _WaterDistance:
         at = self.cells(goals)
         at = at[at >= 0]
         if len(at):
-            self.dist = np.asarray(dijkstra(self.graph.tocsr(), indices=np.unique(at), min_only=True), dtype=np.float64)
+            dist = dijkstra(self.graph, directed=False, indices=np.unique(at), min_only=True)
+            self.dist = np.asarray(dist, dtype=np.float64)
 
     def everywhere(self) -> None:
         """No goals: 0 on all the window's water."""

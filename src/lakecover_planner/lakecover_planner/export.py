@@ -41,9 +41,8 @@ FOOTPRINT_VERTICES = 24
 
 
 def plan_document(plan: Plan | LinesPlan) -> dict[str, Any]:
-    """The content of plan.json."""
-    if isinstance(plan, LinesPlan):
-        return lines_document(plan)
+    """The content of plan.json: the report, datum, CRS, frame and start of either mode, then
+    its stations and route, or its survey lines and path."""
     doc: dict[str, Any] = {
         'report': plan.report(),
         'datum': None
@@ -52,9 +51,12 @@ def plan_document(plan: Plan | LinesPlan) -> dict[str, Any]:
         'crs': plan.survey.bathy.crs,
         'frame_id': plan.options['frame_id'],
         'start': None if plan.start is None else list(plan.start),
-        'stations': plan.stations.round(6).tolist(),
-        'route': plan.route.xy.round(6).tolist(),  # start, stations and pass points, as the boat goes
     }
+    if isinstance(plan, LinesPlan):
+        doc.update(lines_document(plan))
+        return doc
+    doc['stations'] = plan.stations.round(6).tolist()
+    doc['route'] = plan.route.xy.round(6).tolist()  # start, stations and pass points, as the boat goes
     if plan.lonlat is not None:
         doc['stations_lonlat'] = plan.lonlat.round(8).tolist()
     return doc

@@ -24,15 +24,8 @@ Rings = list[list[NDArray[np.float64]]]  # an area's polygons, each [exterior (C
 
 
 def lines_document(plan: LinesPlan) -> dict[str, Any]:
-    """The content of plan.json in lines mode."""
+    """What plan.json holds in lines mode after the part both modes share (see ``export.plan_document``)."""
     doc: dict[str, Any] = {
-        'report': plan.report(),
-        'datum': None
-        if plan.datum is None
-        else {'latitude': plan.datum.latitude, 'longitude': plan.datum.longitude, 'altitude': plan.datum.altitude},
-        'crs': plan.survey.bathy.crs,
-        'frame_id': plan.options['frame_id'],
-        'start': None if plan.start is None else list(plan.start),
         'lines': [poly.round(6).tolist() for poly in plan.lines],  # survey lines as driven (polylines)
         'path': plan.path.round(6).tolist(),  # the drivable path, every path_spacing
         'waypoints': np.flatnonzero(plan.waypoint).tolist(),  # indices into path

@@ -48,6 +48,25 @@ def test_search_goes_round_a_wall_that_every_dubins_word_crosses():
     assert found.turning_length == pytest.approx(rho * turned, rel=1e-6)
 
 
+def test_a_pose_to_itself_is_no_path_at_all():
+    """From a pose to the same pose: an empty Dubins word, not a loop round the turning circle
+    (a word's heading bookkeeping would give 2πρ), and the search ends where it starts."""
+    q = (12.0, 7.0, 1.0)
+    path = all_paths(q, q, 3.0)[0]
+    assert path.length == 0.0 and path.sample(0.75)[:, :2] == pytest.approx(np.array([q[:2], q[:2]]))
+    assert all_paths(q, (12.0, 7.0, 1.0 + 2 * math.pi), 3.0)[0].length == 0.0  # the same heading
+    assert all_paths(q, (12.0, 7.0, 1.5), 3.0)[0].length > 0.0  # turning on the spot is not free
+    survey = _walled_pond()
+    found = search(survey, survey.station_water, np.array([q]), np.array([q]), 3.0, 0.75)
+    assert polyline.length(found.poses[:, :2]) == 0.0
+
+
+def test_a_search_window_without_water_finds_nothing():
+    survey = _walled_pond()
+    dry = np.zeros_like(survey.station_water)
+    assert search(survey, dry, np.array([[10.0, 30.0, 0.0]]), np.array([[50.0, 30.0, 0.0]]), 3.0, 0.75) is None
+
+
 def test_search_gives_up_on_a_goal_inside_a_basin_narrower_than_the_turning_circle():
     depth = np.full((60, 60), 5.0)
     depth[:30, :] = np.nan

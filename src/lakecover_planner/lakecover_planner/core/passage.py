@@ -119,8 +119,8 @@ def grid_graph(
     """Node index of every free cell (−1 elsewhere) and the 8-connected graph over them, each
     edge once (use it undirected; weights: the step lengths in grid units). No corner of a
     blocked cell is cut, unless ``cut_corners``: a diagonal step between two free cells is then
-    allowed past blocked ones, so the distances can only be shorter (a search heuristic's
-    lower bound)."""
+    allowed past blocked ones, so the distances can only be shorter than without (for a
+    search heuristic)."""
     index = np.full(free.shape, -1, dtype=np.int64)
     n = int(free.sum())
     index[free] = np.arange(n)

@@ -123,7 +123,11 @@ class _WaterDistance:
         self.dist = np.zeros(len(self.dist))
 
     def __call__(self, xy: NDArray[np.float64]) -> NDArray[np.float64]:
-        """Lower estimate of the water distance from points to the nearest goal (inf off the window's water)."""
+        """Estimate of the water distance from points to the nearest goal (inf off the window's water):
+        the 8-connected distance between their cells less a cell diagonal. On open water that is
+        up to 8 % over the straight distance, so the search it guides is a little greedy."""
+        if not len(self.dist):
+            return np.full(len(xy), math.inf)  # no water in the window
         at = self.cells(xy)
         return np.where(at >= 0, np.maximum(self.dist[np.maximum(at, 0)] - self.slack, 0.0), math.inf)
 

@@ -17,6 +17,7 @@ from numpy.typing import NDArray
 
 WORDS = ('LSL', 'RSR', 'LSR', 'RSL', 'RLR', 'LRL')
 TWO_PI = 2.0 * math.pi
+SAME_POSE = 1e-9  # poses this near (position, grid units; heading, rad) are one: the path is empty
 EPS = 1e-9  # tangency tolerance: a word that only just exists still counts
 
 
@@ -127,10 +128,12 @@ def all_paths(q0: tuple[float, float, float], q1: tuple[float, float, float], ra
     if radius <= 0:
         raise ValueError(f'turning radius must be > 0, got {radius}')
     dx, dy = q1[0] - q0[0], q1[1] - q0[1]
+    start = (float(q0[0]), float(q0[1]), float(q0[2]))
+    if math.hypot(dx, dy) <= SAME_POSE and abs(math.remainder(q1[2] - q0[2], TWO_PI)) <= SAME_POSE:
+        return [DubinsPath(start, 'LSL', (0.0, 0.0, 0.0), float(radius))]  # already there (not a loop round)
     d = math.hypot(dx, dy) / radius
     theta = _mod2pi(math.atan2(dy, dx)) if d > 0 else 0.0
     alpha, beta = _mod2pi(q0[2] - theta), _mod2pi(q1[2] - theta)
-    start = (float(q0[0]), float(q0[1]), float(q0[2]))
     out = [DubinsPath(start, w, seg, float(radius)) for w in WORDS if (seg := _word(w, alpha, beta, d)) is not None]
     assert out  # LSL or RSR always exists
     return sorted(out, key=lambda p: sum(p.segments))

@@ -116,6 +116,16 @@ def test_bad_input_is_one_line_exit_2(tmp_path, capsys, args, message):
     assert not out.exists()
 
 
+def test_survey_lines_with_no_room_to_turn_are_one_line_exit_2(tmp_path, pond, capsys):
+    """The pond is 80 m across (less its shore cells): a turning circle of radius 45 m fits nowhere."""
+    out = tmp_path / 'o'
+    args = ['--mode', 'lines', '--half-angle-deg', 60, '--min-depth', 2, '--turn-radius', 45]
+    code, _stdout, stderr = run([pond, *args, '--out', out, '--quiet'], capsys)
+    assert code == 2 and stderr.count('\n') == 1 and 'Traceback' not in stderr
+    assert 'no turning circle of radius 45 fits on the navigable water' in stderr
+    assert not out.exists()
+
+
 def test_nan_grid_and_unknown_format(tmp_path, capsys):
     np.save(tmp_path / 'n.npy', np.array([[np.nan, 1.0], [0.0, 1.0]]))
     (tmp_path / 'b.xlsx').write_text('x')

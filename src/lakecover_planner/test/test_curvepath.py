@@ -10,7 +10,7 @@ from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.curvepath import search
 from lakecover_planner.core.lines.dubins import all_paths
-from lakecover_planner.core.lines.tour import Driver, chords_on_water, free_to_turn
+from lakecover_planner.core.lines.tour import Driver, chords_on_water, free_to_turn, room_to_turn
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
 
@@ -65,6 +65,23 @@ def test_a_search_window_without_water_finds_nothing():
     survey = _walled_pond()
     dry = np.zeros_like(survey.station_water)
     assert search(survey, dry, np.array([[10.0, 30.0, 0.0]]), np.array([[50.0, 30.0, 0.0]]), 3.0, 0.75) is None
+
+
+def test_room_to_turn_is_a_circle_on_water_anywhere_round_an_island_too():
+    """1 m cells. A channel 10 m wide has no room for a circle of radius 6 m (12 m across) and
+    room for one of 4 m. A ring of water between radii 5 and 11 m round a round island holds
+    the circle of radius 8 m round the island, though no disc wider than 3 m fits in it."""
+    channel = np.full((60, 12), 5.0)
+    channel[:, [0, -1]] = np.nan  # water x 1..11: 10 m across
+    survey = make_survey(Bathymetry(channel, 0.5, 59.5, 1.0, -1.0, None, 'channel'), half_angle_deg=45.0)
+    assert not room_to_turn(survey, survey.station_water, 6.0)
+    assert room_to_turn(survey, survey.station_water, 4.0)
+    y, x = np.mgrid[0:40, 0:40] + 0.5
+    r = np.hypot(x - 20.0, y - 20.0)
+    ring = np.where((r > 5.0) & (r < 11.0), 5.0, np.nan)
+    survey = make_survey(Bathymetry(ring, 0.5, 39.5, 1.0, -1.0, None, 'ring'), half_angle_deg=45.0)
+    assert room_to_turn(survey, survey.station_water, 8.0)
+    assert not room_to_turn(survey, survey.station_water, 12.0) and not room_to_turn(survey, survey.station_water, 4.0)
 
 
 def test_search_gives_up_on_a_goal_inside_a_basin_narrower_than_the_turning_circle():

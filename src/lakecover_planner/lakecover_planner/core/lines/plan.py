@@ -22,6 +22,7 @@ from scipy import ndimage
 from scipy.spatial import cKDTree
 from scipy.spatial.distance import cdist
 
+from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
 from lakecover_planner.core.lines import polyline
@@ -31,7 +32,7 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import FITS, shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, leaving, via_headings
+from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, leaving, room_to_turn, via_headings
 from lakecover_planner.core.passage import water_leg
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
@@ -427,6 +428,11 @@ def plan_lines_path(
     driven in full, the one that leaves the fewest cells unreachable at the turn radius, then the
     shortest); the seen mask and the holidays the sweep left before repair."""
     rho = opts['turn_radius']
+    if not room_to_turn(survey, survey.station_water, rho):  # else every search for a turn fails, slowly
+        raise LakecoverError(
+            f'no turning circle of radius {rho:g} fits on the navigable water, so no survey line can be driven: '
+            'give a smaller turn radius'
+        )
     cell = min(abs(survey.bathy.dx), abs(survey.bathy.dy))
     step = opts['path_spacing'] or max(rho / SAMPLES_PER_TURN_RADIUS, cell)
     best: tuple[Driver, NDArray[np.bool_], list[Holiday]] | None = None

@@ -307,6 +307,27 @@ def free_to_turn(drv: Driver, pose: NDArray[np.float64]) -> bool:
     return False
 
 
+def room_to_turn(survey: Survey, nav: NDArray[np.bool_], radius: float) -> bool:
+    """Whether a turning circle of ``radius`` (grid units) lies over ``nav`` cells anywhere,
+    centred on some cell's centre (on water or on an island): the cells the circle passes
+    through (sampled a quarter cell apart) all navigable. Where none does, no pose is free to
+    turn (:func:`free_to_turn`) and no drivable path can be planned at all."""
+    dx, dy = abs(survey.bathy.dx), abs(survey.bathy.dy)
+    a = np.linspace(0.0, 2 * math.pi, max(8, math.ceil(8 * math.pi * radius / min(dx, dy))), endpoint=False)
+    offsets = np.unique(np.column_stack([np.round(radius * np.sin(a) / dy), np.round(radius * np.cos(a) / dx)]), axis=0)
+    h, w = nav.shape
+    fits = np.ones_like(nav)
+    for dr, dc in offsets.astype(int):
+        shifted = np.zeros_like(nav)  # beyond the grid is no water
+        shifted[max(0, -dr) : h - max(0, dr), max(0, -dc) : w - max(0, dc)] = nav[
+            max(0, dr) : h - max(0, -dr), max(0, dc) : w - max(0, -dc)
+        ]
+        fits &= shifted
+        if not fits.any():
+            return False
+    return True
+
+
 def leaving(drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]) -> tuple[NDArray[np.float64], float] | None:
     """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
     of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None."""

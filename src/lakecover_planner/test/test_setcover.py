@@ -5,10 +5,10 @@ import numpy as np
 from scipy.sparse import csr_matrix
 
 from lakecover_planner.core.bathymetry import Bathymetry
-from lakecover_planner.core.coverage import Cover, seen_counts
+from lakecover_planner.core.coverage import Cover, seen_by, seen_counts
 from lakecover_planner.core.stations.adaptive import close_holes
 from lakecover_planner.core.stations.lattice import SQRT3
-from lakecover_planner.core.stations.setcover import _fewest, _greedy, resolve_window
+from lakecover_planner.core.stations.setcover import _cover_matrix, _fewest, _greedy, resolve_window
 from lakecover_planner.core.survey import make_survey
 
 
@@ -83,3 +83,22 @@ def test_a_hole_is_closed_without_losing_coverage():
     closed = close_holes(survey, holed, 3.0)
     assert seen_counts(survey, closed)[survey.surveyed].min() >= 1
     assert len(closed) <= len(stations)  # at most the station taken out comes back
+
+
+def test_cover_matrix_matches_the_footprints_of_each_candidate():
+    # A sloping bed with land holes, so radii differ cell by cell; candidates on and off cell centres,
+    # a few exactly a cell's radius away (on its rim: seen, as seen_by has it).
+    rng = np.random.default_rng(7)
+    depth = 2.0 + 6.0 * rng.random((40, 50))
+    depth[10:14, 20:30] = np.nan
+    survey = make_survey(Bathymetry(depth, 0.5, 39.5, 1.0, -1.0, None, 'bumpy'), half_angle_deg=45.0)
+    elements = np.sort(rng.choice(np.flatnonzero(survey.surveyed), 300, replace=False))
+    candidates = np.vstack([rng.uniform(0.0, 50.0, (200, 2)), survey.bathy.centres(*divmod(elements[:5], 50))])
+    ex, ey = survey.bathy.centres(*divmod(elements[5], 50))[0]
+    candidates = np.vstack([candidates, [[ex + survey.radius.ravel()[elements[5]], ey]]])
+    matrix = _cover_matrix(survey, candidates, elements).toarray()
+    expected = np.zeros((len(elements), len(candidates)))
+    for j, (x, y) in enumerate(candidates):
+        expected[:, j] = np.isin(elements, seen_by(survey, float(x), float(y)))
+    assert expected.sum() > 500 and expected[5, -1] == 1.0
+    assert np.array_equal(matrix, expected)

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 from scipy.sparse import csc_matrix, csr_matrix
 
-from lakecover_planner.core.coverage import Cover, seen_by_each
+from lakecover_planner.core.coverage import Cover
 from lakecover_planner.core.survey import Survey
 
 CANDIDATE_PITCH = 1.0 / 3.0  # candidate lattice pitch, in local radii
@@ -73,18 +73,23 @@ def _lattice(survey: Survey, around: NDArray[np.float64], radius: float) -> NDAr
 
 
 def _cover_matrix(survey: Survey, candidates: NDArray[np.float64], elements: NDArray[np.intp]) -> csr_matrix:
-    """Elements × candidates incidence: which candidate sees which element."""
-    where = np.full(survey.surveyed.size, -1, dtype=np.int64)
-    where[elements] = np.arange(len(elements))
-    rows, cols = [], []
-    for j0 in range(0, len(candidates), FOOTPRINT_BATCH):
-        for j, cells in enumerate(seen_by_each(survey, candidates[j0 : j0 + FOOTPRINT_BATCH]), start=j0):
-            hit = where[cells]
-            hit = hit[hit >= 0]
-            rows.append(hit)
-            cols.append(np.full(len(hit), j))
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    return csr_matrix((np.ones(len(r)), (r, c)), shape=(len(elements), len(candidates)))
+    """Elements × candidates incidence: which candidate sees which element (as :func:`.coverage.seen_by`
+    finds, with its float formulas, computed over the elements only)."""
+    b = survey.bathy
+    rows, cols = np.unravel_index(elements, survey.surveyed.shape)
+    ys, xs = b.y0 + b.dy * rows, b.x0 + b.dx * cols
+    r = survey.radius.ravel()[elements]
+    r2 = np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))
+    cand = np.asarray(candidates, dtype=np.float64).reshape(-1, 2)
+    hit_rows, hit_cols = [], []
+    for j0 in range(0, len(cand), FOOTPRINT_BATCH):
+        part = cand[j0 : j0 + FOOTPRINT_BATCH]
+        d2 = (ys[None, :] - part[:, 1, None]) ** 2 + (xs[None, :] - part[:, 0, None]) ** 2
+        j, i = np.nonzero(d2 <= r2[None, :])  # candidate by candidate, elements in order
+        hit_rows.append(i)
+        hit_cols.append(j + j0)
+    r_, c_ = np.concatenate(hit_rows), np.concatenate(hit_cols)
+    return csr_matrix((np.ones(len(r_)), (r_, c_)), shape=(len(elements), len(cand)))
 
 
 def _distinct_rows(matrix: csr_matrix) -> csr_matrix:

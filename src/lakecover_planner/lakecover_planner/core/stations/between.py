@@ -49,7 +49,7 @@ from scipy.spatial import cKDTree
 
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, window_slices
-from lakecover_planner.core.stations.discs import nearest_in_discs
+from lakecover_planner.core.stations.discs import clashes, nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
@@ -368,12 +368,19 @@ class _Plan:
         gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[:MOVE_GAPS]]
         held = r - SHIFT_SLACKS[-1] * cell  # the discs of the least slack: a shift exists iff they meet
         rows = np.concatenate([needed, gaps])
-        least = nearest_in_discs(s, pts[rows], held[rows], reach)
+        box, pair = clashes(s, pts[rows], held[rows], reach, np.arange(len(needed), len(rows)))  # (gap, row)
+        least = None if box.any() or pair.any() else nearest_in_discs(s, pts[rows], held[rows], reach)
         if least is not None:  # all of them at once
             taken = [int(g) for g in gaps]
         else:
             taken, point = [], None  # point: one that sees all those taken (least: the nearest s, if known)
-            for g in gaps:
+            fits = np.ones(len(rows), dtype=bool)  # the rows of the discs needed and taken so far
+            fits[len(needed) :] = False
+            for k, g in enumerate(gaps):
+                fits[len(needed) + k] = True
+                if box[k] or pair[k, fits].any():  # no shift sees it (nearest_in_discs would say None)
+                    fits[len(needed) + k] = False
+                    continue
                 rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
                 seen = None if point is None else _seeing(point, pts[g], held[g], pts[rows], held[rows], s, reach)
                 if seen is not None:
@@ -384,6 +391,8 @@ class _Plan:
                 if seen is not None:
                     taken.append(int(g))
                     point = seen
+                else:
+                    fits[len(needed) + k] = False
             if not taken:
                 return 0
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])

@@ -73,6 +73,28 @@ def _apart(
     return bool((gap > rho[:, None] + radii[None, :] + 4.0 * tol).any())
 
 
+def clashes(
+    s: NDArray[np.float64],
+    centres: NDArray[np.float64],
+    radii: NDArray[np.float64],
+    half: float,
+    which: NDArray[np.intp],
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """For the discs ``which``: whether each is one :func:`nearest_in_discs` proves empty at once
+    (:func:`_apart`), alone with the box (len(which)) or with each disc (len(which) × len(centres)),
+    at the tolerance of all the discs. A call on any subset of the discs (radii as given) that
+    holds a disc of ``which`` and one it clashes with returns None: its own tolerance is no larger,
+    so its quick answer is the same."""
+    tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
+    c, rho = centres[which], radii[which]
+    off = np.hypot(s[0] - c[:, 0], s[1] - c[:, 1]) - rho > tol
+    near = np.minimum(np.maximum(c, s - half), s + half)
+    box = off & (np.hypot(near[:, 0] - c[:, 0], near[:, 1] - c[:, 1]) > rho + 4.0 * tol)
+    gap = np.hypot(c[:, None, 0] - centres[None, :, 0], c[:, None, 1] - centres[None, :, 1])
+    pair = off[:, None] & (gap > rho[:, None] + radii[None, :] + 4.0 * tol)
+    return box, pair
+
+
 @lru_cache(maxsize=256)
 def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
     """Every two of n indices (i < j)."""

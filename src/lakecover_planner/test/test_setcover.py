@@ -8,7 +8,7 @@ from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import Cover, seen_by, seen_counts
 from lakecover_planner.core.stations.adaptive import close_holes
 from lakecover_planner.core.stations.lattice import SQRT3
-from lakecover_planner.core.stations.setcover import _cover_matrix, _fewest, _greedy, resolve_window
+from lakecover_planner.core.stations.setcover import _cover_matrix, _fewest, _greedy, _packing, resolve_window
 from lakecover_planner.core.survey import make_survey
 
 
@@ -28,6 +28,21 @@ def test_fewest_finds_the_two_halves():
 
 def test_fewest_gives_up_when_the_lp_bound_cannot_beat_the_limit():
     assert _fewest(HALVES, limit=2) is None
+
+
+def test_packing_bounds_the_cover_from_below():
+    # Rows 0 and 4 share no set ({0,3} and {1,4}, {0,1,2} and {3,4,5}), and any third row shares one with them.
+    assert _packing(HALVES) == 2
+    # Three disjoint pairs: one row of each.
+    pairs = incidence([{0, 1}, {2, 3}, {4, 5}], 6)
+    assert _packing(pairs) == 3
+    # A row no set covers is no part of a packing.
+    assert _packing(incidence([{0}, {1}], 3)) == 2
+
+
+def test_fewest_skips_the_lp_only_when_its_answer_is_known():
+    assert _fewest(incidence([{0, 1}, {2, 3}, {4, 5}], 6), limit=3) is None  # packing 3: three sets needed
+    assert list(_fewest(incidence([{0, 1}, {2, 3}, {4, 5}, {0, 1, 2, 3}], 6), limit=3)) == [2, 3]
 
 
 def test_greedy_covers_what_the_given_columns_leave():

@@ -54,6 +54,7 @@ POLISH_GAIN = 0.02  # polish + prune rounds repeat while one removes this fracti
 CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_SETTLE = 250  # settling the holes away needs many more
 LARGE_PLAN = 5000  # N* beyond which a plan gets the LARGE effort
+NEAREST_REACH = 1.0  # largest footprint radii within which a station is looked for first
 HOLE_CELLS_MAX = 2000  # more unseen cells than this near a patch is no hole (footprints as big as the lake)
 
 
@@ -193,12 +194,21 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
-def nearest(stations: NDArray[np.float64], pts: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+def nearest(
+    stations: NDArray[np.float64], pts: NDArray[np.float64], reach: float = math.inf
+) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
     """Distance to and index of each point's nearest station: scipy's query on every core,
-    run to its end before a Ctrl-C is let through (its worker threads must not outlive it)."""
+    run to its end before a Ctrl-C is let through (its worker threads must not outlive it).
+    ``reach``: a distance (grid units) within which most points have a station; the search is
+    cut off there (quicker) and the points it leaves are searched again without, so the answers
+    are the same."""
     tree = cKDTree(stations)
     with finish_then_interrupt():
-        return tree.query(pts, workers=-1)
+        d, label = tree.query(pts, workers=-1, distance_upper_bound=reach)
+        far = np.flatnonzero(~np.isfinite(d))
+        if far.size:
+            d[far], label[far] = tree.query(pts[far], workers=-1)
+    return d, label
 
 
 def relax(
@@ -221,7 +231,7 @@ def relax(
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
-            d, label = nearest(stations, pts)
+            d, label = nearest(stations, pts, NEAREST_REACH * survey.r_max)
             weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
             mass = np.bincount(label, weight, minlength=count)
             alive = mass > 0
@@ -260,7 +270,7 @@ def refine(
             advance(1)
         if it % REFINE_FULL_EVERY == 0:
             watch = np.arange(len(pts))
-        d, lab = nearest(stations, pts[watch])
+        d, lab = nearest(stations, pts[watch], NEAREST_REACH * survey.r_max)
         e = d / r[watch]
         if it % REFINE_FULL_EVERY == 0:
             # Cells well inside a footprint cannot fall out of it in a few small steps.

@@ -102,12 +102,28 @@ def _distinct_rows(matrix: csr_matrix) -> csr_matrix:
 def _fewest(matrix: csr_matrix, *, limit: int) -> NDArray[np.intp] | None:
     """Columns covering every row, fewer than ``limit``, or None when the LP bound or the
     rounding cannot beat it."""
+    if _packing(matrix) >= limit:  # no cover, nor the LP, has fewer: the LP would say so, more slowly
+        return None
     n = matrix.shape[1]
     lp = linprog(np.ones(n), A_ub=-matrix, b_ub=-np.ones(matrix.shape[0]), bounds=(0.0, 1.0), method='highs-ipm')
     if lp.x is None or math.ceil(lp.fun - 1e-6) >= limit:
         return None
     chosen = _greedy(matrix, lp.x)
     return chosen if len(chosen) < limit else None
+
+
+def _packing(matrix: csr_matrix) -> int:
+    """How many rows a greedy packing takes (rows no column covers two of; rows in fewer columns
+    first): a lower bound on every cover, and on the LP relaxation (sum its constraints over them)."""
+    m = csr_matrix(matrix)
+    used = np.zeros(m.shape[1], dtype=bool)
+    taken = 0
+    for i in np.argsort(np.diff(m.indptr), kind='stable'):
+        cols = m.indices[m.indptr[i] : m.indptr[i + 1]]
+        if cols.size and not used[cols].any():
+            used[cols] = True
+            taken += 1
+    return taken
 
 
 def _greedy(matrix: csr_matrix, weight: NDArray[np.float64], given: csr_matrix | None = None) -> NDArray[np.intp]:

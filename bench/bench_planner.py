@@ -44,13 +44,13 @@ def one(
         d = ndimage.zoom(np.nan_to_num(bathy.depth, nan=-1.0), zoom, order=1)
         step = cell or abs(bathy.dx)
         bathy = Bathymetry(np.where(d > 0, d, np.nan), step / 2, step * (d.shape[0] - 0.5), step, -step, None, case)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     survey = make_survey(bathy, **opts)
     stations = place_stations(survey, method, 0, lambda _t: None)
     t_place = time.perf_counter() - t0
     tour = order_stations(stations)
     route = water_route(survey, stations[tour.order], np.ones(len(stations), dtype=bool))
-    elapsed = time.perf_counter() - t0
+    elapsed, cpu = time.perf_counter() - t0, time.process_time() - c0
     rep = report(survey, stations)
     return {
         'case': case,
@@ -65,6 +65,7 @@ def one(
         'tour': route.length,
         'place_s': t_place,
         'time_s': elapsed,
+        'cpu_s': cpu,  # CPU time of the same span, every thread (less swayed by a shared machine's load)
         'peak_mb': resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0,
     }
 
@@ -134,14 +135,16 @@ def main() -> None:
         verdict = 'met' if r['time_s'] < 60 and r['peak_mb'] < 4096 else 'NOT met'
         print(
             f'cells {r["cells"]}, stations {r["stations"]} ({r["per_n_star"]:.3f} N*), coverage '
-            f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s, peak {r["peak_mb"]:.0f} MB: target {verdict}'
+            f'{100 * r["coverage"]:.2f} %, time {r["time_s"]:.1f} s ({r["cpu_s"]:.1f} s CPU), '
+            f'peak {r["peak_mb"]:.0f} MB: target {verdict}'
         )
-        print('   the same with the 4x4 sub-grid judged (target: < 1.5x the time above, < 1 GB)')
+        print('   the same with the 4x4 sub-grid judged (target: < 1.5x the CPU time above, < 1 GB)')
         s = run('lake', 'adaptive', 3.4, 64.0, 2.0, '{"subgrid": 4}')
-        verdict = 'met' if s['time_s'] < 1.5 * r['time_s'] and s['peak_mb'] < 1024 else 'NOT met'
+        verdict = 'met' if s['cpu_s'] < 1.5 * r['cpu_s'] and s['peak_mb'] < 1024 else 'NOT met'
         print(
             f'stations {s["stations"]} ({s["per_n_star"]:.3f} N*), sub-grid seen {100 * s["subgrid_coverage"]:.3f} %, '
-            f'time {s["time_s"]:.1f} s (x{s["time_s"] / r["time_s"]:.2f}), peak {s["peak_mb"]:.0f} MB: target {verdict}'
+            f'time {s["time_s"]:.1f} s, {s["cpu_s"]:.1f} s CPU (x{s["cpu_s"] / r["cpu_s"]:.2f}), '
+            f'peak {s["peak_mb"]:.0f} MB: target {verdict}'
         )
 
 

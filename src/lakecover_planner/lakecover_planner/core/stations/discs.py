@@ -37,10 +37,11 @@ def nearest_in_discs(
     lo, hi = s - half, s + half
     if _apart(centres, radii, miss > tol, lo, hi, tol):
         return None
+    lo_tol, hi_tol = lo - tol, hi + tol
     for _ in range(DISC_ROUNDS):
         c, rho = centres[active], radii[active]
         cand = _rim_candidates(s, c, rho, lo, hi)
-        cand = cand[((cand >= lo - tol) & (cand <= hi + tol)).all(axis=1)]
+        cand = cand[((cand >= lo_tol) & (cand <= hi_tol)).all(axis=1)]
         inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
         cand = cand[inside.all(axis=1)]
         if len(cand) == 0:
@@ -111,22 +112,30 @@ def _rim_candidates(
     """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
     nearest s, the crossings of every two rims, and of every rim with the box's edges."""
     out = [s[None, :]]
+    r2 = rho**2
     v = s - c
     d = np.hypot(v[:, 0], v[:, 1])
     off = d > 0
-    out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
+    if off.all():
+        out.append(c + v * (rho / d)[:, None])
+    else:
+        out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
     i, j = _pairs(len(c))
     dv = c[j] - c[i]
     dd = np.hypot(dv[:, 0], dv[:, 1])
-    along = (rho[i] ** 2 - rho[j] ** 2 + dd**2) / (2.0 * np.maximum(dd, 1e-300))
-    h2 = rho[i] ** 2 - along**2
+    ri2 = r2[i]
+    along = (ri2 - r2[j] + dd**2) / (2.0 * np.maximum(dd, 1e-300))
+    h2 = ri2 - along**2
     cross = (dd > 0) & (h2 >= 0)
-    u = dv[cross] / dd[cross, None]
-    mid = c[i[cross]] + u * along[cross, None]
-    perp = np.column_stack([-u[:, 1], u[:, 0]]) * np.sqrt(h2[cross])[:, None]
+    if not cross.all():
+        i, dv, dd, along, h2 = i[cross], dv[cross], dd[cross], along[cross], h2[cross]
+    u = dv / dd[:, None]
+    mid = c[i] + u * along[:, None]
+    perp = u[:, ::-1] * np.sqrt(h2)[:, None]
+    perp[:, 0] = -perp[:, 0]
     out += [mid + perp, mid - perp]
     edges = np.array([[lo[0], hi[0]], [lo[1], hi[1]]])  # (axis, lo/hi)
-    h2 = rho[None, None, :] ** 2 - (edges[:, :, None] - c.T[:, None, :]) ** 2  # (axis, edge, disc)
+    h2 = r2[None, None, :] - (edges[:, :, None] - c.T[:, None, :]) ** 2  # (axis, edge, disc)
     meet = h2 >= 0
     h = np.sqrt(np.where(meet, h2, 0.0))
     q = np.empty((2, 2, 2, len(c), 2))  # (axis, edge, sign, disc, xy): a rim's crossings with a box edge

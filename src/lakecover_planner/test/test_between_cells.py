@@ -204,6 +204,34 @@ def test_nearest_in_discs_hand_cases():
     assert discs.nearest_in_discs(np.array([-1.0, 0.3]), c, np.full(2, math.sqrt(2.0)), 0.4) is None
 
 
+def test_clashes_only_flag_what_nearest_in_discs_finds_empty():
+    # random discs near a box: every subset holding a flagged disc and what it clashes with (or the
+    # box) is empty for nearest_in_discs, and what is flagged alone with the box misses it
+    rng = np.random.default_rng(11)
+    flagged = 0
+    for _ in range(300):
+        n = int(rng.integers(2, 12))
+        s = rng.normal(size=2)
+        centres = s + rng.normal(size=(n, 2)) * 2.5
+        radii = rng.uniform(0.2, 2.5, n)
+        box, pair = discs.clashes(s, centres, radii, 0.5, np.arange(n))
+        for k in range(n):
+            if box[k]:
+                flagged += 1
+                assert discs.nearest_in_discs(s, centres[[k]], radii[[k]], 0.5) is None
+                near = np.clip(centres[k], s - 0.5, s + 0.5)  # the box's point nearest its centre
+                assert math.hypot(*(near - centres[k])) > radii[k]
+            for j in np.flatnonzero(pair[k]):
+                flagged += 1
+                rows = np.unique(np.concatenate([[k, j], rng.choice(n, 2)]))
+                assert discs.nearest_in_discs(s, centres[rows], radii[rows], 0.5) is None
+                assert math.hypot(*(centres[k] - centres[j])) > radii[k] + radii[j]
+    assert flagged > 100
+    # a disc holding s clashes with nothing, even with a disc far from it
+    box, pair = discs.clashes(np.zeros(2), np.array([[0.0, 0.0], [9.0, 0.0]]), np.array([1.0, 1.0]), 0.5, np.arange(2))
+    assert not box[0] and not pair[0].any() and box[1] and pair[1, 0]
+
+
 def test_finer_grid_for_small_footprints():
     # constant depth: N* = (2π/√27)·cells/(π r²), so cells per N* station = (√27/2)·r² (r in cells):
     # r = 1 → 2.6, and even 4× finer (41.6) stays under CELLS_PER_STATION (100): the factor stops at k;

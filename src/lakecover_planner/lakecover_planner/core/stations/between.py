@@ -31,7 +31,8 @@ or shaken rounds. On the 1 M-cell bench case (17 M points, runs under load) the 
 a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7,971). One pass of
 moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s. (Figures taken
 before the counts were kept: since, the same pass and its checks take 24–28 s, with identical
-stations; about two thirds of that is :func:`.discs.nearest_in_discs`, some 65,000 calls.)
+stations; about two thirds of that was :func:`.discs.nearest_in_discs`, some 61,000 calls, of which
+the trials :func:`.discs.clashes` proves empty beforehand are now skipped: 38,000 calls, 15–18 s of CPU.)
 
 It is a local search, not a proof: what it cannot reach stays unseen and is counted
 (:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).
@@ -49,7 +50,7 @@ from scipy.spatial import cKDTree
 
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.coverage import n_star, window_slices
-from lakecover_planner.core.stations.discs import nearest_in_discs
+from lakecover_planner.core.stations.discs import clashes, nearest_in_discs
 from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
@@ -368,12 +369,19 @@ class _Plan:
         gaps = gaps[np.argsort(d[gaps] - r[gaps], kind='stable')[:MOVE_GAPS]]
         held = r - SHIFT_SLACKS[-1] * cell  # the discs of the least slack: a shift exists iff they meet
         rows = np.concatenate([needed, gaps])
-        least = nearest_in_discs(s, pts[rows], held[rows], reach)
+        box, pair = clashes(s, pts[rows], held[rows], reach, np.arange(len(needed), len(rows)))  # (gap, row)
+        least = None if box.any() or pair.any() else nearest_in_discs(s, pts[rows], held[rows], reach)
         if least is not None:  # all of them at once
             taken = [int(g) for g in gaps]
         else:
             taken, point = [], None  # point: one that sees all those taken (least: the nearest s, if known)
-            for g in gaps:
+            fits = np.ones(len(rows), dtype=bool)  # the rows of the discs needed and taken so far
+            fits[len(needed) :] = False
+            for k, g in enumerate(gaps):
+                fits[len(needed) + k] = True
+                if box[k] or pair[k, fits].any():  # no shift sees it (nearest_in_discs would say None)
+                    fits[len(needed) + k] = False
+                    continue
                 rows = np.concatenate([needed, np.asarray([*taken, g], dtype=np.intp)])
                 seen = None if point is None else _seeing(point, pts[g], held[g], pts[rows], held[rows], s, reach)
                 if seen is not None:
@@ -384,6 +392,8 @@ class _Plan:
                 if seen is not None:
                     taken.append(int(g))
                     point = seen
+                else:
+                    fits[len(needed) + k] = False
             if not taken:
                 return 0
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])

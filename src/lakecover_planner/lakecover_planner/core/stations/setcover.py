@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 from scipy.sparse import csc_matrix, csr_matrix
 
-from lakecover_planner.core.coverage import Cover, seen_by_each
+from lakecover_planner.core.coverage import Cover
 from lakecover_planner.core.survey import Survey
 
 CANDIDATE_PITCH = 1.0 / 3.0  # candidate lattice pitch, in local radii
@@ -73,18 +73,23 @@ def _lattice(survey: Survey, around: NDArray[np.float64], radius: float) -> NDAr
 
 
 def _cover_matrix(survey: Survey, candidates: NDArray[np.float64], elements: NDArray[np.intp]) -> csr_matrix:
-    """Elements × candidates incidence: which candidate sees which element."""
-    where = np.full(survey.surveyed.size, -1, dtype=np.int64)
-    where[elements] = np.arange(len(elements))
-    rows, cols = [], []
-    for j0 in range(0, len(candidates), FOOTPRINT_BATCH):
-        for j, cells in enumerate(seen_by_each(survey, candidates[j0 : j0 + FOOTPRINT_BATCH]), start=j0):
-            hit = where[cells]
-            hit = hit[hit >= 0]
-            rows.append(hit)
-            cols.append(np.full(len(hit), j))
-    r, c = np.concatenate(rows), np.concatenate(cols)
-    return csr_matrix((np.ones(len(r)), (r, c)), shape=(len(elements), len(candidates)))
+    """Elements × candidates incidence: which candidate sees which element (as :func:`.coverage.seen_by`
+    finds, with its float formulas, computed over the elements only)."""
+    b = survey.bathy
+    rows, cols = np.unravel_index(elements, survey.surveyed.shape)
+    ys, xs = b.y0 + b.dy * rows, b.x0 + b.dx * cols
+    r = survey.radius.ravel()[elements]
+    r2 = np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))
+    cand = np.asarray(candidates, dtype=np.float64).reshape(-1, 2)
+    hit_rows, hit_cols = [], []
+    for j0 in range(0, len(cand), FOOTPRINT_BATCH):
+        part = cand[j0 : j0 + FOOTPRINT_BATCH]
+        d2 = (ys[None, :] - part[:, 1, None]) ** 2 + (xs[None, :] - part[:, 0, None]) ** 2
+        j, i = np.nonzero(d2 <= r2[None, :])  # candidate by candidate, elements in order
+        hit_rows.append(i)
+        hit_cols.append(j + j0)
+    r_, c_ = np.concatenate(hit_rows), np.concatenate(hit_cols)
+    return csr_matrix((np.ones(len(r_)), (r_, c_)), shape=(len(elements), len(cand)))
 
 
 def _distinct_rows(matrix: csr_matrix) -> csr_matrix:
@@ -97,12 +102,28 @@ def _distinct_rows(matrix: csr_matrix) -> csr_matrix:
 def _fewest(matrix: csr_matrix, *, limit: int) -> NDArray[np.intp] | None:
     """Columns covering every row, fewer than ``limit``, or None when the LP bound or the
     rounding cannot beat it."""
+    if _packing(matrix) >= limit:  # no cover, nor the LP, has fewer: the LP would say so, more slowly
+        return None
     n = matrix.shape[1]
     lp = linprog(np.ones(n), A_ub=-matrix, b_ub=-np.ones(matrix.shape[0]), bounds=(0.0, 1.0), method='highs-ipm')
     if lp.x is None or math.ceil(lp.fun - 1e-6) >= limit:
         return None
     chosen = _greedy(matrix, lp.x)
     return chosen if len(chosen) < limit else None
+
+
+def _packing(matrix: csr_matrix) -> int:
+    """How many rows a greedy packing takes (rows no column covers two of; rows in fewer columns
+    first): a lower bound on every cover, and on the LP relaxation (sum its constraints over them)."""
+    m = csr_matrix(matrix)
+    used = np.zeros(m.shape[1], dtype=bool)
+    taken = 0
+    for i in np.argsort(np.diff(m.indptr), kind='stable'):
+        cols = m.indices[m.indptr[i] : m.indptr[i + 1]]
+        if cols.size and not used[cols].any():
+            used[cols] = True
+            taken += 1
+    return taken
 
 
 def _greedy(matrix: csr_matrix, weight: NDArray[np.float64], given: csr_matrix | None = None) -> NDArray[np.intp]:

@@ -278,6 +278,26 @@ def test_constant_depth_rectangle_is_n_lines_and_n_minus_1_half_circles():
     assert sweep_report(survey, swept(survey, drv.drive.arrays()[0])).coverage == 1.0
 
 
+def test_a_drive_given_an_order_drives_the_lines_in_it():
+    # the rectangle above, top line first, westward: the given order is driven as it is (a second
+    # drive that passes repair points over its turns numbers them in the first drive's order), the
+    # same four lines and three half circles long, starting at the top line's east end
+    depth = np.full((80, 100), 5.0)
+    inner = np.zeros(depth.shape, dtype=bool)
+    inner[23:60, 20:80] = True
+    survey = make_survey(Bathymetry(depth, 0.5, 79.5, 1.0, -1.0, None, 'pond'), half_angle_deg=45.0, boundary=inner)
+    rho, step = 4.5, 1.125
+    (cell,) = plan_region(survey, 0.0, 0.1, rho)[0]
+    order = [(3, False), (2, True), (1, False), (0, True)]
+    drv = drive_lines(survey, [cell], None, rho, step, order=order)
+    assert drv.order == order
+    half = 13 * 2 * rho * math.sin(math.pi / 26)
+    assert drv.drive.length() == pytest.approx(4 * 59.0 + 3 * half)
+    xy = drv.drive.arrays()[0]
+    assert xy[0] == pytest.approx([79.5, 52.0]) and xy[-1] == pytest.approx([79.5, 25.0])
+    assert drive_lines(survey, [cell], None, rho, step, order=drv.order).drive.length() == drv.drive.length()
+
+
 def test_the_tour_skips_lines_where_turning_onto_the_next_would_take_a_loop():
     # 8 lines 2.5 apart, ρ = 5: onto the neighbour takes a bulb (33.6); four lines on is 2ρ away, a half
     # circle πρ; five back is 12.5 away, πρ + 2.5. The skip order 3 7 2 6 1 5 0 4 costs 4·πρ + 3·(πρ + 2.5)

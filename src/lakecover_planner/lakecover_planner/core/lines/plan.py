@@ -247,7 +247,7 @@ def _drive_and_repair(
         via = repairs_on_the_way(drv.joins, repair_points(survey, seen), rho, limit)
         if via:
             say(f'{len(via)} repair points passed over in turns')
-            again = drive_lines(survey, cells, start, rho, step, closed=False, via=via)
+            again = drive_lines(survey, cells, start, rho, step, closed=False, via=via, order=drv.order)
             again_seen = _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)
             tries.append((again, _detoured(survey, again, again_seen, rho, step, say)))
     best: tuple[Driver, NDArray[np.bool_]] | None = None

@@ -154,6 +154,7 @@ class Driver:
         self.joins: list[tuple[NDArray[np.float64], NDArray[np.float64]]] = []  # (line end, next start) of each turn
         self.unreachable = np.zeros(survey.surveyed.shape, dtype=bool)  # unseen cells no drivable path reaches
         self.notes: list[str] = []  # what the drive could not do at this turning radius (for the plan's warnings)
+        self.order: list[tuple[int, bool]] = []  # the lines' (index, forward) in the order driven (see drive_lines)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -362,10 +363,14 @@ def drive_lines(
     step: float,
     closed: bool = False,
     via: dict[int, NDArray[np.float64]] | None = None,
+    order: list[tuple[int, bool]] | None = None,
 ) -> Driver:
     """Order every cell's lines into one route from ``start`` and join them (see the module text);
     ``via`` maps a turn's number (0: the one after the first line) to a point it is to pass over
-    (a repair point). The driver's ``joins`` are the poses each turn joins."""
+    (a repair point), in the ``order`` given (the ``order`` of an earlier drive of the same cells:
+    the tour has a time budget, so ordering again may come out otherwise and the turn numbers
+    would name other turns). The driver's ``joins`` are the poses each turn joins, its ``order``
+    the lines' (index, forward) as ordered."""
     drv = Driver(survey, turn_radius, step)
     nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
@@ -376,7 +381,8 @@ def drive_lines(
     ends = np.array([[ln.a, ln.b] for ln in lines], dtype=np.float64).reshape(-1, 2, 2)
     outward = np.array([[_unit(_end_pose(ln.polyline()[::-1])[2]), _unit(_end_pose(ln.polyline())[2])] for ln in lines])
     pending: NDArray[np.float64] | None = None  # the line being driven, not yet joined to the next
-    for li, forward in order_lines(ends, outward.reshape(-1, 2, 2), start, turn_radius):
+    drv.order = order_lines(ends, outward.reshape(-1, 2, 2), start, turn_radius) if order is None else order
+    for li, forward in drv.order:
         line = _ends(lines[li], forward)
         if pending is None:
             if start is not None:

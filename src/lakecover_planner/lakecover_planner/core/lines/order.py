@@ -22,7 +22,7 @@ from lakecover_planner.core.route import default_budget
 
 SCALE = 30_000  # the longest straight leg, in the solver's uint16 units
 JOIN = 30_000  # added to every leg that is not a line itself
-NEAR_ENDS = 10  # line ends joined at their true Dubins length (the rest: straight length + up to 2ρ)
+NEAR_ENDS = 20  # line ends joined at their true Dubins length (the rest: straight length + up to 2ρ)
 
 
 def _dubins_near(d: NDArray[np.float64], pts: NDArray[np.float64], out: NDArray[np.float64], radius: float) -> None:

@@ -10,7 +10,7 @@ from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.curvepath import search
 from lakecover_planner.core.lines.dubins import all_paths
-from lakecover_planner.core.lines.tour import Driver, chords_on_water, free_to_turn, room_to_turn
+from lakecover_planner.core.lines.tour import TURN, Driver, _join, chords_on_water, free_to_turn, room_to_turn
 from lakecover_planner.core.planner import make_plan
 from lakecover_planner.core.survey import make_survey
 
@@ -150,18 +150,47 @@ def test_a_pocket_narrower_than_the_turning_circle_is_reported_unreachable_not_d
     assert not any('seen by no part of the path' in w for w in plan.warnings)
 
 
-def test_a_sweep_ending_facing_the_shore_is_pulled_back_to_where_the_boat_can_turn():
+@pytest.mark.parametrize('after_a_turn', [False, True])
+def test_a_sweep_ending_facing_the_shore_is_pulled_back_to_where_the_boat_can_turn(after_a_turn):
     """A line east along y = 10 ending 0.5 m from the east shore (x = 40), ρ = 3: from x = 38 (the
     first pull-back, 0.5ρ) a turn needs 3 m more east, so no path leaves; from x = 36.5 (ρ) a full
-    circle to the left fits (x ≤ 39.5), so the end moves there."""
+    circle to the left fits (x ≤ 39.5), so the end moves there. The line recorded is the line
+    from x = 5 to 36.5 also when the boat came onto it from a transit (the drive then keeps the
+    line's poses but its first)."""
     depth = np.full((20, 40), 5.0)
     survey = make_survey(Bathymetry(depth, 0.5, 19.5, 1.0, -1.0, None, 'strip'), half_angle_deg=45.0)
     drv = Driver(survey, 3.0, 0.75)
+    if after_a_turn:
+        drv.drive.add(np.array([[5.0, 10.0, 0.0]]), TURN, np.array([True]), 'transit')
     drv.add_line(np.array([[5.0, 10.0], [39.5, 10.0]]))
     assert drv.leave_end()
     xy, yaw, _, waypoint = drv.drive.arrays()
     assert xy[-1] == pytest.approx([36.5, 10.0]) and yaw[-1] == pytest.approx(0.0) and waypoint[-1]
     assert np.all(xy[:, 0] <= 36.5 + 1e-9) and drv.drive.length() == pytest.approx(31.5)
-    assert drv.drive.parts['line'] == pytest.approx(31.5)
     assert drv.drive.lines[-1] == pytest.approx(np.array([[5.0, 10.0], [36.5, 10.0]]))
+    if not after_a_turn:
+        assert drv.drive.parts['line'] == pytest.approx(31.5)
     assert not drv.leave_end()  # it can be left now
+
+
+def test_a_line_whose_way_onto_the_next_goes_round_a_wall_is_kept():
+    """80 m × 60 m of water (1 m cells), a wall x 38..42 from the south shore to y = 45, ρ = 3. A
+    line east along y = 10 ends 0.5 m short of the wall; the next starts beyond it. No Dubins word
+    joins them: the way goes round the wall's end, 35 m north, so the search has to look there
+    (beyond a box round the two ends). Both lines are driven, joined on water, no bend < ρ."""
+    depth = np.full((60, 80), 5.0)
+    depth[15:60, 38:42] = np.nan  # rows 15..59 are y 45..0
+    survey = make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'wall'), half_angle_deg=45.0)
+    drv = Driver(survey, 3.0, 0.75)
+    drv.drive.add(np.array([[10.0, 10.0, 0.0]]), TURN, np.array([True]), 'transit')
+    pending, nxt = np.array([[10.0, 10.0], [37.5, 10.0]]), np.array([[45.0, 10.0], [75.0, 10.0]])
+    begin = _join(drv, pending, nxt)
+    assert len(drv.drive.lines) == 1 and drv.drive.lines[0][0] == pytest.approx([10.0, 10.0])
+    assert begin[-1] == pytest.approx([75.0, 10.0]) and begin[0, 0] < 50.0  # the next line, at most pulled back
+    drv.add_line(begin)
+    xy = drv.drive.arrays()[0]
+    assert chords_on_water(survey, survey.station_water, xy).all()
+    assert polyline.bend_radii(xy).min() >= 3.0 * (1 - 1e-6)
+    assert xy[:, 1].max() > 45.0 + 3.0 * 0.5  # round the wall's end
+    # at least 10 → 37.5 and 45 → 75 of line, and 2 × 35 m north and back round the wall
+    assert polyline.length(xy) > 27.5 + 30.0 + 2 * 35.0

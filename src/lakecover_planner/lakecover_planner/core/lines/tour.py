@@ -264,7 +264,7 @@ class Driver:
         kept = int(np.sum(polyline.arc_lengths(d.xy[-1]) < polyline.length(cut) - 1e-9))
         part = 'ring' if len(d.lines[-1]) > 2 and 'ring' in d.parts else 'line'  # a nudged line bends too
         d.parts[part] = d.parts.get(part, 0.0) - (polyline.length(d.xy[-1]) - polyline.length(cut))
-        d.lines[-1] = polyline.cut(d.lines[-1], 0.0, polyline.length(d.lines[-1]) - polyline.length(cut))
+        d.lines[-1] = polyline.cut(d.lines[-1], 0.0, polyline.length(d.xy[-1]) - polyline.length(cut))
         d.xy[-1] = np.vstack([d.xy[-1][:kept], cut[-1:]])
         d.yaw[-1] = np.append(d.yaw[-1][:kept], _end_pose(cut)[2])
         d.kind[-1] = d.kind[-1][: kept + 1]
@@ -484,7 +484,7 @@ def _join(
     begins, begin_costs = _trimmed(nxt, drv.radius, at_end=False)
     found = drv.curve(
         np.array([_end_pose(e) for e in ends]), np.array([_start_pose(b) for b in begins]),
-        start_costs=end_costs, goal_costs=begin_costs,
+        via=water_leg(drv.survey, drv.nav, pending[-1], nxt[0]), start_costs=end_costs, goal_costs=begin_costs,
     )  # fmt: skip
     if found is None:  # no drivable path from this line onto the next: one of them is left out, its cells go to repair
         if not drv.drive.xy:
@@ -503,7 +503,9 @@ def _enter(drv: Driver, line: NDArray[np.float64]) -> NDArray[np.float64] | None
     if drv.go_to(_start_pose(line), search=False):
         return line
     begins, costs = _trimmed(line, drv.radius, at_end=False)
-    found = drv.curve(drv.drive.pose(), np.array([_start_pose(b) for b in begins]), goal_costs=costs)
+    here = drv.drive.pose()
+    way = water_leg(drv.survey, drv.nav, here[:2], line[0])  # the window holds the way round land
+    found = drv.curve(here, np.array([_start_pose(b) for b in begins]), via=way, goal_costs=costs)
     if found is None:
         return None
     drv.add_turn(found.poses, found.turning_length)

@@ -397,7 +397,10 @@ class _Plan:
             if not taken:
                 return 0
         keep = np.concatenate([needed, np.asarray(taken, dtype=np.intp)])
-        new = s + self._shift(s, pts[keep], r[keep], least)
+        shift = self._shift(s, pts[keep], r[keep], least)
+        if shift is None:  # the disc search gave up (DISC_ROUNDS) though a trial found a point: no move
+            return 0
+        new = s + shift
         if not self.survey.over_water(new[None, :])[0]:
             return 0
         if not np.all(np.hypot(*(pts[keep] - new).T) <= r[keep] * RIM):
@@ -420,10 +423,10 @@ class _Plan:
         pts: NDArray[np.float64],
         r: NDArray[np.float64],
         least: NDArray[np.float64] | None,
-    ) -> NDArray[np.float64]:
+    ) -> NDArray[np.float64] | None:
         """The smallest shift δ (each axis at most MOVE_REACH cells) with |s + δ − p| ≤ r_p − t for
         every point, at the largest slack t of SHIFT_SLACKS that allows one; ``least``: :meth:`_least`
-        of them if at hand (one exists)."""
+        of them if at hand (one exists); None if even the least slack finds no point."""
         half = MOVE_REACH * self.cell
         for t in SHIFT_SLACKS[:-1]:  # the discs only shrink as the slack grows
             x = nearest_in_discs(s, pts, r - t * self.cell, half)
@@ -431,8 +434,7 @@ class _Plan:
                 return x - s
         if least is None:
             least = self._least(s, pts, r)
-        assert least is not None
-        return least - s
+        return None if least is None else least - s
 
     def pair_move(self, g: NDArray[np.float64], rg: float) -> bool:
         """The unseen point ``g`` seen by moving a station A onto it and a neighbour B to take what
@@ -468,9 +470,9 @@ class _Plan:
                 least = self._least(sb, pk, rk)
                 if least is None:
                     continue
-                nb = sb + self._shift(sb, pk, rk, least)
-                if self.survey.over_water(nb[None, :])[0]:
-                    self.put(int(b), nb, near_b)
+                shift = self._shift(sb, pk, rk, least)  # never None: least is a point
+                if shift is not None and self.survey.over_water((sb + shift)[None, :])[0]:
+                    self.put(int(b), sb + shift, near_b)
                     return True
             self.put(int(a), sa, near_a)
         return False

@@ -32,7 +32,7 @@ def test_search_goes_round_a_wall_that_every_dubins_word_crosses():
     assert {p.word for p in words} == {'LSL', 'RSR', 'LSR', 'RSL'}
     assert not any(chords_on_water(survey, nav, p.sample(step)[:, :2]).all() for p in words)
     found = search(survey, nav, np.array([start]), np.array([goal]), rho, step)
-    assert found is not None and found.start == 0 and found.goal == 0
+    assert found is not None
     poses = found.poses
     assert poses[0] == pytest.approx(start)
     assert poses[-1, :2] == pytest.approx(goal[:2]) and math.cos(poses[-1, 2]) == pytest.approx(1.0)

@@ -16,6 +16,7 @@ from lakecover_planner.core.lines.plan import _cost
 from lakecover_planner.core.lines.rings import (
     EDGE_MARGIN_CELLS,
     FIT_MARGIN_CELLS,
+    QUANTUM_DIGITS,
     SLACK,
     _pieces,
     _pull_in,
@@ -107,14 +108,17 @@ def test_a_candidate_drive_that_leaves_fewer_cells_unreachable_is_kept_before_a_
     assert _cost(shorter_gives_up) == (1, 10.0)
 
 
-def test_last_bit_noise_in_a_contour_does_not_change_its_ring_pieces():
+def test_last_bit_noise_in_a_contour_no_nearer_a_rounding_boundary_does_not_change_its_ring_pieces():
     # numpy/scipy versions differ in the last bits of the smoothed field and so of its contour (about 1e-10 m
-    # at UTM coordinates); the pieces are rounded first, so a contour moved by 1e-10 gives the same pieces,
-    # bit for bit, while one moved by 1e-3 (a real change) gives different ones
+    # at UTM coordinates); the pieces are rounded first, so a contour none of whose coordinates lies within
+    # 1e-9 of a rounding boundary (checked) moved by 1e-10 gives the same pieces, bit for bit, while one
+    # moved by 1e-3 (a real change) gives different ones (without the rounding the noise changes them too)
     survey = make_survey(_pond(42, 62), half_angle_deg=TAN)
     t = np.linspace(0.0, 2.0 * math.pi, 241)
     contour = np.column_stack([31.0 + 15.0 * np.cos(t), 21.0 + 12.0 * np.sin(t)])
     contour[-1] = contour[0]
+    scaled = contour * 10.0**QUANTUM_DIGITS
+    assert np.abs(scaled - np.floor(scaled) - 0.5).min() * 10.0**-QUANTUM_DIGITS > 1e-9
 
     def pieces(line):
         return _pieces(survey, line, 3.0, 0.5, (31.0, 9.0))

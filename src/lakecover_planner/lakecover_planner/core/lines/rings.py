@@ -33,8 +33,9 @@ SMOOTH_TURN_RADII = 2.0  # a ring is smoothed over this many turning radii
 SLACK = 0.05  # … and this fraction of the footprint, for the lakebed between it and the edge that is shallower
 FITS = 3  # times a ring is placed again nearer to the edge cells it missed (see _pull_in)
 FIT_MARGIN_CELLS = 0.25  # … reaching this much (cells) beyond each one's miss
-QUANTUM_DIGITS = 6  # contours are rounded to these decimals (grid units): the last-bit noise of the smoothing
-# and contouring (it differs between numpy/scipy versions, 1e-10 m at UTM coordinates) must not change the plan
+QUANTUM_DIGITS = 6  # contours are rounded to these decimals (grid units), so that the last-bit noise of the
+# smoothing and contouring (it differs between numpy/scipy versions, 1e-10 m at UTM coordinates) changes the plan
+# only where a coordinate lies that near a rounding boundary (about 2e-4 of coordinates per 1e-10 of noise)
 
 
 def shore_rings(

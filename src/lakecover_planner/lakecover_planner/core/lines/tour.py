@@ -382,7 +382,6 @@ def drive_lines(
     start: tuple[float, float] | None,
     turn_radius: float,
     step: float,
-    closed: bool = False,
     via: dict[int, NDArray[np.float64]] | None = None,
     order: list[tuple[int, bool]] | None = None,
 ) -> Driver:
@@ -425,8 +424,6 @@ def drive_lines(
         drv.drive.add(np.array([[*start, 0.0]]), TURN, np.array([True]), 'transit')
         return drv
     drv.add_line(pending)
-    if closed and start is not None:
-        drv.go_home(start)
     return drv
 
 

@@ -24,6 +24,7 @@ from lakecover_common.bag import RawMessage, read_raw
 from lakecover_common.errors import LakecoverError
 
 QOS = {'latched': ros.LATCHED_QOS, 'sensor': ros.SENSOR_QOS, 'default': ros.DEFAULT_QOS}
+MATCH_TIMEOUT = 5.0  # s to wait before the first message for every topic to have a subscriber
 
 
 class BagPlayer:
@@ -66,11 +67,15 @@ class BagPlayer:
         on_message: Callable[[RawMessage], None] | None = None,
     ) -> int:
         """Publish every message at its time (``wait(s)`` passes the time between them: a test
-        hands in its probe's spin); ``on_message`` sees each one as it is published. The count."""
+        hands in its probe's spin); ``on_message`` sees each one as it is published. The count.
+        First it waits up to MATCH_TIMEOUT s until every topic has a subscriber."""
         if not self.messages:
             return 0
         for m in self.messages:
-            self.publisher(m)  # every publisher exists, and is discovered, before the first message
+            self.publisher(m)  # every publisher exists before the first message ...
+        end = time.monotonic() + MATCH_TIMEOUT  # ... and has met its subscribers, if it has any by then: what a
+        while time.monotonic() < end and any(p.get_subscription_count() == 0 for p in self._pubs.values()):
+            wait(0.05)  # best-effort publisher sends before discovery is lost
         live = [m.stamp for m in self.messages if m.qos != 'latched']
         t0 = min(live) if live else self.messages[0].stamp
         begin = time.monotonic()

@@ -65,6 +65,12 @@ def window_slices(survey: Survey, x: float, y: float, reach: float) -> tuple[sli
     return slice(r0, max(r0, r1)), slice(c0, max(c0, c1))
 
 
+def seen_within(radius: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The squared distance (grid units²) within which each cell of footprint ``radius`` is seen:
+    a hair over r² so that points exactly on the rim count; −1 (never) where there is no lakebed."""
+    return np.where(np.isnan(radius), -1.0, radius * radius * (1.0 + 1e-9))
+
+
 def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     """Flat indices of the surveyed cells seen from a station at (x, y)."""
     rs, cs = window_slices(survey, x, y, survey.r_max)
@@ -73,7 +79,7 @@ def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
     d2 = (ys[:, None] - y) ** 2 + (xs[None, :] - x) ** 2
     r = survey.radius[rs, cs]
-    hit = d2 <= np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))  # points exactly on the rim count
+    hit = d2 <= seen_within(r)
     rr, cc = np.nonzero(hit)
     return (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
 
@@ -88,7 +94,7 @@ def seen_by_each(survey: Survey, xy: NDArray[np.float64]) -> list[NDArray[np.int
     ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
     r = survey.radius[rs, cs]
-    r2 = np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))
+    r2 = seen_within(r)
     d2 = (ys[None, :, None] - xy[:, 1, None, None]) ** 2 + (xs[None, None, :] - xy[:, 0, None, None]) ** 2
     width = survey.surveyed.shape[1]
     out = []

@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from scipy.optimize import linprog
 from scipy.sparse import csc_matrix, csr_matrix
 
-from lakecover_planner.core.coverage import Cover
+from lakecover_planner.core.coverage import Cover, seen_within
 from lakecover_planner.core.survey import Survey
 
 CANDIDATE_PITCH = 1.0 / 3.0  # candidate lattice pitch, in local radii
@@ -79,7 +79,7 @@ def _cover_matrix(survey: Survey, candidates: NDArray[np.float64], elements: NDA
     rows, cols = np.unravel_index(elements, survey.surveyed.shape)
     ys, xs = b.y0 + b.dy * rows, b.x0 + b.dx * cols
     r = survey.radius.ravel()[elements]
-    r2 = np.where(np.isnan(r), -1.0, r * r * (1.0 + 1e-9))
+    r2 = seen_within(r)
     cand = np.asarray(candidates, dtype=np.float64).reshape(-1, 2)
     hit_rows, hit_cols = [], []
     for j0 in range(0, len(cand), FOOTPRINT_BATCH):

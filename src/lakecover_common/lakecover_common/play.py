@@ -2,8 +2,10 @@
 
 ``rclpy`` publishers accept serialised bytes, so nothing is decoded on the way: what the live
 nodes receive is bit for bit what was recorded. Topics recorded transient-local (paths,
-datum, grids) are offered transient-local, sensor streams with sensor-data QoS, the rest
-with the default. Imports rclpy, so only ROS processes and graph tests use it::
+datum, grids) are offered transient-local, the rest volatile. Every topic is offered
+reliable, with history for the whole play: a best-effort reader (as sensor streams have)
+gets them best effort, and one made reliable (``qos_overrides``) loses none, however
+loaded the machine. Imports rclpy, so only ROS processes and graph tests use it::
 
     python -m lakecover_common.play BAG [--rate 2] [--topics /gps/raw /radar/can_frames]
 """
@@ -18,12 +20,16 @@ from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+
 from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.bag import RawMessage, read_raw
 from lakecover_common.errors import LakecoverError
 
-QOS = {'latched': ros.LATCHED_QOS, 'sensor': ros.SENSOR_QOS, 'default': ros.DEFAULT_QOS}
+PLAY_HISTORY = 1000  # messages a topic keeps for a reliable reader that falls behind (25 s of fixes at 4×)
+LIVE_QOS = QoSProfile(depth=PLAY_HISTORY, reliability=ReliabilityPolicy.RELIABLE)
+QOS = {'latched': ros.LATCHED_QOS, 'sensor': LIVE_QOS, 'default': LIVE_QOS}
 MATCH_TIMEOUT = 5.0  # s to wait before the first message for every topic to have a subscriber
 
 

@@ -5,6 +5,7 @@ Imports rclpy, so only the ``node`` modules import this (never a core or a CLI).
 
 from __future__ import annotations
 
+import copy
 import math
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -28,6 +29,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
     qos_profile_sensor_data,
 )
+from rclpy.qos_overriding_options import InvalidQosOverridesError, QoSOverridingOptions
 
 from lakecover_common.errors import LakecoverError
 from lakecover_common.params import ParamSpec
@@ -96,6 +98,30 @@ def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
 def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """The node's current values of the table's parameters."""
     return {s.name: node.get_parameter(s.name).value for s in specs}
+
+
+def overridable_subscription(
+    node: Node, msg_class: Any, topic: str, callback: Callable[[Any], None], qos: QoSProfile, **kwargs: Any
+) -> Any:
+    """A subscription whose history, depth and reliability the standard read-only parameters
+    ``qos_overrides./<topic>.subscription.<policy>`` may override at start-up (reliable fixes,
+    say, from a driver or a replay that offers them). ``qos`` itself is left as it is (rclpy
+    writes the overrides into the profile it is given); a bad override is a LakecoverError."""
+    try:
+        return node.create_subscription(
+            msg_class,
+            topic,
+            callback,
+            copy.copy(qos),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            **kwargs,
+        )
+    except (InvalidParameterTypeException, InvalidParameterValueException, InvalidQosOverridesError) as exc:
+        raise LakecoverError(f'qos_overrides for {topic}: {exc}') from None
+    except RuntimeError as exc:  # rclpy's word for an override that names no policy value
+        if 'QoS override' not in str(exc):
+            raise
+        raise LakecoverError(f'qos_overrides for {topic}: {exc}') from None
 
 
 def optional_publisher(node: Node, backend: Any, msgtype: str, topic: str, qos: Any) -> Any:

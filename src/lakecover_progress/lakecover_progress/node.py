@@ -50,7 +50,8 @@ from lakecover_progress.messages import (
 )
 
 NODE_NAME = 'lakecover_progress'
-# sensor data (best effort), but a deeper queue: every fix counts toward a dwell
+# sensor data (best effort), but a deeper queue: every fix counts toward a dwell; the
+# qos_overrides parameters may make it reliable, for a driver or replay that offers that
 FIX_QOS = QoSProfile(depth=100, reliability=ReliabilityPolicy.BEST_EFFORT)
 
 
@@ -80,8 +81,8 @@ class ProgressNode(Node):
         self._dirty = False  # something changed since the state file was written
         self._write_failed = False  # the last write failed (said once, until one succeeds)
         cls = self._b.msg_class
-        self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, FIX_QOS)
-        self.create_subscription(cls('sensor_msgs/msg/Imu'), _topic(IMU_TOPIC), self._on_imu, FIX_QOS)
+        ros.overridable_subscription(self, cls('sensor_msgs/msg/NavSatFix'), _topic(FIX_TOPIC), self._on_fix, FIX_QOS)
+        ros.overridable_subscription(self, cls('sensor_msgs/msg/Imu'), _topic(IMU_TOPIC), self._on_imu, FIX_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(PATH_TOPIC), self._on_path, ros.LATCHED_QOS)
         self.create_subscription(cls('nav_msgs/msg/Path'), _topic(SAFE_TOPIC), self._on_safe, ros.LATCHED_QOS)
         self.create_subscription(cls('sensor_msgs/msg/NavSatFix'), _topic(DATUM_TOPIC), self._on_datum, ros.LATCHED_QOS)

@@ -15,6 +15,7 @@ import numpy as np
 import pytest
 from nav_msgs.msg import OccupancyGrid
 from nav_msgs.msg import Path as PathMsg
+from rclpy.qos import ReliabilityPolicy
 from std_msgs.msg import String
 from std_srvs.srv import Trigger
 
@@ -36,6 +37,9 @@ DECODED = ROOT / 'bags' / 'drive_sample_expected'  # the drive's replay: fixes, 
 DATA = ROOT / 'src' / 'lakecover_sim' / 'lakecover_sim' / 'data'
 PARAMS = {**load_ros_params(DATA / 'drive.yaml', 'lakecover_progress'), 'boundary': str(DATA / 'drive_area.geojson')}
 TOPICS = ('/lakecover/path', '/lakecover/datum', '/gps/fix')
+# the node meets the player's fixes reliably (the standard QoS override), so a loaded machine
+# loses none and its counts can be held to the offline progress's exactly
+RELIABLE_FIXES = {'qos_overrides./gps/fix.subscription.reliability': 'reliable'}
 SECONDS = 60.0  # of the drive played, at RATE × its speed
 RATE = 4.0
 CATCH_UP = 15.0  # s the node is given after the last fix to count it
@@ -58,8 +62,7 @@ def play_drive(probe, node, start=0.0, seconds=SECONDS):
     """The plan and datum first (latched), once the node has them the fixes from ``start`` s
     into the drive for ``seconds`` s, RATE × their speed; returns once the node's progress
     counts the last of them (a loaded machine may hold the node back by seconds), or after
-    CATCH_UP s without (fixes go best effort, as sensor data do: the callers' checks against
-    the offline progress tell whether one that mattered was lost)."""
+    CATCH_UP s without (the callers' checks against the offline progress then fail)."""
     progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
     BagPlayer(probe.node, DECODED, TOPICS[:2]).play(probe.spin_for)
     assert probe.spin_until(lambda: progress), node.output  # it publishes once it has both
@@ -87,9 +90,11 @@ def offline():
 
 
 def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
-    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
+    params = {**PARAMS, **RELIABLE_FIXES, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
         play_drive(probe, node)
+        (sub,) = probe.node.get_subscriptions_info_by_topic('/gps/fix')
+        assert sub.qos_profile.reliability == ReliabilityPolicy.RELIABLE  # the override took
         seen = probe.subscribe('lakecover/seen', OccupancyGrid, ros.LATCHED_QOS)
         progress = probe.subscribe('lakecover/progress', String, ros.LATCHED_QOS)
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
@@ -97,7 +102,7 @@ def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
         got = json.loads(progress[-1].data)
         want = offline.summary()
         assert got['visited'] == want.visited >= 2
-        assert got['seen_cells'] == want.seen_cells > 0
+        assert got['seen_cells'] == want.seen_cells > 0  # every fix arrived
         assert got['fraction_seen'] == pytest.approx(want.fraction_seen, abs=1e-6)
         grid = np.asarray(seen[-1].data, dtype=np.int8)
         assert int((grid > 0).sum()) > 0 and int((grid == -1).sum()) > 0  # seen cells; no lakebed elsewhere
@@ -106,7 +111,7 @@ def test_latched_outputs_reach_a_late_subscriber_and_match_offline(offline):
 
 
 def test_trigger_replans_the_unseen_rest(offline):
-    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2}
+    params = {**PARAMS, **RELIABLE_FIXES, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=params) as node:
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
         progress = play_drive(probe, node)
@@ -129,7 +134,7 @@ def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
 
     params = {**PARAMS, 'mode': 'lines', 'turn_radius': 4.0}
     offline = offline_progress(params)
-    node_params = {**params, 'replan_on_skip': False, 'publish_period': 0.2}
+    node_params = {**params, **RELIABLE_FIXES, 'replan_on_skip': False, 'publish_period': 0.2}
     with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=node_params) as node:
         remaining = probe.subscribe('lakecover/path_remaining', PathMsg, ros.LATCHED_QOS)
         progress = play_drive(probe, node)
@@ -154,7 +159,14 @@ def test_a_node_stopped_mid_drive_carries_on_from_its_state_file(offline, tmp_pa
     state file, and after the rest of the fixes its seen grid and remainder are those of one
     uninterrupted run (the offline progress over the same fixes)."""
     state = tmp_path / 'state' / 'progress_state.npz'
-    params = {**PARAMS, 'replan_on_skip': False, 'publish_period': 0.2, 'state_file': str(state), 'state_period': 0.5}
+    params = {
+        **PARAMS,
+        **RELIABLE_FIXES,
+        'replan_on_skip': False,
+        'publish_period': 0.2,
+        'state_file': str(state),
+        'state_period': 0.5,
+    }
     with Probe() as probe:
         with NodeProcess('lakecover_progress', 'progress', params=params) as node:
             progress = play_drive(probe, node, seconds=CUT)
@@ -217,3 +229,11 @@ def test_a_state_file_that_cannot_be_written_is_one_warning_and_the_node_goes_on
         progress = play_drive(probe, node, seconds=20.0)  # a station visited at 13.8 s
         assert json.loads(progress[-1].data)['seen_cells'] > 0  # it went on counting
         assert node.output.count(f'cannot write the state file {state}') == 1, node.output
+
+
+def test_a_qos_override_that_names_no_policy_is_one_line_and_exit_2():
+    params = {**PARAMS, 'qos_overrides./gps/fix.subscription.reliability': 'sometimes'}
+    node = NodeProcess('lakecover_progress', 'progress', params=params).start()
+    assert node.wait(timeout=30) == 2, node.output
+    node.check_clean_exit(code=2)
+    assert 'qos_overrides for gps/fix: Unexpected QoS override for policy `reliability`: `sometimes`' in node.output

@@ -15,7 +15,7 @@ import shutil
 import tempfile
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -23,13 +23,16 @@ from numpy.typing import NDArray
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.errors import LakecoverError
-from lakecover_common.interrupts import sigint_deferred
+from lakecover_common.interrupts import finish_then_interrupt, sigint_deferred
 from lakecover_common.types import typestore
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines.plan import LinesPlan
 from lakecover_planner.core.planner import Plan
 from lakecover_planner.export_lines import Rings, lines_document, lines_geojson, lines_waypoints
 from lakecover_planner.messages import plan_datum, plan_diagnostics, plan_navigable, plan_path
+
+if TYPE_CHECKING:
+    from lakecover_planner.layers import LinesLayers
 
 PATH_TOPIC = '/lakecover/path'
 DATUM_TOPIC = '/lakecover/datum'
@@ -224,25 +227,35 @@ def write_outputs(
             (scratch / 'plan.geojson').write_text(json.dumps(geojson_document(plan, swaths)) + '\n')
             (scratch / 'mission.waypoints').write_text(waypoints_text(plan))
         write_bag(plan, scratch / 'plan_bag', stamp)
-        if lines is not None:
-            from lakecover_planner.plot_lines import plot_lines
-            from lakecover_planner.webmap import write_html_map
-
-            plot_lines(lines, scratch / 'plan.png')
-            write_html_map(lines, scratch / 'plan.html')
-        elif plot:
-            from lakecover_planner.layers import plan_layers
-            from lakecover_planner.plot import plot_map
-            from lakecover_planner.webmap import write_html_map
-
-            layers = plan_layers(plan, unreachable=unreachable)
-            plot_map(layers, scratch / 'plan.png')
-            write_html_map(layers, scratch / 'plan.html')
+        if plot:
+            _write_maps(plan, lines, scratch, unreachable)
         names = sorted(item.name for item in scratch.iterdir())
         _swap_in(scratch, out)
         return [out / name for name in names]
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _write_maps(
+    plan: Plan | LinesPlan, lines: LinesLayers | None, scratch: Path, unreachable: NDArray[np.bool_] | None
+) -> None:
+    """plan.png and plan.html in ``scratch``. A Ctrl-C meanwhile counts once they are drawn:
+    matplotlib's renderer stopped midway raises errors of its own ("Invalid bounding box")."""
+    from lakecover_planner.webmap import write_html_map
+
+    with finish_then_interrupt():
+        if lines is not None:
+            from lakecover_planner.plot_lines import plot_lines
+
+            plot_lines(lines, scratch / 'plan.png')
+            write_html_map(lines, scratch / 'plan.html')
+        else:
+            from lakecover_planner.layers import plan_layers
+            from lakecover_planner.plot import plot_map
+
+            layers = plan_layers(plan, unreachable=unreachable)
+            plot_map(layers, scratch / 'plan.png')
+            write_html_map(layers, scratch / 'plan.html')
 
 
 def _swap_in(scratch: Path, out: Path) -> None:

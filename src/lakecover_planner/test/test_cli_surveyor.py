@@ -197,6 +197,37 @@ def _ctrl_c_while_writing(tmp_path, monkeypatch):
     assert signal.getsignal(signal.SIGINT) is signal.default_int_handler
 
 
+def test_ctrl_c_while_the_map_is_drawn_lets_the_drawing_end_then_writes_nothing(tmp_path, monkeypatch):
+    """A Ctrl-C inside matplotlib's renderer once broke the draw with a ValueError ("Invalid
+    bounding box") and a traceback; the drawing now runs to its end, then the write is cancelled."""
+    import os
+    import signal
+
+    from matplotlib.backends.backend_agg import RendererAgg
+
+    from lakecover_planner import export
+
+    plan = make_plan({'sample': 'thesis', 'half_angle_deg': 2.3, 'method': 'uniform'})
+    drawn = []
+    real_draw_path = RendererAgg.draw_path
+
+    def draw_path_with_ctrl_c(self, *args, **kwargs):
+        drawn.append(len(drawn))
+        if len(drawn) == 1:
+            os.kill(os.getpid(), signal.SIGINT)
+        return real_draw_path(self, *args, **kwargs)
+
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in the CLI's process
+    try:
+        monkeypatch.setattr(RendererAgg, 'draw_path', draw_path_with_ctrl_c)
+        with pytest.raises(KeyboardInterrupt):
+            export.write_outputs(plan, tmp_path / 'o')
+    finally:
+        signal.signal(signal.SIGINT, previous)
+    assert len(drawn) > 1  # the renderer went on after the Ctrl-C
+    assert list(tmp_path.iterdir()) == []  # no plan, no scratch folder
+
+
 def test_readme_examples_name_files_the_repo_ships():
     from pathlib import Path
 

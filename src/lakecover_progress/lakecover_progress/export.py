@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_progress.core.progress import Progress
 
@@ -102,6 +103,7 @@ def write_outputs(
     if plot:
         from lakecover_progress.plot import plot_progress
 
-        plot_progress(progress, out / 'seen.png')
+        with finish_then_interrupt():  # matplotlib stopped midway raises errors of its own
+            plot_progress(progress, out / 'seen.png')
         written.append(out / 'seen.png')
     return written

@@ -29,7 +29,7 @@ from rclpy.qos import (
     ReliabilityPolicy,
     qos_profile_sensor_data,
 )
-from rclpy.qos_overriding_options import InvalidQosOverridesError, QoSOverridingOptions
+from rclpy.qos_overriding_options import QoSOverridingOptions
 
 from lakecover_common.errors import LakecoverError
 from lakecover_common.params import ParamSpec
@@ -100,6 +100,9 @@ def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: node.get_parameter(s.name).value for s in specs}
 
 
+DEPTH_LIMIT = 2**31 - 1  # the DDS history depth is an int32
+
+
 def overridable_subscription(
     node: Node, msg_class: Any, topic: str, callback: Callable[[Any], None], qos: QoSProfile, **kwargs: Any
 ) -> Any:
@@ -107,21 +110,28 @@ def overridable_subscription(
     ``qos_overrides./<topic>.subscription.<policy>`` may override at start-up (reliable fixes,
     say, from a driver or a replay that offers them). ``qos`` itself is left as it is (rclpy
     writes the overrides into the profile it is given); a bad override is a LakecoverError."""
+    prefix = f'qos_overrides.{node.resolve_topic_name(topic)}.subscription'
+
+    def check(got: QoSProfile) -> SetParametersResult:  # rcl refuses other depths with no reason
+        if got.history == HistoryPolicy.KEEP_LAST and not 1 <= got.depth <= DEPTH_LIMIT:
+            raise LakecoverError(f'{prefix}.depth must be in [1, {DEPTH_LIMIT}], got {got.depth}')
+        return SetParametersResult(successful=True)
+
     try:
         return node.create_subscription(
             msg_class,
             topic,
             callback,
             copy.copy(qos),
-            qos_overriding_options=QoSOverridingOptions.with_default_policies(),
+            qos_overriding_options=QoSOverridingOptions.with_default_policies(callback=check),
             **kwargs,
         )
-    except (InvalidParameterTypeException, InvalidParameterValueException, InvalidQosOverridesError) as exc:
-        raise LakecoverError(f'qos_overrides for {topic}: {exc}') from None
+    except (InvalidParameterTypeException, InvalidParameterValueException) as exc:
+        raise LakecoverError(f'{prefix}: {exc}') from None
     except RuntimeError as exc:  # rclpy's word for an override that names no policy value
         if 'QoS override' not in str(exc):
             raise
-        raise LakecoverError(f'qos_overrides for {topic}: {exc}') from None
+        raise LakecoverError(f'{prefix}: {exc}') from None
 
 
 def optional_publisher(node: Node, backend: Any, msgtype: str, topic: str, qos: Any) -> Any:

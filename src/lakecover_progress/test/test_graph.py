@@ -236,4 +236,5 @@ def test_a_qos_override_that_names_no_policy_is_one_line_and_exit_2():
     node = NodeProcess('lakecover_progress', 'progress', params=params).start()
     assert node.wait(timeout=30) == 2, node.output
     node.check_clean_exit(code=2)
-    assert 'qos_overrides for gps/fix: Unexpected QoS override for policy `reliability`: `sometimes`' in node.output
+    line = 'qos_overrides./gps/fix.subscription: Unexpected QoS override for policy `reliability`: `sometimes`'
+    assert line in node.output

@@ -7,6 +7,7 @@ node stopped mid-drive and started again with its state file carries on where it
 with another plan it starts fresh and says so.
 """
 
+import functools
 import json
 import math
 from pathlib import Path
@@ -45,16 +46,17 @@ RATE = 4.0
 CATCH_UP = 15.0  # s the node is given after the last fix to count it
 
 
+@functools.cache
+def valid_fixes():
+    """(ns into the drive, header stamp ns) of each valid fix of the drive, read once."""
+    fixes = list(read_bag(DECODED, TOPICS[2:]))
+    return [(m.stamp - fixes[0].stamp, fix_fields(m.msg)[0]) for m in fixes if fix_fields(m.msg)[3]]
+
+
 def boat_time(until):
     """The boat time (s) a progress reports once it has every valid fix of the drive's first
     ``until`` s: from the first valid fix's stamp to the last one's."""
-    stamps = []
-    t0 = None
-    for m in read_bag(DECODED, TOPICS[2:]):
-        t0 = m.stamp if t0 is None else t0
-        stamp, _, _, valid = fix_fields(m.msg)
-        if m.stamp - t0 <= until * 1e9 and valid:
-            stamps.append(stamp)
+    stamps = [stamp for into, stamp in valid_fixes() if into <= until * 1e9]
     return (stamps[-1] - stamps[0]) / 1e9
 
 

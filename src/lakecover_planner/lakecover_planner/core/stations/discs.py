@@ -12,6 +12,7 @@ from numpy.typing import NDArray
 DISC_GROW = 4  # discs :func:`nearest_in_discs` adds to its active set per round
 DISC_ROUNDS = 30
 DISC_TOL = 1e-9  # relative tolerance (of the box) of a candidate on a rim
+SIGNS = np.array([1.0, -1.0])  # the two crossings of a rim with a line: c + h and c − h
 
 
 def nearest_in_discs(
@@ -29,25 +30,27 @@ def nearest_in_discs(
     if np.any(radii < 0):
         return None
     tol = DISC_TOL * max(half, float(np.max(radii, initial=0.0)), 1e-300)
-    miss = np.hypot(s[0] - centres[:, 0], s[1] - centres[:, 1]) - radii
-    active = np.argsort(-miss, kind='stable')[:DISC_GROW]
-    active = active[miss[active] > tol]
-    if active.size == 0:
+    cx, cy = centres[:, 0], centres[:, 1]
+    miss = np.hypot(s[0] - cx, s[1] - cy) - radii
+    off = np.flatnonzero(miss > tol)  # the discs s misses: the first of the active set (the most missed)
+    if off.size == 0:
         return s.copy()
+    active = off[np.argsort(-miss[off], kind='stable')[:DISC_GROW]]
     lo, hi = s - half, s + half
-    if _apart(centres, radii, miss > tol, lo, hi, tol):
+    if _apart(centres, radii, off, lo, hi, tol):
         return None
     lo_tol, hi_tol = lo - tol, hi + tol
+    edges = np.array([[lo[0], hi[0]], [lo[1], hi[1]]])  # (axis, lo/hi)
     for _ in range(DISC_ROUNDS):
         c, rho = centres[active], radii[active]
-        cand = _rim_candidates(s, c, rho, lo, hi)
-        cand = cand[((cand >= lo_tol) & (cand <= hi_tol)).all(axis=1)]
-        inside = np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol
-        cand = cand[inside.all(axis=1)]
+        cand = _rim_candidates(s, c, rho, edges)
+        ok = ((cand >= lo_tol) & (cand <= hi_tol)).all(axis=1)
+        ok &= (np.hypot(cand[:, None, 0] - c[None, :, 0], cand[:, None, 1] - c[None, :, 1]) <= rho + tol).all(axis=1)
+        cand = cand[ok]
         if len(cand) == 0:
             return None
-        x = np.clip(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo, hi)
-        miss = np.hypot(x[0] - centres[:, 0], x[1] - centres[:, 1]) - radii
+        x = np.minimum(np.maximum(cand[np.argmin(np.hypot(cand[:, 0] - s[0], cand[:, 1] - s[1]))], lo), hi)
+        miss = np.hypot(x[0] - cx, x[1] - cy) - radii
         bad = np.flatnonzero(miss > tol)
         if bad.size == 0:
             return x
@@ -58,12 +61,12 @@ def nearest_in_discs(
 def _apart(
     centres: NDArray[np.float64],
     radii: NDArray[np.float64],
-    off: NDArray[np.bool_],
+    off: NDArray[np.intp],
     lo: NDArray[np.float64],
     hi: NDArray[np.float64],
     tol: float,
 ) -> bool:
-    """Whether a disc off s misses the box, or misses another disc, by more than 2·tol (with a hair
+    """Whether a disc off s (indices ``off``) misses the box, or misses another disc, by more than 2·tol (with a hair
     to spare): then no point lies within tol of all of them and the box, so K is empty (a quick
     answer; discs holding s meet each other at s)."""
     c, rho = centres[off], radii[off]
@@ -103,14 +106,10 @@ def _pairs(n: int) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
 
 
 def _rim_candidates(
-    s: NDArray[np.float64],
-    c: NDArray[np.float64],
-    rho: NDArray[np.float64],
-    lo: NDArray[np.float64],
-    hi: NDArray[np.float64],
+    s: NDArray[np.float64], c: NDArray[np.float64], rho: NDArray[np.float64], edges: NDArray[np.float64]
 ) -> NDArray[np.float64]:
-    """Where the point of the discs (c, ρ) ∩ box [lo, hi] nearest ``s`` can lie: s, each disc's point
-    nearest s, the crossings of every two rims, and of every rim with the box's edges."""
+    """Where the point of the discs (c, ρ) ∩ box nearest ``s`` can lie: s, each disc's point nearest s,
+    the crossings of every two rims, and of every rim with the box's edges (``edges``: (axis, lo/hi))."""
     out = [s[None, :]]
     r2 = rho**2
     v = s - c
@@ -120,28 +119,29 @@ def _rim_candidates(
         out.append(c + v * (rho / d)[:, None])
     else:
         out.append(c[off] + v[off] * (rho[off] / d[off])[:, None])
-    i, j = _pairs(len(c))
-    dv = c[j] - c[i]
-    dd = np.hypot(dv[:, 0], dv[:, 1])
-    ri2 = r2[i]
-    along = (ri2 - r2[j] + dd**2) / (2.0 * np.maximum(dd, 1e-300))
-    h2 = ri2 - along**2
-    cross = (dd > 0) & (h2 >= 0)
-    if not cross.all():
-        i, dv, dd, along, h2 = i[cross], dv[cross], dd[cross], along[cross], h2[cross]
-    u = dv / dd[:, None]
-    mid = c[i] + u * along[:, None]
-    perp = u[:, ::-1] * np.sqrt(h2)[:, None]
-    perp[:, 0] = -perp[:, 0]
-    out += [mid + perp, mid - perp]
-    edges = np.array([[lo[0], hi[0]], [lo[1], hi[1]]])  # (axis, lo/hi)
+    if len(c) > 1:
+        i, j = _pairs(len(c))
+        dv = c[j] - c[i]
+        dd = np.hypot(dv[:, 0], dv[:, 1])
+        ri2 = r2[i]
+        along = (ri2 - r2[j] + dd**2) / (2.0 * np.maximum(dd, 1e-300))
+        h2 = ri2 - along**2
+        cross = (dd > 0) & (h2 >= 0)
+        if not cross.all():
+            i, dv, dd, along, h2 = i[cross], dv[cross], dd[cross], along[cross], h2[cross]
+        u = dv / dd[:, None]
+        mid = c[i] + u * along[:, None]
+        perp = u[:, ::-1] * np.sqrt(h2)[:, None]
+        perp[:, 0] = -perp[:, 0]
+        out += [mid + perp, mid - perp]
     h2 = r2[None, None, :] - (edges[:, :, None] - c.T[:, None, :]) ** 2  # (axis, edge, disc)
     meet = h2 >= 0
-    h = np.sqrt(np.where(meet, h2, 0.0))
-    q = np.empty((2, 2, 2, len(c), 2))  # (axis, edge, sign, disc, xy): a rim's crossings with a box edge
-    for axis in (0, 1):
-        q[axis, :, :, :, axis] = edges[axis][:, None, None]
-        q[axis, :, 0, :, 1 - axis] = c[None, :, 1 - axis] + h[axis]
-        q[axis, :, 1, :, 1 - axis] = c[None, :, 1 - axis] - h[axis]
-    out.append(q[np.broadcast_to(meet[:, :, None, :], q.shape[:4])])
+    if meet.any():
+        h = np.sqrt(np.where(meet, h2, 0.0))
+        q = np.empty((2, 2, 2, len(c), 2))  # (axis, edge, sign, disc, xy): a rim's crossings with a box edge
+        q[0, :, :, :, 0] = edges[0][:, None, None]
+        q[1, :, :, :, 1] = edges[1][:, None, None]
+        q[0, :, :, :, 1] = c[:, 1] + SIGNS[:, None] * h[0][:, None, :]
+        q[1, :, :, :, 0] = c[:, 0] + SIGNS[:, None] * h[1][:, None, :]
+        out.append(q[np.stack([meet, meet], axis=2)])
     return np.concatenate(out)

@@ -449,3 +449,64 @@ def test_applies_up_to_points_max_judged_points(monkeypatch):
     monkeypatch.undo()
     assert between.POINTS_MAX >= 17_022_576
     assert not between.applies(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=1))
+
+
+@pytest.mark.parametrize('k', [2, 3, 4, 5, 8])
+def test_judged_radii_are_the_interpolated_radius_at_every_point(k):
+    # the radii looked up once per block of cells (k = 2, 4, 8) or point by point (3, 5) are the
+    # floats interpolate (checked above against a plain computation) gives at every judged point
+    _, depth = _random_bed()
+    depth[20:22, 25:27] = np.nan  # lakebed unknown beside surveyed cells
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=k)
+    judged = between.Judged(s, k)
+    rows, cols = np.unravel_index(judged.cells, s.surveyed.shape)
+    expect = np.column_stack([between.interpolate(s.radius, rows + fr, cols + fc) for fr, fc in judged.offsets])
+    assert np.all(np.isfinite(expect)) and np.array_equal(judged.radii, expect)
+
+
+def test_near_is_every_point_within_reach_by_brute_force():
+    # Judged.near looks only at the cells that can hold a point within reach (and, with a band, less
+    # than the band inside its rim); what it returns is, in order, every judged point of the bed with
+    # |p − s| ≤ r_p·RIM + slack (and r_p − |p − s| < band), with their hairs, from all of them
+    rng, depth = _random_bed()
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    pts, r = judged.points(judged.cells)
+    hair = 1e-12 * judged.cell
+    banded = 0
+    for _ in range(60):
+        x, y = rng.random(2) * [34, 30]
+        slack = float(rng.choice([0.0, 1.0, math.sqrt(2.0), 2.0]))
+        band = None if rng.random() < 0.5 else slack
+        idx, near_pts, near_r, _ = judged.near(x, y, slack, band)
+        d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+        keep = d <= r * between.RIM + slack * (1 + 1e-9) + hair
+        if band is not None:
+            banded += np.count_nonzero(keep & (r - d >= band * (1 + 1e-9) + hair))
+            keep &= r - d < band * (1 + 1e-9) + hair
+        assert np.array_equal(idx, np.flatnonzero(keep))
+        assert np.array_equal(near_pts, pts[keep]) and np.array_equal(near_r, r[keep])
+    assert banded > 1000  # the band left out many points deep inside footprints
+
+
+def test_a_pass_of_moves_tries_only_stations_that_can_gain(monkeypatch):
+    # one pass of moves (over FULL_SEARCH_POINTS) moves the stations as trying every station within
+    # r_max + a move of an unseen point does, in the same order; it skips those with no unseen point
+    # within r_p + √2 moves, which a move leaves where they are
+    _, depth = _random_bed()
+    s = make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0, subgrid=4)
+    judged = between.Judged(s, 4)
+    start = adaptive.plan_adaptive(make_survey(grid(depth), half_angle_deg=45, nav_depth=0.0))
+    monkeypatch.setattr(between, 'FULL_SEARCH_POINTS', judged.count - 1)
+    reference = between._Plan(judged, start)
+    gaps = reference.unseen()[0]
+    tried = np.unique(np.concatenate(cKDTree(start).query_ball_point(gaps, s.r_max + judged.cell))).astype(int)
+    for i in tried:
+        reference.move(int(i))
+    moved = []
+    move = between._Plan.move
+    monkeypatch.setattr(between._Plan, 'move', lambda plan, i: moved.append(i) or move(plan, i))
+    plan = between._Plan(judged, start)
+    plan.settle(lambda _n: None)
+    assert np.array_equal(plan.xy, reference.xy) and np.any(plan.xy != start)
+    assert set(moved) < set(tried.tolist())  # some stations near an unseen point were skipped

@@ -55,6 +55,7 @@ from lakecover_planner.core.survey import Survey
 
 POINTS_MAX = 20_000_000  # judged points beyond which plans are judged at cell centres only (time, memory)
 RADII_CELLS = 16_384  # cells whose judged radii are interpolated together (a block that stays in cache)
+DYADIC_MAX = 2**20  # denominator of an offset up to which row + offset is exact (for rows below 2^32)
 COUNT_BATCH = 1000  # stations whose seen points are counted together (memory)
 FULL_SEARCH_POINTS = 4_000_000  # judged points beyond which the search makes moves only (time, memory)
 CELLS_PER_STATION = 100  # surveyed cells per N* station below which stations are placed on a finer grid
@@ -165,6 +166,45 @@ def _bilinear(
     return total / weight
 
 
+def _subgrid_radii(
+    radius: NDArray[np.float64], rows: NDArray[np.intp], cols: NDArray[np.intp], offsets: NDArray[np.float64]
+) -> NDArray[np.float64]:
+    """:func:`interpolate` of ``radius`` at every cell (rows, cols) + offset (|offset| < 1), the same
+    floats: within a cell the bilinear weights are the same at every cell, and the neighbours are
+    the cell's 3×3, so those are looked up once per block of RADII_CELLS cells (and zero stands for
+    a neighbour that is not finite, so each term is a product and a sum). That holds where row +
+    offset is exact in floats (an offset of a power-of-two denominator: k = 2, 4, 8, ...); other
+    sub-grids are interpolated point by point."""
+    flat, width = _padded(radius), radius.shape[1] + 2
+    out = np.empty((rows.size, len(offsets)))
+    if any(float(v).as_integer_ratio()[1] > DYADIC_MAX for v in offsets.ravel()):
+        for b0 in range(0, rows.size, RADII_CELLS):
+            rr, cc = rows[b0 : b0 + RADII_CELLS], cols[b0 : b0 + RADII_CELLS]
+            for j, (fr, fc) in enumerate(offsets):
+                out[b0 : b0 + RADII_CELLS, j] = _bilinear(flat, radius.shape, rr + fr, cc + fc)
+        return out
+    terms = []  # per offset: (neighbour (dr, dc), weight) of each bilinear term, in _bilinear's order
+    for fr, fc in offsets:
+        r0, c0 = math.floor(fr), math.floor(fc)
+        tr, tc = fr - r0, fc - c0
+        four = ((0, 0, (1 - tr) * (1 - tc)), (1, 0, tr * (1 - tc)), (0, 1, (1 - tr) * tc), (1, 1, tr * tc))
+        terms.append([((r0 + dr, c0 + dc), w) for dr, dc, w in four if w > 0])
+    for b0 in range(0, rows.size, RADII_CELLS):  # a block at a time: no second copy of them all
+        base = (rows[b0 : b0 + RADII_CELLS] + 1) * width + (cols[b0 : b0 + RADII_CELLS] + 1)
+        value, finite = {}, {}
+        for dr, dc in {n for term in terms for n, _ in term}:
+            v = flat[base + dr * width + dc]
+            finite[dr, dc] = np.isfinite(v).astype(np.float64)
+            value[dr, dc] = np.where(finite[dr, dc] > 0, v, 0.0)
+        for j, term in enumerate(terms):
+            total, weight = np.zeros(base.size), np.zeros(base.size)
+            for n, w in term:
+                total += w * value[n]
+                weight += w * finite[n]
+            out[b0 : b0 + RADII_CELLS, j] = total / weight
+    return out
+
+
 class Judged:
     """The judged points of a survey's cells (centre first, then the k×k sub-grid), with their
     radii computed once."""
@@ -177,12 +217,7 @@ class Judged:
         self.index = np.full(survey.surveyed.size, -1, dtype=np.intp)
         self.index[self.cells] = np.arange(self.cells.size)
         rows, cols = np.unravel_index(self.cells, survey.surveyed.shape)
-        self.radii = np.empty((self.cells.size, len(self.offsets)))  # surveyed cells × offsets
-        flat = _padded(survey.radius)
-        for c0 in range(0, self.cells.size, RADII_CELLS):  # a block at a time: no second copy of them all
-            rr, cc, block = rows[c0 : c0 + RADII_CELLS], cols[c0 : c0 + RADII_CELLS], self.radii[c0 : c0 + RADII_CELLS]
-            for j, (fr, fc) in enumerate(self.offsets):
-                block[:, j] = _bilinear(flat, survey.radius.shape, rr + fr, cc + fc)
+        self.radii = _subgrid_radii(survey.radius, rows, cols, self.offsets)  # surveyed cells × offsets
         self.cell_reach = np.zeros(survey.surveyed.shape)  # each cell's largest judged radius (0: not surveyed)
         self.cell_reach.ravel()[self.cells] = self.radii.max(axis=1)
         self.cell_least = np.zeros(survey.surveyed.shape)  # and its least (0: not surveyed)
@@ -202,18 +237,32 @@ class Judged:
         return self.survey.bathy.centres(fr, fc), self.radii[self.index[cells]].ravel()
 
     def near(
-        self, x: float, y: float, slack: float
+        self, x: float, y: float, slack: float, band: float | None = None
     ) -> tuple[NDArray[np.intp], NDArray[np.float64], NDArray[np.float64], float]:
         """The judged points a station within ``slack`` of (x, y) could see (|p − (x, y)| ≤ r_p·RIM +
         slack, with a hair to spare): their flat indices into cells × offsets, (x, y), radii, and the
-        largest radius of the cells looked at (:meth:`window`)."""
-        survey = self.survey
+        largest radius of the cells looked at (:meth:`window`). ``band``: only those less than ``band``
+        (with a hair) inside their rim, r_p − |p − (x, y)| < band: a move of at most ``band`` changes
+        whether no other point is seen. Cells that cannot hold such a point are not looked at."""
+        survey, b = self.survey, self.survey.bathy
         rs, cs, local = self.window(x, y, slack)
         rr, cc = np.nonzero(survey.surveyed[rs, cs])
-        flat = (rr + rs.start) * survey.surveyed.shape[1] + (cc + cs.start)
+        rr += rs.start
+        cc += cs.start
+        flat = rr * survey.surveyed.shape[1] + cc
+        bound = slack * (1.0 + 1e-9) + 1e-12 * self.cell
+        centre = np.hypot(b.x0 + cc * b.dx - x, b.y0 + rr * b.dy - y)
+        some = centre <= self.cell_reach.ravel()[flat] * RIM + bound + self.spread  # cells a point of may be kept
+        if band is not None:
+            inner = band * (1.0 + 1e-9) + 1e-12 * self.cell
+            some &= centre + self.spread >= self.cell_least.ravel()[flat] - inner
+        flat = flat[some]
         pts, r = self.points(flat)
         idx = (self.index[flat][:, None] * len(self.offsets) + np.arange(len(self.offsets))).ravel()
-        keep = np.hypot(pts[:, 0] - x, pts[:, 1] - y) <= r * RIM + slack * (1.0 + 1e-9) + 1e-12 * self.cell
+        d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
+        keep = d <= r * RIM + bound
+        if band is not None:
+            keep &= r - d < inner
         return idx[keep], pts[keep], r[keep], local
 
     def counts(self, stations: NDArray[np.float64]) -> NDArray[np.int16] | NDArray[np.int32]:
@@ -340,9 +389,10 @@ class _Plan:
     ]:
         """Points station ``i`` could see from within ``slack`` of where it is (|p − s| ≤ r_p + slack),
         their radii, whether another station sees them, and the points for :meth:`put` of a move
-        within ``slack``."""
+        within ``slack``; only those less than ``slack`` inside their rim (:meth:`Judged.near`): a move
+        of ``slack`` at most leaves the others seen, and what only station ``i`` sees among them holds."""
         x, y = self.xy[i]
-        idx, pts, r, _ = self.judged.near(float(x), float(y), slack)
+        idx, pts, r, _ = self.judged.near(float(x), float(y), slack, band=slack)
         d = np.hypot(pts[:, 0] - x, pts[:, 1] - y)
         other = self.seen.ravel()[idx] - (d <= r * RIM) > 0
         keep = d <= r + slack
@@ -483,7 +533,8 @@ class _Plan:
         left unseen. ``tick(n)`` is told of the passes (MOVE_PASSES)."""
         pairs = self.judged.count <= FULL_SEARCH_POINTS
         passes = MOVE_PASSES if pairs else 1
-        reach = self.survey.r_max + MOVE_REACH * self.cell
+        move_reach = MOVE_REACH * self.cell
+        reach = self.survey.r_max + move_reach
         gaps, radii, _ = self.unseen()
         for done in range(MOVE_PASSES):
             if done == passes:
@@ -494,7 +545,12 @@ class _Plan:
                 break
             tick(1)
             before = len(gaps)
-            near = np.unique(np.concatenate(cKDTree(self.xy).query_ball_point(gaps, reach)).astype(np.intp))
+            tree = cKDTree(self.xy)
+            near = np.unique(np.concatenate(tree.query_ball_point(gaps, reach)).astype(np.intp))
+            # only a station with an unseen point within r_p + its move's reach (the gaps of :meth:`move`)
+            # can gain; the unseen points only shrink as the stations move, so the others would not move
+            gains = np.concatenate(tree.query_ball_point(gaps, radii + (1.0 + 1e-6) * math.sqrt(2.0) * move_reach))
+            near = near[np.isin(near, gains.astype(np.intp))]
             for i in near:
                 self.move(int(i))
             gaps, radii, _ = self.unseen()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lakecover_planner.core.bathymetry import Bathymetry
-from lakecover_planner.core.coverage import n_star, report, seen_by, seen_counts
+from lakecover_planner.core.coverage import n_star, report, seen_by, seen_by_each, seen_counts
 from lakecover_planner.core.stations.lattice import warped_hex
 from lakecover_planner.core.stations.search import minimal_count
 from lakecover_planner.core.stations.sigma import sigma_1d, stations_1d
@@ -60,6 +60,36 @@ def test_evaluator_on_a_hand_computed_case():
     # union = 5 + 5 − 2 shared cells = 8 of 25 seen; 2 seen twice; mean times seen = 10/25
     assert rep.coverage == pytest.approx(8 / 25) and rep.overlap == pytest.approx(2 / 25)
     assert rep.redundancy == pytest.approx(10 / 25 - 1) and rep.unseen_cells == 17
+
+
+def test_seen_by_is_every_cell_within_its_radius_by_brute_force():
+    # a bed of shallows beside one deep hole (r_max 8× the median radius) and land: seen_by and
+    # seen_by_each look in the window of the largest radius near the station only, and find, in
+    # order, every cell with d² ≤ r²(1 + 1e-9) among all the cells
+    rng = np.random.default_rng(5)
+    depth = 1.0 + rng.random((60, 70))
+    depth[40:44, 50:54] = 12.0
+    depth[10:14, 5:30] = np.nan
+    b = Bathymetry(depth, 0.5, 59.5, 1.0, -1.0)
+    s = make_survey(b, half_angle_deg=45.0)
+    rows, cols = np.nonzero(np.isfinite(s.radius))
+    xy = b.centres(rows, cols)
+    flat_idx = rows * 70 + cols
+    r2 = s.radius[rows, cols] ** 2 * (1 + 1e-9)
+
+    def brute(x, y):
+        d2 = (xy[:, 1] - y) ** 2 + (xy[:, 0] - x) ** 2
+        return flat_idx[d2 <= r2]
+
+    stations = np.vstack([rng.random((40, 2)) * [70, 60], [[51.7, 17.2], [35.0, 11.5], [3.0, 58.0]]])
+    for x, y in stations:
+        assert np.array_equal(seen_by(s, float(x), float(y)), brute(x, y))
+    for k in range(0, len(stations), 4):
+        group = stations[k] + rng.normal(size=(6, 2)) * 3.0
+        for got, (x, y) in zip(seen_by_each(s, group), group, strict=True):
+            assert np.array_equal(got, brute(x, y))
+    hole = {r * 70 + c for r in range(40, 44) for c in range(50, 54)}  # all within r = 12 of the station in it
+    assert s.r_max > 7 * np.median(s.radius[rows, cols]) and hole <= set(seen_by(s, 51.7, 17.2).tolist())
 
 
 def test_draft_shrinks_the_footprint():

@@ -71,9 +71,21 @@ def seen_within(radius: NDArray[np.float64]) -> NDArray[np.float64]:
     return np.where(np.isnan(radius), -1.0, radius * radius * (1.0 + 1e-9))
 
 
+def local_window(survey: Survey, x: float, y: float, spread: float) -> tuple[slice, slice]:
+    """Row and column slices holding every cell a station within ``spread`` of (x, y) sees: the
+    window of r_max + spread, shrunk to the largest radius in it (a cell outside the smaller window
+    is farther than that radius, plus spread, so none is lost). Where footprints vary, far fewer
+    cells: on the 1 M-cell bench case r_max is 2.8× the median radius."""
+    rs, cs = window_slices(survey, x, y, survey.r_max + spread)
+    local = float(survey.reach[rs, cs].max(initial=0.0))
+    if local < survey.r_max:
+        rs, cs = window_slices(survey, x, y, local + spread)
+    return rs, cs
+
+
 def seen_by(survey: Survey, x: float, y: float) -> NDArray[np.intp]:
     """Flat indices of the surveyed cells seen from a station at (x, y)."""
-    rs, cs = window_slices(survey, x, y, survey.r_max)
+    rs, cs = local_window(survey, x, y, 0.0)
     b = survey.bathy
     ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)
@@ -89,7 +101,7 @@ def seen_by_each(survey: Survey, xy: NDArray[np.float64]) -> list[NDArray[np.int
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     cx, cy = xy.mean(axis=0)
     spread = float(np.max(np.hypot(xy[:, 0] - cx, xy[:, 1] - cy))) if len(xy) else 0.0
-    rs, cs = window_slices(survey, float(cx), float(cy), survey.r_max + spread)
+    rs, cs = local_window(survey, float(cx), float(cy), spread)
     b = survey.bathy
     ys = b.y0 + b.dy * np.arange(rs.start, rs.stop)
     xs = b.x0 + b.dx * np.arange(cs.start, cs.stop)

@@ -143,5 +143,5 @@ def _rim_candidates(
         q[1, :, :, :, 1] = edges[1][:, None, None]
         q[0, :, :, :, 1] = c[:, 1] + SIGNS[:, None] * h[0][:, None, :]
         q[1, :, :, :, 0] = c[:, 0] + SIGNS[:, None] * h[1][:, None, :]
-        out.append(q[np.stack([meet, meet], axis=2)])
+        out.append(q[meet[:, :, None, :].repeat(2, axis=2)])
     return np.concatenate(out)

@@ -32,7 +32,9 @@ a refine on all the points (35 s, +0.8 GB) and a settle of 266 s (round 1: → 7
 moves took 50 s (→ 20,840); two more passes of moves gained 4,664 points in 57 s. (Figures taken
 before the counts were kept: since, the same pass and its checks take 24–28 s, with identical
 stations; about two thirds of that was :func:`.discs.nearest_in_discs`, some 61,000 calls, of which
-the trials :func:`.discs.clashes` proves empty beforehand are now skipped: 38,000 calls, 15–18 s of CPU.)
+the trials :func:`.discs.clashes` proves empty beforehand are now skipped: 38,000 calls, 15–18 s of CPU;
+since the pass looks only at the points near each footprint's rim, and only at stations with an
+unseen point in reach, 17–18 s of CPU with the judged radii and counts (under load), same stations.)
 
 It is a local search, not a proof: what it cannot reach stays unseen and is counted
 (:meth:`Judged.unseen`, and ``subgrid_coverage`` in the report).

@@ -10,11 +10,14 @@
 3. holidays between cells: the thesis lakebed with coverage margins 0 and 0.3 cells (cell centres
    judged), and with the 4×4 sub-grid judged, checked on a 4× finer grid; the sample lake (as
    scripts/demo.sh plans it) judged at cell centres and with the 4×4 sub-grid;
-4. the 1 M-cell case of bench_planner.py run with another tree's code (``--baseline DIR``, e.g.
-   a checkout of main) and with this tree's, with the default nav depth and with nav depth = min
-   depth (the baseline's problem), in the same session, one after the other.
+4. the 1 M-cell case of bench_planner.py planned by another tree's code (``--baseline``: a
+   folder, or a git revision such as 5a937d8, the last before the sub-grid criterion) at its
+   defaults and by this tree's at the planner's (the 4×4 sub-grid), also with nav depth = min
+   depth (the baseline's problem), taken in turn for ``--rounds`` rounds (default 2) so load
+   sways both alike: the target is no more CPU time or memory than the baseline.
 
-    .venv/bin/python bench/bench_reservoir.py [--baseline /path/to/main] [--skip-scale] [--only-holidays]
+    .venv/bin/python bench/bench_reservoir.py [--baseline DIR|REV] [--rounds N]
+        [--skip-scale | --only-holidays | --only-scale]
 
 Each run is a fresh subprocess so its peak memory (ru_maxrss) is its own.
 """
@@ -22,12 +25,17 @@ Each run is a fresh subprocess so its peak memory (ru_maxrss) is its own.
 from __future__ import annotations
 
 import argparse
+import io
 import json
 import os
 import resource
 import subprocess
 import sys
+import tarfile
+import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
@@ -147,15 +155,59 @@ def sources(tree: Path) -> str:
 
 
 def scale_case(tree: Path, extra: str | None = None) -> dict:
+    """The 1 M-cell case planned by ``tree``'s package sources, timed by this tree's bench_planner
+    (so every tree is measured alike, CPU time included)."""
     env = dict(os.environ, PYTHONPATH=sources(tree))
-    cmd = [
-        sys.executable,
-        str(tree / 'bench' / 'bench_planner.py'),
-        *SCALE_ARGS,
-        *(['--extra', extra] if extra else []),
-    ]
+    cmd = [sys.executable, str(HERE / 'bench_planner.py'), *SCALE_ARGS, *(['--extra', extra] if extra else [])]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env, cwd=tree).stdout
     return json.loads(out.strip().splitlines()[-1])
+
+
+@contextmanager
+def baseline_tree(given: str) -> Iterator[Path]:
+    """``given`` as a tree: a folder as it is, else a git revision of this repository unpacked."""
+    if Path(given).is_dir():
+        yield Path(given).resolve()
+        return
+    archive = subprocess.run(['git', 'archive', given, 'src'], capture_output=True, cwd=HERE.parent)
+    if archive.returncode != 0:
+        raise SystemExit(f'bench_reservoir: --baseline {given} is neither a folder nor a git revision')
+    with tempfile.TemporaryDirectory(prefix='baseline-') as tmp:
+        with tarfile.open(fileobj=io.BytesIO(archive.stdout)) as tar:
+            tar.extractall(tmp, filter='data')
+        yield Path(tmp)
+
+
+def scale(tree: Path, baseline: str | None, rounds: int) -> None:
+    """Section 4: the 1 M-cell case, this tree against the baseline, in turn."""
+    print('\n== 1 M-cell case (bench_planner.py scale run), this tree and the baseline, taken in turn')
+    # with the default nav depth (draft + 0.5 m) the boat may also cross the 0.5-3 m band that
+    # min depth 3 m leaves out; nav depth 3 m is the baseline's problem (navigable = surveyed)
+    runs = [
+        ('this tree', tree, f'{{"subgrid": {SUBGRID}}}'),
+        ('this, nav 3', tree, f'{{"subgrid": {SUBGRID}, "nav_depth": 3.0}}'),
+    ]
+    with ExitStack() as stack:
+        if baseline:
+            runs.insert(0, ('baseline', stack.enter_context(baseline_tree(baseline)), None))
+        met = True
+        for k in range(rounds):
+            rows = [(name, scale_case(t, extra)) for name, t, extra in runs]
+            for name, c in rows:
+                print(
+                    f'round {k + 1} {name:11} cells {c["cells"]}, stations {c["stations"]} ({c["per_n_star"]:.3f} N*), '
+                    f'sub-grid seen {100 * c["subgrid_coverage"]:.3f} %, time {c["time_s"]:.1f} s, '
+                    f'{c["cpu_s"]:.1f} s CPU, peak {c["peak_mb"]:.0f} MB'
+                )
+            if baseline:
+                base = rows[0][1]
+                for name, c in rows[1:]:
+                    cpu, peak = c['cpu_s'] / base['cpu_s'], c['peak_mb'] / base['peak_mb']
+                    met &= name != 'this tree' or (cpu <= 1.0 and peak <= 1.0)
+                    print(f'  {name}: CPU x{cpu:.2f}, time x{c["time_s"] / base["time_s"]:.2f}, peak x{peak:.2f}')
+    if baseline:
+        verdict = 'met' if met else 'NOT met'
+        print(f'target (this tree at its defaults: CPU time and peak memory no more than the baseline): {verdict}')
 
 
 def holidays(env: dict) -> None:
@@ -185,9 +237,11 @@ def main() -> None:
     ap.add_argument('--one', type=float, help=argparse.SUPPRESS)
     ap.add_argument('--holidays', type=float, nargs=2, help=argparse.SUPPRESS)
     ap.add_argument('--lake', type=int, help=argparse.SUPPRESS)
-    ap.add_argument('--baseline', type=Path, help='another tree (e.g. main) to run the 1 M-cell case with')
+    ap.add_argument('--baseline', help='another tree (a folder, or a git revision) to run the 1 M-cell case with')
+    ap.add_argument('--rounds', type=int, default=2, help='rounds of the 1 M-cell comparison (default 2)')
     ap.add_argument('--skip-scale', action='store_true', help='skip the 1 M-cell comparison')
     ap.add_argument('--only-holidays', action='store_true', help='run only the holidays table')
+    ap.add_argument('--only-scale', action='store_true', help='run only the 1 M-cell comparison')
     args = ap.parse_args()
     if args.one:
         print(json.dumps(reservoir_case(args.one)))
@@ -208,6 +262,9 @@ def main() -> None:
 
     if args.only_holidays:
         holidays(env)
+        return
+    if args.only_scale:
+        scale(tree, args.baseline, args.rounds)
         return
     r = case(30.0)
     where = 'θ = 30°, min depth 15 m, 15 m cells, dock at the end of the arm, closed tour'
@@ -239,23 +296,7 @@ def main() -> None:
     holidays(env)
     if args.skip_scale:
         return
-    print('\n== 1 M-cell case (bench_planner.py scale run), this tree and the baseline, same session')
-    # with the default nav depth (draft + 0.5 m) the boat may also cross the 0.5-3 m band that
-    # min depth 3 m leaves out; nav depth 3 m is the baseline's problem (navigable = surveyed)
-    runs = [('this tree', tree, None), ('this, nav 3', tree, '{"nav_depth": 3.0}')]
-    if args.baseline:
-        runs.insert(0, ('baseline', args.baseline.resolve(), None))
-    rows = [(name, scale_case(t, extra)) for name, t, extra in runs]
-    for name, c in rows:
-        print(
-            f'{name:10} cells {c["cells"]}, stations {c["stations"]} ({c["per_n_star"]:.3f} N*), '
-            f'coverage {100 * c["coverage"]:.2f} %, time {c["time_s"]:.1f} s, peak {c["peak_mb"]:.0f} MB'
-        )
-    if args.baseline:
-        base = rows[0][1]
-        for name, c in rows[1:]:
-            ratio_t, ratio_m = c['time_s'] / base['time_s'], c['peak_mb'] / base['peak_mb']
-            print(f'{name}: time x{ratio_t:.2f}, peak memory x{ratio_m:.2f} against the baseline')
+    scale(tree, args.baseline, args.rounds)
 
 
 if __name__ == '__main__':

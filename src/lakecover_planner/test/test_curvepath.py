@@ -194,3 +194,22 @@ def test_a_line_whose_way_onto_the_next_goes_round_a_wall_is_kept():
     assert xy[:, 1].max() > 45.0 + 3.0 * 0.5  # round the wall's end
     # at least 10 → 37.5 and 45 → 75 of line, and 2 × 35 m north and back round the wall
     assert polyline.length(xy) > 27.5 + 30.0 + 2 * 35.0
+
+
+def test_shore_rings_stop_once_a_ring_sees_nothing_new():
+    """120 m × 80 m of 2.2–3.2 m water (footprints 1.3–1.8 m at θ = 30°), ρ = 30 m: inward the
+    rings are cut where they bend tighter than ρ, until a ring's pieces see no cell not yet seen.
+    Each later ring would be placed the same again (it looped on, a copy of the pieces every
+    time, up to the count asked for: a million in a plan). Asked for 60, it gives each piece once,
+    the same as asked for a million."""
+    from lakecover_planner.core.lines.rings import shore_rings
+
+    x, y = np.meshgrid(np.arange(0.5, 124.0), np.arange(83.5, 0.0, -1.0))
+    inside = (x > 2) & (x < 122) & (y > 2) & (y < 82)
+    rho = np.maximum(np.abs(x - 62) / 60, np.abs(y - 42) / 40)
+    depth = np.where(inside, 2.2 + 1.0 * (1 - rho**2), np.nan)
+    survey = make_survey(Bathymetry(depth, 0.5, 83.5, 1.0, -1.0, None, 'pond'), half_angle_deg=30.0)
+    pieces, seen = shore_rings(survey, survey.surveyed, 0.1, 30.0, 60, survey.bathy.bounds()[:2], 7.5)
+    assert len({p.tobytes() for p in pieces}) == len(pieces) > 0
+    again, seen_again = shore_rings(survey, survey.surveyed, 0.1, 30.0, 1_000_000, survey.bathy.bounds()[:2], 7.5)
+    assert len(again) == len(pieces) and np.array_equal(seen, seen_again)

@@ -81,7 +81,7 @@ def shore_rings(
                 got |= swept(survey, p, near)
             if fit == fits or not _pull_in(survey, edge & ~got, edge, new, base, cut):
                 break
-        if not new:
+        if not new or not got.any():  # nothing new seen: every later ring would be placed the same again
             break
         seen |= got
         pieces.extend(new)

@@ -32,13 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
-from scipy.spatial import cKDTree
 
-from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.stations import between
 from lakecover_planner.core.stations.lattice import warped_hex
+from lakecover_planner.core.stations.nearest import Tracker, nearest
 from lakecover_planner.core.stations.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
 
@@ -55,6 +54,7 @@ CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_SETTLE = 250  # settling the holes away needs many more
 LARGE_PLAN = 5000  # N* beyond which a plan gets the LARGE effort
 NEAREST_REACH = 1.0  # largest footprint radii within which a station is looked for first
+TRACK_TILE = 0.25  # largest footprint radii: the tiles within which relax's nearest stations are tracked
 HOLE_CELLS_MAX = 2000  # more unseen cells than this near a patch is no hole (footprints as big as the lake)
 
 
@@ -194,23 +194,6 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
-def nearest(
-    stations: NDArray[np.float64], pts: NDArray[np.float64], reach: float = math.inf
-) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-    """Distance to and index of each point's nearest station: scipy's query on every core,
-    run to its end before a Ctrl-C is let through (its worker threads must not outlive it).
-    ``reach``: a distance (grid units) within which most points have a station; the search is
-    cut off there (quicker) and the points it leaves are searched again without, so the answers
-    are the same."""
-    tree = cKDTree(stations)
-    with finish_then_interrupt():
-        d, label = tree.query(pts, workers=-1, distance_upper_bound=reach)
-        far = np.flatnonzero(~np.isfinite(d))
-        if far.size:
-            d[far], label[far] = tree.query(pts[far], workers=-1)
-    return d, label
-
-
 def relax(
     survey: Survey,
     stations: NDArray[np.float64],
@@ -228,10 +211,11 @@ def relax(
     """
     count = len(stations)
     pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
+    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
-            d, label = nearest(stations, pts, NEAREST_REACH * survey.r_max)
+            d, label = track(stations)
             weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
             mass = np.bincount(label, weight, minlength=count)
             alive = mass > 0

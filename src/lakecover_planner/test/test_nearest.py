@@ -63,3 +63,22 @@ def test_tracker_starts_again_when_the_station_count_changes():
         low = brute(stations, pts).min(axis=1)
         assert np.array_equal(d, np.sqrt(low))
         assert np.array_equal(label, nearest(stations, pts)[1])
+
+
+def test_tracked_nearest_of_changing_subsets_is_the_query():
+    rng = np.random.default_rng(7)
+    gy, gx = np.mgrid[0:30, 0:30]
+    pts = np.column_stack([gx.ravel() + 0.5, gy.ravel() + 0.5]).astype(float)
+    track = Tracker(pts, reach=5.0, tile=2.0)
+    for i, stations in enumerate(walk(rng, np.round(rng.uniform(0, 30, size=(40, 2)) * 2.0) / 2.0, 30, lattice=True)):
+        if i % 6 == 0:  # all points, then a watched subset that shrinks, as in refine
+            idx = np.arange(len(pts))
+            watch = np.sort(rng.choice(len(pts), size=400, replace=False))
+        else:
+            watch = watch[rng.random(len(watch)) < 0.95]
+            idx = watch
+        d, label = track(stations, idx)
+        d0, label0 = nearest(stations, pts[idx], 5.0)
+        assert np.array_equal(d, d0) and np.array_equal(label, label0)
+        assert np.array_equal(d, np.sqrt(brute(stations, pts[idx]).min(axis=1)))
+    assert track.queried < 0.6 * (5 * len(pts) + 25 * 400)

@@ -37,7 +37,7 @@ from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.stations import between
 from lakecover_planner.core.stations.lattice import warped_hex
-from lakecover_planner.core.stations.nearest import Tracker, nearest
+from lakecover_planner.core.stations.nearest import Tracker
 from lakecover_planner.core.stations.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
 
@@ -241,20 +241,24 @@ def refine(
     iterations: int,
     tau: float,
     advance: Callable[[int], None] | None = None,
+    track: Tracker | None = None,
 ) -> NDArray[np.float64]:
     """Stations moved toward the cells ``pts`` of their Voronoi regions lying beyond ``tau``·r.
 
     Each step moves a station by half the mean shortfall (d − τr) along the directions of
-    its far cells, so far cells on opposite sides balance.
+    its far cells, so far cells on opposite sides balance. ``track``: a :class:`.Tracker` of
+    ``pts`` (one is made if not given), which may be shared by refinements of the same points.
     """
     k = len(stations)
     watch = np.arange(len(pts))
+    if track is None:
+        track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
     for it in range(iterations):
         if advance is not None:
             advance(1)
         if it % REFINE_FULL_EVERY == 0:
             watch = np.arange(len(pts))
-        d, lab = nearest(stations, pts[watch], NEAREST_REACH * survey.r_max)
+        d, lab = track(stations, watch)
         e = d / r[watch]
         if it % REFINE_FULL_EVERY == 0:
             # Cells well inside a footprint cannot fall out of it in a few small steps.
@@ -284,8 +288,9 @@ def settle(
     """``stations`` refined at each τ of SETTLE_TAUS in turn, so the unseen cells shrink to
     a few small holes (the exact hole closing afterwards sees to the cells between samples)."""
     pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_SETTLE)
+    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)
     for tau in SETTLE_TAUS:
-        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance)
+        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance, track=track)
     return stations
 
 

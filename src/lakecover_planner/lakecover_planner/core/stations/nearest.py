@@ -61,47 +61,73 @@ class Tracker:
         self._last: NDArray[np.float64] | None = None  # stations of the last step
         self.queried = 0  # points queried from the tree so far, over all steps
 
-    def __call__(self, stations: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        """Distance to and index of each point's nearest station, as ``nearest(stations, pts, reach)``."""
+    def __call__(
+        self, stations: NDArray[np.float64], idx: NDArray[np.intp] | None = None
+    ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+        """Distance to and index of the nearest station of each point (of ``pts[idx]`` if given), as
+        ``nearest(stations, pts[idx], reach)``; a point left out of a step is queried when next asked."""
         stations = np.array(stations, dtype=np.float64)
-        n = len(self.pts)
-        if len(stations) < 2 or n == 0:
-            return nearest(stations, self.pts, self.reach)
+        sel = slice(None) if idx is None else np.asarray(idx, dtype=np.intp)
+        pts = self.pts[sel]
+        if len(stations) < 2 or len(pts) == 0:
+            self._last = None
+            return nearest(stations, pts, self.reach)
         if self._last is None or self._last.shape != stations.shape:
+            n = len(self.pts)
             self._near = np.zeros(n, dtype=np.intp)  # each point's nearest station
             self._bound = np.zeros(n)  # B: every other station is at least this far
-            d, todo = np.zeros(n), np.arange(n)
+            self._stamp = np.full(n, -1, dtype=np.intp)  # the last step that asked for the point
+            self._step = 0
+            d, todo = np.zeros(len(pts)), np.arange(len(pts))
         else:
-            d, todo = self._proved(stations)
+            d, todo = self._proved(stations, sel)
         if todo.size:
-            self._query(stations, todo, d)
+            self._query(stations, sel, todo, d)
+        self._stamp[sel] = self._step
+        self._step += 1
         self._last = stations
-        return d, self._near.copy()
+        return d, self._near[sel].copy()
 
-    def _proved(self, stations: NDArray[np.float64]) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        """Distances of the points whose nearest is proved (their bounds updated), and the points left."""
+    def _proved(
+        self, stations: NDArray[np.float64], sel: slice | NDArray[np.intp]
+    ) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+        """Distances of the points ``sel`` (those whose nearest is proved get their bounds
+        renewed), and the positions in ``sel`` of the points left."""
         assert self._last is not None
         step = np.hypot(*(stations - self._last).T)
         cells = np.floor((self._last - self._origin) / self.tile).astype(np.intp)
         cells = np.clip(cells, 0, np.array(self._shape) - 1)  # a station beyond the edge is farther still
         moves = np.zeros(self._shape)
         np.maximum.at(moves, (cells[:, 0], cells[:, 1]), step)
-        nearby = ndimage.maximum_filter(moves, size=2 * RINGS + 1, mode='constant', cval=0.0).ravel()[self._cell]
-        bound = np.minimum(self._bound - nearby, RINGS * self.tile - float(step.max())) - self.slack
-        a = self._near
-        dx, dy = self.pts[:, 0] - stations[a, 0], self.pts[:, 1] - stations[a, 1]
+        nearby = ndimage.maximum_filter(moves, size=2 * RINGS + 1, mode='constant', cval=0.0).ravel()[self._cell[sel]]
+        bound = np.minimum(self._bound[sel] - nearby, RINGS * self.tile - float(step.max())) - self.slack
+        a = self._near[sel]
+        pts = self.pts[sel]
+        dx, dy = pts[:, 0] - stations[a, 0], pts[:, 1] - stations[a, 1]
         d = np.sqrt(dx * dx + dy * dy)
-        ok = d * (1.0 + SLACK) < bound
-        self._bound[ok] = bound[ok]
+        ok = (d * (1.0 + SLACK) < bound) & (self._stamp[sel] == self._step - 1)  # bounds kept up to the last step
+        self._bound[_within(sel, np.flatnonzero(ok))] = bound[ok]
         return d, np.flatnonzero(~ok)
 
-    def _query(self, stations: NDArray[np.float64], todo: NDArray[np.intp], d: NDArray[np.float64]) -> None:
-        """The tree's nearest two stations of the points ``todo``: their answers into d, their state renewed."""
+    def _query(
+        self,
+        stations: NDArray[np.float64],
+        sel: slice | NDArray[np.intp],
+        todo: NDArray[np.intp],
+        d: NDArray[np.float64],
+    ) -> None:
+        """The tree's nearest two stations of the points ``sel[todo]``: their answers into d, their state renewed."""
         self.queried += todo.size
+        at = _within(sel, todo)
         tree = cKDTree(stations)
         with finish_then_interrupt():
-            dk, ik = tree.query(self.pts[todo], k=2, workers=-1)
-        d[todo], self._near[todo], self._bound[todo] = dk[:, 0], ik[:, 0], dk[:, 1]
+            dk, ik = tree.query(self.pts[at], k=2, workers=-1)
+        d[todo], self._near[at], self._bound[at] = dk[:, 0], ik[:, 0], dk[:, 1]
         tie = np.flatnonzero(~(dk[:, 0] < dk[:, 1]))  # the tree's own choice between equals decides
         if tie.size:
-            d[todo[tie]], self._near[todo[tie]] = nearest(stations, self.pts[todo[tie]], self.reach)
+            d[todo[tie]], self._near[at[tie]] = nearest(stations, self.pts[at[tie]], self.reach)
+
+
+def _within(sel: slice | NDArray[np.intp], positions: NDArray[np.intp]) -> NDArray[np.intp]:
+    """Indices into the points of the ``positions`` in the selection ``sel`` (all points, or an index array)."""
+    return positions if isinstance(sel, slice) else sel[positions]

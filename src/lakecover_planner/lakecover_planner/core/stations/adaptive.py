@@ -32,13 +32,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
-from scipy.spatial import cKDTree
 
-from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_common.progress import task
 from lakecover_planner.core.coverage import Cover, n_star, seen_by_each
 from lakecover_planner.core.stations import between
 from lakecover_planner.core.stations.lattice import warped_hex
+from lakecover_planner.core.stations.nearest import Tracker
 from lakecover_planner.core.stations.setcover import resolve_window
 from lakecover_planner.core.survey import Survey
 
@@ -55,6 +54,7 @@ CELLS_PER_STATION_RELAX = 40  # a CVT needs few cells per station
 CELLS_PER_STATION_SETTLE = 250  # settling the holes away needs many more
 LARGE_PLAN = 5000  # N* beyond which a plan gets the LARGE effort
 NEAREST_REACH = 1.0  # largest footprint radii within which a station is looked for first
+TRACK_TILE = 0.25  # largest footprint radii: the tiles within which relax's nearest stations are tracked
 HOLE_CELLS_MAX = 2000  # more unseen cells than this near a patch is no hole (footprints as big as the lake)
 
 
@@ -194,23 +194,6 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
-def nearest(
-    stations: NDArray[np.float64], pts: NDArray[np.float64], reach: float = math.inf
-) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-    """Distance to and index of each point's nearest station: scipy's query on every core,
-    run to its end before a Ctrl-C is let through (its worker threads must not outlive it).
-    ``reach``: a distance (grid units) within which most points have a station; the search is
-    cut off there (quicker) and the points it leaves are searched again without, so the answers
-    are the same."""
-    tree = cKDTree(stations)
-    with finish_then_interrupt():
-        d, label = tree.query(pts, workers=-1, distance_upper_bound=reach)
-        far = np.flatnonzero(~np.isfinite(d))
-        if far.size:
-            d[far], label[far] = tree.query(pts[far], workers=-1)
-    return d, label
-
-
 def relax(
     survey: Survey,
     stations: NDArray[np.float64],
@@ -228,10 +211,11 @@ def relax(
     """
     count = len(stations)
     pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
+    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
-            d, label = nearest(stations, pts, NEAREST_REACH * survey.r_max)
+            d, label = track(stations)
             weight = rho if power == 2.0 else rho * np.maximum(d, 1e-12) ** (power - 2.0)
             mass = np.bincount(label, weight, minlength=count)
             alive = mass > 0
@@ -257,20 +241,24 @@ def refine(
     iterations: int,
     tau: float,
     advance: Callable[[int], None] | None = None,
+    track: Tracker | None = None,
 ) -> NDArray[np.float64]:
     """Stations moved toward the cells ``pts`` of their Voronoi regions lying beyond ``tau``·r.
 
     Each step moves a station by half the mean shortfall (d − τr) along the directions of
-    its far cells, so far cells on opposite sides balance.
+    its far cells, so far cells on opposite sides balance. ``track``: a :class:`.Tracker` of
+    ``pts`` (one is made if not given), which may be shared by refinements of the same points.
     """
     k = len(stations)
     watch = np.arange(len(pts))
+    if track is None:
+        track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
     for it in range(iterations):
         if advance is not None:
             advance(1)
         if it % REFINE_FULL_EVERY == 0:
             watch = np.arange(len(pts))
-        d, lab = nearest(stations, pts[watch], NEAREST_REACH * survey.r_max)
+        d, lab = track(stations, watch)
         e = d / r[watch]
         if it % REFINE_FULL_EVERY == 0:
             # Cells well inside a footprint cannot fall out of it in a few small steps.
@@ -300,8 +288,9 @@ def settle(
     """``stations`` refined at each τ of SETTLE_TAUS in turn, so the unseen cells shrink to
     a few small holes (the exact hole closing afterwards sees to the cells between samples)."""
     pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_SETTLE)
+    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)
     for tau in SETTLE_TAUS:
-        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance)
+        stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance, track=track)
     return stations
 
 

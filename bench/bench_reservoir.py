@@ -194,9 +194,10 @@ def scale(tree: Path, baseline: str | None, rounds: int) -> None:
         for k in range(rounds):
             rows = [(name, scale_case(t, extra)) for name, t, extra in runs]
             for name, c in rows:
+                sub = 'not judged' if c['subgrid_coverage'] is None else f'{100 * c["subgrid_coverage"]:.3f} %'
                 print(
                     f'round {k + 1} {name:11} cells {c["cells"]}, stations {c["stations"]} ({c["per_n_star"]:.3f} N*), '
-                    f'sub-grid seen {100 * c["subgrid_coverage"]:.3f} %, time {c["time_s"]:.1f} s, '
+                    f'sub-grid seen {sub}, time {c["time_s"]:.1f} s, '
                     f'{c["cpu_s"]:.1f} s CPU, peak {c["peak_mb"]:.0f} MB'
                 )
             if baseline:

@@ -194,6 +194,11 @@ def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray
     return survey.bathy.centres(rows, cols), survey.radius[rows, cols]
 
 
+def _tracker(survey: Survey, pts: NDArray[np.float64]) -> Tracker:
+    """``nearest(stations, pts, NEAREST_REACH·r_max)`` step by step, in tiles of TRACK_TILE·r_max."""
+    return Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)
+
+
 def relax(
     survey: Survey,
     stations: NDArray[np.float64],
@@ -211,7 +216,7 @@ def relax(
     """
     count = len(stations)
     pts, r = _sample_cells(survey, count, CELLS_PER_STATION_RELAX)
-    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
+    track = _tracker(survey, pts)
     for power, steps in ((2.0, iterations), (LP_POWER, lp_iterations)):
         rho = r ** -(2.0 + power)
         for _ in range(steps):
@@ -252,7 +257,7 @@ def refine(
     k = len(stations)
     watch = np.arange(len(pts))
     if track is None:
-        track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)  # nearest(...), step by step
+        track = _tracker(survey, pts)
     for it in range(iterations):
         if advance is not None:
             advance(1)
@@ -288,7 +293,7 @@ def settle(
     """``stations`` refined at each τ of SETTLE_TAUS in turn, so the unseen cells shrink to
     a few small holes (the exact hole closing afterwards sees to the cells between samples)."""
     pts, r = _sample_cells(survey, len(stations), CELLS_PER_STATION_SETTLE)
-    track = Tracker(pts, NEAREST_REACH * survey.r_max, TRACK_TILE * survey.r_max)
+    track = _tracker(survey, pts)
     for tau in SETTLE_TAUS:
         stations = refine(survey, stations, pts, r, iterations=iterations, tau=tau, advance=advance, track=track)
     return stations

@@ -10,9 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
-import tempfile
 import time
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -20,10 +17,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_common import outdir
 from lakecover_common.backend import RosbagsBackend
 from lakecover_common.bag import BagWriter
 from lakecover_common.errors import LakecoverError
-from lakecover_common.interrupts import finish_then_interrupt, sigint_deferred
+from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_common.types import typestore
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_planner.core.lines.plan import LinesPlan
@@ -38,6 +36,7 @@ PATH_TOPIC = '/lakecover/path'
 DATUM_TOPIC = '/lakecover/datum'
 NAVIGABLE_TOPIC = '/lakecover/navigable'
 DIAGNOSTICS_TOPIC = '/diagnostics'
+PLAN_MARKER = 'plan.json'  # the file that marks a folder as a plan's
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
 FOOTPRINT_VERTICES = 24
@@ -188,17 +187,7 @@ def write_bag(plan: Plan | LinesPlan, path: Path, stamp: int) -> None:
 def check_out_dir(out_dir: str | Path) -> Path:
     """``out_dir`` if a plan may be written there: new, empty, or an earlier plan's folder
     (it holds plan.json), with a writable parent; else LakecoverError. Checked before planning."""
-    out = Path(out_dir)
-    if out.exists() and not out.is_dir():
-        raise LakecoverError(f'--out {out} is a file, not a folder')
-    if out.is_dir() and any(out.iterdir()) and not (out / 'plan.json').is_file():
-        raise LakecoverError(f'--out {out} holds files that are not a plan; give a new or empty folder')
-    parent = out.resolve().parent
-    while not parent.exists():
-        parent = parent.parent
-    if not parent.is_dir() or not os.access(parent, os.W_OK | os.X_OK):
-        raise LakecoverError(f'--out {out}: cannot write in {parent}')
-    return out
+    return outdir.check_out_dir(out_dir, PLAN_MARKER, 'a plan')
 
 
 def write_outputs(
@@ -211,12 +200,9 @@ def write_outputs(
 ) -> list[Path]:
     """Write every output into a scratch folder, then swap it in as ``out_dir``; return the
     written paths. ``unreachable``: water cells the boat cannot reach, drawn on the maps."""
-    out = check_out_dir(out_dir)
-    out.parent.mkdir(parents=True, exist_ok=True)
     stamp = time.time_ns() if stamp is None else stamp
-    scratch = Path(tempfile.mkdtemp(prefix=f'.{out.name}.new-', dir=out.parent))
-    try:
-        (scratch / 'plan.json').write_text(json.dumps(plan_document(plan), indent=1) + '\n')
+    with outdir.written_whole(out_dir, PLAN_MARKER, 'a plan') as scratch:
+        (scratch / PLAN_MARKER).write_text(json.dumps(plan_document(plan), indent=1) + '\n')
         lines = None
         if plot and isinstance(plan, LinesPlan):
             from lakecover_planner.layers import lines_layers
@@ -230,10 +216,7 @@ def write_outputs(
         if plot:
             _write_maps(plan, lines, scratch, unreachable)
         names = sorted(item.name for item in scratch.iterdir())
-        _swap_in(scratch, out)
-        return [out / name for name in names]
-    finally:
-        shutil.rmtree(scratch, ignore_errors=True)
+    return [Path(out_dir) / name for name in names]
 
 
 def _write_maps(
@@ -256,18 +239,3 @@ def _write_maps(
             layers = plan_layers(plan, unreachable=unreachable)
             plot_map(layers, scratch / 'plan.png')
             write_html_map(layers, scratch / 'plan.html')
-
-
-def _swap_in(scratch: Path, out: Path) -> None:
-    """``scratch`` renamed to ``out``; an earlier ``out`` is renamed aside first, then removed.
-    A Ctrl-C during the swap is too late to matter and is dropped (the plan is complete), so
-    ``out`` is always one whole plan; before it, it cancels the write (nothing written)."""
-    old = out.with_name(f'.{out.name}.old-{os.getpid()}') if out.exists() else None
-    with sigint_deferred() as caught:
-        if caught:
-            raise KeyboardInterrupt
-        if old is not None:
-            out.rename(old)
-        scratch.rename(out)
-        if old is not None:
-            shutil.rmtree(old, ignore_errors=True)

@@ -181,14 +181,16 @@ def _ctrl_c_while_writing(tmp_path, monkeypatch):
     assert {p.name: p.stat().st_mtime_ns for p in out.iterdir()} == before
     assert [p.name for p in tmp_path.iterdir()] == ['o']  # no scratch folder left
 
-    real_rmtree = export.shutil.rmtree
+    from lakecover_common import outdir
+
+    real_rmtree = outdir.shutil.rmtree
 
     def rmtree_then_ctrl_c(path, *args, **kwargs):
         real_rmtree(path, *args, **kwargs)
         if '.old-' in str(path):  # Ctrl-C in the middle of the swap
             ctrl_c()
 
-    monkeypatch.setattr(export.shutil, 'rmtree', rmtree_then_ctrl_c)
+    monkeypatch.setattr(outdir.shutil, 'rmtree', rmtree_then_ctrl_c)
     export.write_outputs(plan, out, plot=False)  # completes: the plan is whole
     assert {p.name for p in out.iterdir()} == set(before) and (out / 'plan.json').stat().st_mtime_ns > before[
         'plan.json'

@@ -28,7 +28,7 @@ from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply, drive_messages
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
 from lakecover_progress.core.state import StateFile, state_path
-from lakecover_progress.export import write_outputs
+from lakecover_progress.export import check_out_dir, write_outputs
 from lakecover_sim.replay import node_params
 
 NODE_NAME = 'lakecover_progress'
@@ -64,6 +64,7 @@ def _main(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
+    check_out_dir(args.out)
     progress = Progress(options(args))
     path = state_path(str(args.state or ''))
     state = None if path is None else StateFile(path, print, lambda text: print(f'warning: {text}', file=sys.stderr))

@@ -9,9 +9,12 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_common import outdir
 from lakecover_common.interrupts import finish_then_interrupt
 from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_progress.core.progress import Progress
+
+REPORT = 'progress.json'  # the file that marks a folder as a progress replay's
 
 
 def _transform(bathy: Bathymetry) -> Any:
@@ -85,25 +88,27 @@ def report(progress: Progress, plan_estimate_s: float | None) -> dict[str, Any]:
     return out
 
 
+def check_out_dir(out: str | Path) -> Path:
+    """``out`` if a progress replay may be written there: new, empty, or an earlier replay's
+    folder (it holds progress.json); else LakecoverError. Checked before the bag is read."""
+    return outdir.check_out_dir(out, REPORT, 'a progress replay')
+
+
 def write_outputs(
     out: str | Path, progress: Progress, plan_estimate_s: float | None, *, plot: bool = True
 ) -> list[Path]:
-    """progress.json, seen.tif, holes.geojson and (with ``plot``) seen.png in ``out``."""
-    out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    """progress.json, seen.tif, holes.geojson and (with ``plot``) seen.png, written into a
+    scratch folder that then replaces ``out`` whole: a Ctrl-C or error leaves ``out`` as it was."""
     bathy = progress.survey.bathy
     unseen = progress.survey.surveyed & ~progress.seen()
-    written = [
-        out / 'progress.json',
-        write_seen_raster(out / 'seen.tif', bathy, progress.counts),
-        out / 'holes.geojson',
-    ]
-    written[0].write_text(json.dumps(report(progress, plan_estimate_s), indent=1))
-    written[2].write_text(json.dumps(holes_geojson(bathy, unseen)))
-    if plot:
-        from lakecover_progress.plot import plot_progress
+    with outdir.written_whole(out, REPORT, 'a progress replay') as scratch:
+        (scratch / REPORT).write_text(json.dumps(report(progress, plan_estimate_s), indent=1))
+        write_seen_raster(scratch / 'seen.tif', bathy, progress.counts)
+        (scratch / 'holes.geojson').write_text(json.dumps(holes_geojson(bathy, unseen)))
+        if plot:
+            from lakecover_progress.plot import plot_progress
 
-        with finish_then_interrupt():  # matplotlib stopped midway raises errors of its own
-            plot_progress(progress, out / 'seen.png')
-        written.append(out / 'seen.png')
-    return written
+            with finish_then_interrupt():  # matplotlib stopped midway raises errors of its own
+                plot_progress(progress, scratch / 'seen.png')
+        names = sorted(item.name for item in scratch.iterdir())
+    return [Path(out) / name for name in names]

@@ -77,6 +77,45 @@ def test_bag_without_a_datum_is_one_line_exit_2(tmp_path, capsys):
     assert 'no datum' in capsys.readouterr().err
 
 
+def test_a_folder_of_other_files_is_refused_before_the_bag_is_read(tmp_path, capsys, monkeypatch):
+    from lakecover_progress import cli
+
+    def unread(*_args, **_kwargs):
+        raise AssertionError('the bag was read')
+
+    monkeypatch.setattr(cli, 'drive_messages', unread)
+    (tmp_path / 'notes.txt').write_text('mine')
+    assert main([str(DRIVE), '--out', str(tmp_path), *ARGS]) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'holds files that are not a progress replay' in err
+    assert [p.name for p in tmp_path.iterdir()] == ['notes.txt'] and (tmp_path / 'notes.txt').read_text() == 'mine'
+
+
+def test_a_replay_replaces_an_earlier_one_whole_and_ctrl_c_leaves_it_as_it_was(progress_dir, tmp_path, monkeypatch):
+    """The outputs go into a scratch folder that replaces --out whole: an earlier replay's stale
+    files go, and a Ctrl-C while writing leaves the earlier replay untouched, with no scratch left."""
+    import os
+    import shutil
+    import signal
+
+    from lakecover_progress import export
+
+    out = tmp_path / 'out'
+    shutil.copytree(progress_dir, out)
+    (out / 'stale.txt').write_text('of an earlier replay')
+    assert main([str(DRIVE), '--out', str(out), *ARGS, '--no-plot']) == 0
+    assert sorted(p.name for p in out.iterdir()) == ['holes.geojson', 'progress.json', 'seen.tif']
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+
+    def ctrl_c(*_args, **_kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+
+    monkeypatch.setattr(export, 'write_seen_raster', ctrl_c)  # Ctrl-C while the outputs are written
+    assert main([str(DRIVE), '--out', str(out), *ARGS, '--no-plot']) == 130
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert [p.name for p in tmp_path.iterdir()] == ['out']
+
+
 def test_the_live_nodes_own_parameters_in_a_parameters_file_are_left_out():
     """progress.yaml (and the boat's jetyak.yaml) set the node's publish period and replan switch,
     which mean nothing offline: they used to stop the command with 'unknown parameter(s)'."""

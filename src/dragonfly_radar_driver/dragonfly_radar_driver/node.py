@@ -44,9 +44,6 @@ class RadarNode(Node):
         super().__init__(NODE_NAME)
         self._backend = RclpyBackend()
         self._config, values = config_from(ros.declare(self, PARAMS))
-        self.add_on_set_parameters_callback(
-            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
-        )
         self._asm = assembler(self._config)
         self._lock = threading.Lock()
         self._timeouts = 0
@@ -55,7 +52,9 @@ class RadarNode(Node):
         self._status = 'starting'
         self._last_cycles = 0
         cls = self._backend.msg_class
-        self._scan_pub = self.create_publisher(cls('sensor_msgs/msg/LaserScan'), SCAN_TOPIC.lstrip('/'), ros.SENSOR_QOS)
+        self._scan_pub = ros.overridable_publisher(
+            self, cls('sensor_msgs/msg/LaserScan'), SCAN_TOPIC.lstrip('/'), ros.SENSOR_QOS
+        )
         b = self._backend
         self._targets_pub = ros.optional_publisher(self, b, 'radar_msgs/msg/RadarScan', TARGETS_TOPIC, ros.SENSOR_QOS)
         self._frames_pub = None
@@ -63,6 +62,10 @@ class RadarNode(Node):
             self._frames_pub = ros.optional_publisher(self, b, 'can_msgs/msg/Frame', FRAMES_TOPIC, FRAME_QOS)
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
+        )
+        # after the publishers: their qos_overrides parameters are declared through this callback too
+        self.add_on_set_parameters_callback(
+            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
         )
         self._reader = None
         if values['interface'] == 'topic':

@@ -110,7 +110,34 @@ def overridable_subscription(
     ``qos_overrides./<topic>.subscription.<policy>`` may override at start-up (reliable fixes,
     say, from a driver or a replay that offers them). ``qos`` itself is left as it is (rclpy
     writes the overrides into the profile it is given); a bad override is a LakecoverError."""
-    prefix = f'qos_overrides.{node.resolve_topic_name(topic)}.subscription'
+    return _overridable(
+        node,
+        topic,
+        'subscription',
+        lambda options: node.create_subscription(
+            msg_class, topic, callback, copy.copy(qos), qos_overriding_options=options, **kwargs
+        ),
+    )
+
+
+def overridable_publisher(node: Node, msg_class: Any, topic: str, qos: QoSProfile, **kwargs: Any) -> Any:
+    """A publisher whose history, depth and reliability ``qos_overrides./<topic>.publisher.<policy>``
+    may override at start-up, as overridable_subscription's: a sensor stream sent best effort
+    by default can be offered reliable to a reader that needs every message."""
+    return _overridable(
+        node,
+        topic,
+        'publisher',
+        lambda options: node.create_publisher(
+            msg_class, topic, copy.copy(qos), qos_overriding_options=options, **kwargs
+        ),
+    )
+
+
+def _overridable(node: Node, topic: str, entity: str, create: Callable[[QoSOverridingOptions], Any]) -> Any:
+    """``create(options)`` with the default overridable policies, its errors made one LakecoverError
+    naming the ``qos_overrides./<topic>.<entity>`` parameter."""
+    prefix = f'qos_overrides.{node.resolve_topic_name(topic)}.{entity}'
 
     def check(got: QoSProfile) -> SetParametersResult:  # rcl refuses other depths with no reason
         if got.history == HistoryPolicy.KEEP_LAST and not 1 <= got.depth <= DEPTH_LIMIT:
@@ -118,14 +145,7 @@ def overridable_subscription(
         return SetParametersResult(successful=True)
 
     try:
-        return node.create_subscription(
-            msg_class,
-            topic,
-            callback,
-            copy.copy(qos),
-            qos_overriding_options=QoSOverridingOptions.with_default_policies(callback=check),
-            **kwargs,
-        )
+        return create(QoSOverridingOptions.with_default_policies(callback=check))
     except (InvalidParameterTypeException, InvalidParameterValueException) as exc:
         raise LakecoverError(f'{prefix}: {exc}') from None
     except RuntimeError as exc:  # rclpy's word for an override that names no policy value
@@ -135,14 +155,15 @@ def overridable_subscription(
 
 
 def optional_publisher(node: Node, backend: Any, msgtype: str, topic: str, qos: Any) -> Any:
-    """A publisher, or None with a warning when the interface package is not installed: for the
-    outputs a node can run without (its main job needs only the standard messages)."""
+    """An overridable publisher (overridable_publisher), or None with a warning when the interface
+    package is not installed: for the outputs a node can run without (its main job needs only
+    the standard messages)."""
     try:
         cls = backend.msg_class(msgtype)
     except LakecoverError as exc:
         node.get_logger().warning(f'{exc}: {topic} is not published')
         return None
-    return node.create_publisher(cls, topic.lstrip('/'), qos)
+    return overridable_publisher(node, cls, topic.lstrip('/'), qos)
 
 
 @contextmanager

@@ -1,5 +1,5 @@
-"""lakecover_common.ros.overridable_subscription on rclpy: the standard ``qos_overrides``
-parameters set a subscription's QoS at start-up; the given profile is not changed; a bad
+"""lakecover_common.ros.overridable_subscription and overridable_publisher on rclpy: the standard
+``qos_overrides`` parameters set the QoS at start-up; the given profile is not changed; a bad
 override is one LakecoverError naming the parameter."""
 
 import pytest
@@ -11,10 +11,8 @@ from std_msgs.msg import String
 from lakecover_common import ros
 from lakecover_common.errors import LakecoverError
 
-PREFIX = 'qos_overrides./gps/fix.subscription'
-
-
 CONTEXT = rclpy.Context()  # its own, as graph_testing.Probe's: other tests init the default one
+ENTITIES = ['subscription', 'publisher']
 
 
 @pytest.fixture(scope='module', autouse=True)
@@ -24,44 +22,55 @@ def context():
     rclpy.shutdown(context=CONTEXT)
 
 
-def subscribe(**overrides):
+def create(entity, **overrides):
+    """The QoS a /gps/fix ``entity`` made with SENSOR_QOS gets under ``overrides``."""
+    prefix = f'qos_overrides./gps/fix.{entity}'
     node = rclpy.create_node(
         'qos_probe',
         context=CONTEXT,
-        parameter_overrides=[Parameter(f'{PREFIX}.{k}', value=v) for k, v in overrides.items()],
+        parameter_overrides=[Parameter(f'{prefix}.{k}', value=v) for k, v in overrides.items()],
     )
     try:
-        return ros.overridable_subscription(node, String, 'gps/fix', lambda _msg: None, ros.SENSOR_QOS).qos_profile
+        if entity == 'subscription':
+            made = ros.overridable_subscription(node, String, 'gps/fix', lambda _msg: None, ros.SENSOR_QOS)
+        else:
+            made = ros.overridable_publisher(node, String, 'gps/fix', ros.SENSOR_QOS)
+        return made.qos_profile
     finally:
         node.destroy_node()
 
 
-def test_no_override_keeps_the_profile():
-    assert subscribe() == ros.SENSOR_QOS
+@pytest.mark.parametrize('entity', ENTITIES)
+def test_no_override_keeps_the_profile(entity):
+    assert create(entity) == ros.SENSOR_QOS
 
 
-def test_overrides_set_reliability_depth_and_history_and_leave_the_given_profile_alone():
-    got = subscribe(reliability='reliable', depth=7)
+@pytest.mark.parametrize('entity', ENTITIES)
+def test_overrides_set_reliability_depth_and_history_and_leave_the_given_profile_alone(entity):
+    got = create(entity, reliability='reliable', depth=7)
     assert (got.reliability, got.depth, got.history) == (ReliabilityPolicy.RELIABLE, 7, HistoryPolicy.KEEP_LAST)
-    assert subscribe(history='keep_all').history == HistoryPolicy.KEEP_ALL
+    assert create(entity, history='keep_all').history == HistoryPolicy.KEEP_ALL
     assert ros.SENSOR_QOS.reliability == ReliabilityPolicy.BEST_EFFORT and ros.SENSOR_QOS.depth == 5
 
 
+@pytest.mark.parametrize('entity', ENTITIES)
 @pytest.mark.parametrize(
     ('overrides', 'message'),
     [
-        ({'depth': 0}, f'{PREFIX}.depth must be in [1, 2147483647], got 0'),
-        ({'depth': -3}, f'{PREFIX}.depth must be in [1, 2147483647], got -3'),
-        ({'depth': 2**31}, f'{PREFIX}.depth must be in [1, 2147483647], got 2147483648'),
-        ({'reliability': 'sometimes'}, f'{PREFIX}: Unexpected QoS override for policy `reliability`: `sometimes`'),
-        ({'depth': 'ten'}, f"{PREFIX}: Trying to set parameter '{PREFIX}.depth' to 'ten' of type 'STRING'"),
+        ({'depth': 0}, '{p}.depth must be in [1, 2147483647], got 0'),
+        ({'depth': -3}, '{p}.depth must be in [1, 2147483647], got -3'),
+        ({'depth': 2**31}, '{p}.depth must be in [1, 2147483647], got 2147483648'),
+        ({'reliability': 'sometimes'}, '{p}: Unexpected QoS override for policy `reliability`: `sometimes`'),
+        ({'depth': 'ten'}, "{p}: Trying to set parameter '{p}.depth' to 'ten' of type 'STRING'"),
     ],
 )
-def test_a_bad_override_is_one_line_naming_the_parameter(overrides, message):
+def test_a_bad_override_is_one_line_naming_the_parameter(entity, overrides, message):
     with pytest.raises(LakecoverError) as err:
-        subscribe(**overrides)
-    assert str(err.value).startswith(message) and '\n' not in str(err.value)
+        create(entity, **overrides)
+    text = str(err.value)
+    assert text.startswith(message.format(p=f'qos_overrides./gps/fix.{entity}')) and '\n' not in text
 
 
-def test_a_depth_is_free_with_keep_all():
-    assert subscribe(history='keep_all', depth=0).history == HistoryPolicy.KEEP_ALL
+@pytest.mark.parametrize('entity', ENTITIES)
+def test_a_depth_is_free_with_keep_all(entity):
+    assert create(entity, history='keep_all', depth=0).history == HistoryPolicy.KEEP_ALL

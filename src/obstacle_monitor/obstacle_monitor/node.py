@@ -49,7 +49,9 @@ class MonitorNode(Node):
             (om.VEL_TOPIC, 'geometry_msgs/msg/TwistStamped', ros.SENSOR_QOS),
         ]
         for name, msgtype, qos in inputs:
-            self.create_subscription(cls(msgtype), topic(name), lambda msg, name=name: self._on_input(name, msg), qos)
+            ros.overridable_subscription(
+                self, cls(msgtype), topic(name), lambda msg, name=name: self._on_input(name, msg), qos
+            )
         self._safe_pub = self.create_publisher(cls('nav_msgs/msg/Path'), topic(om.SAFE_TOPIC), ros.LATCHED_QOS)
         self._stop_pub = self.create_publisher(cls('std_msgs/msg/Bool'), topic(om.STOP_TOPIC), ros.DEFAULT_QOS)
         self._markers_pub = self.create_publisher(

@@ -2,13 +2,15 @@
 
 Fixes flow; the device vanishes (diagnostics ERROR, node alive) and comes back at the same path
 (fixes resume); a driver started before its device opens it when it appears; SIGINT and SIGTERM,
-idle and while data flows, end it with exit code 0 and no traceback.
+idle and while data flows, end it with exit code 0 and no traceback. Fixes go best effort unless
+the standard qos_overrides parameters ask for reliable.
 """
 
 import signal
 
 import pytest
 from diagnostic_msgs.msg import DiagnosticArray
+from rclpy.qos import QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import NavSatFix
 
 from lakecover_common import ros
@@ -67,3 +69,27 @@ def test_stops_cleanly_idle_and_while_data_flows(device, sig):
         assert probe.spin_until(lambda: len(fixes) >= 3), busy.output
         busy.stop(sig)
         busy.check_clean_exit()
+
+
+def test_fixes_are_offered_reliable_when_the_qos_override_asks(device):
+    """Best effort by default, as sensor data goes: a reliable reader (a recorder that must not
+    drop a fix) matches no such writer. ``qos_overrides./gps/fix.publisher.reliability: reliable``
+    makes the driver offer them reliable, and that reader gets them."""
+    device.plug()
+    reliable = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+    with Probe() as probe:
+        with NodeProcess('wit_gps_driver', 'driver', params={'port': device.link}) as node:
+            best_effort = probe.subscribe('gps/fix', NavSatFix, ros.SENSOR_QOS)
+            unmatched = probe.subscribe('gps/fix', NavSatFix, reliable)
+            assert probe.spin_until(lambda: len(best_effort) >= 10), node.output  # 1 s of fixes
+            assert not unmatched
+        params = {'port': device.link, 'qos_overrides./gps/fix.publisher.reliability': 'reliable'}
+        with NodeProcess('wit_gps_driver', 'driver', params=params) as node:
+            assert probe.spin_until(lambda: probe.node.get_publishers_info_by_topic('/gps/fix')), node.output
+            (pub,) = probe.node.get_publishers_info_by_topic('/gps/fix')
+            assert pub.qos_profile.reliability == ReliabilityPolicy.RELIABLE
+            fixes = probe.subscribe('gps/fix', NavSatFix, reliable)
+            assert probe.spin_until(lambda: len(fixes) >= 5), node.output
+            assert fixes[-1].longitude == pytest.approx(-81.2, abs=1e-3)
+            (refused,) = probe.set_parameters('wit_gps_driver', {'baud': 9600})  # still fixed once started
+            assert not refused.successful and refused.reason == 'restart the driver to change its parameters'

@@ -49,21 +49,24 @@ class WitGpsNode(Node):
         super().__init__(NODE_NAME)
         self._backend = RclpyBackend()
         values = ros.declare(self, PARAMS)
-        self.add_on_set_parameters_callback(
-            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
-        )
         self._config, _ = config_from(values)
         self._pipeline = WitPipeline(self._config, values['baud'])
         self._lock = threading.Lock()
         cls = self._backend.msg_class
-        self._pubs = {t: self.create_publisher(cls(m), t.lstrip('/'), ros.SENSOR_QOS) for t, m in TYPES.items()}
+        self._pubs = {
+            t: ros.overridable_publisher(self, cls(m), t.lstrip('/'), ros.SENSOR_QOS) for t, m in TYPES.items()
+        }
         self._raw_pub = (
-            self.create_publisher(cls('std_msgs/msg/UInt8MultiArray'), RAW_TOPIC.lstrip('/'), ros.SENSOR_QOS)
+            ros.overridable_publisher(self, cls('std_msgs/msg/UInt8MultiArray'), RAW_TOPIC.lstrip('/'), ros.SENSOR_QOS)
             if values['publish_raw']
             else None
         )
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
+        )
+        # after the publishers: their qos_overrides parameters are declared through this callback too
+        self.add_on_set_parameters_callback(
+            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
         )
         self._status = 'starting'
         self._last_good = 0

@@ -60,6 +60,7 @@ class Tracker:
         self._cell = np.ravel_multi_index(cells.T, self._shape) if len(self.pts) else np.zeros(0, np.intp)
         self._last: NDArray[np.float64] | None = None  # stations of the last step
         self.queried = 0  # points queried from the tree so far, over all steps
+        self._whole = False
 
     def __call__(
         self, stations: NDArray[np.float64], idx: NDArray[np.intp] | None = None
@@ -68,23 +69,24 @@ class Tracker:
         ``nearest(stations, pts[idx], reach)``; a point left out of a step is queried when next asked."""
         stations = np.array(stations, dtype=np.float64)
         sel = slice(None) if idx is None else np.asarray(idx, dtype=np.intp)
-        pts = self.pts[sel]
-        if len(stations) < 2 or len(pts) == 0:
+        count = len(self.pts) if idx is None else len(sel)
+        if len(stations) < 2 or count == 0:
             self._last = None
-            return nearest(stations, pts, self.reach)
+            return nearest(stations, self.pts[sel], self.reach)
         if self._last is None or self._last.shape != stations.shape:
             n = len(self.pts)
             self._near = np.zeros(n, dtype=np.intp)  # each point's nearest station
             self._bound = np.zeros(n)  # B: every other station is at least this far
             self._stamp = np.full(n, -1, dtype=np.intp)  # the last step that asked for the point
             self._step = 0
-            d, todo = np.zeros(len(pts)), np.arange(len(pts))
+            d, todo = np.zeros(count), np.arange(count)
         else:
             d, todo = self._proved(stations, sel)
         if todo.size:
             self._query(stations, sel, todo, d)
         self._stamp[sel] = self._step
         self._step += 1
+        self._whole = idx is None  # every point's stamp is the last step's
         self._last = stations
         return d, self._near[sel].copy()
 
@@ -99,14 +101,28 @@ class Tracker:
         cells = np.clip(cells, 0, np.array(self._shape) - 1)  # a station beyond the edge is farther still
         moves = np.zeros(self._shape)
         np.maximum.at(moves, (cells[:, 0], cells[:, 1]), step)
-        nearby = ndimage.maximum_filter(moves, size=2 * RINGS + 1, mode='constant', cval=0.0).ravel()[self._cell[sel]]
-        bound = np.minimum(self._bound[sel] - nearby, RINGS * self.tile - float(step.max())) - self.slack
+        nearby = ndimage.maximum_filter(moves, size=2 * RINGS + 1, mode='constant', cval=0.0).ravel()
+        # the per-point arithmetic in place, into two buffers: the same floats as the plain expressions
+        bound = np.take(nearby, self._cell[sel])
+        np.subtract(self._bound[sel], bound, out=bound)
+        np.minimum(bound, RINGS * self.tile - float(step.max()), out=bound)
+        bound -= self.slack
         a = self._near[sel]
-        pts = self.pts[sel]
-        dx, dy = pts[:, 0] - stations[a, 0], pts[:, 1] - stations[a, 1]
-        d = np.sqrt(dx * dx + dy * dy)
-        ok = (d * (1.0 + SLACK) < bound) & (self._stamp[sel] == self._step - 1)  # bounds kept up to the last step
-        self._bound[_within(sel, np.flatnonzero(ok))] = bound[ok]
+        d = np.take(np.ascontiguousarray(stations[:, 0]), a)
+        np.subtract(self.pts[:, 0][sel], d, out=d)  # dx
+        d *= d
+        dy = np.take(np.ascontiguousarray(stations[:, 1]), a)
+        np.subtract(self.pts[:, 1][sel], dy, out=dy)
+        dy *= dy
+        d += dy
+        np.sqrt(d, out=d)  # √(dx·dx + dy·dy)
+        ok = np.less(np.multiply(d, 1.0 + SLACK, out=dy), bound)
+        if not self._whole:  # bounds kept up to the last step (every point's if the last step asked them all)
+            ok &= self._stamp[sel] == self._step - 1
+        if isinstance(sel, slice):
+            np.copyto(self._bound, bound, where=ok)
+        else:
+            self._bound[sel[ok]] = bound[ok]
         return d, np.flatnonzero(~ok)
 
     def _query(

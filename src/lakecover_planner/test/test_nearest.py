@@ -27,9 +27,12 @@ def walk(rng, stations, steps, *, lattice):
     return out
 
 
+@pytest.mark.parametrize('reach', [6.0, 2.0])
 @pytest.mark.parametrize('lattice', [False, True])
 @pytest.mark.parametrize('seed', [0, 1, 2])
-def test_tracked_nearest_is_the_query_and_the_brute_force_at_every_step(seed, lattice):
+def test_tracked_nearest_is_the_query_and_the_brute_force_at_every_step(seed, lattice, reach):
+    # reach 6: most points' second station lies beyond it (the query returns none); reach 2: many
+    # points have no station within it (queried again without)
     rng = np.random.default_rng(seed)
     side = 40
     gy, gx = np.mgrid[0:side, 0:side]
@@ -37,17 +40,20 @@ def test_tracked_nearest_is_the_query_and_the_brute_force_at_every_step(seed, la
     start = rng.uniform(0, side, size=(60, 2))
     if lattice:
         start = np.round(start * 2.0) / 2.0
-    track = Tracker(pts, reach=6.0, tile=2.5)
-    ties = 0
+    track = Tracker(pts, reach=reach, tile=2.5)
+    ties = beyond = lone = 0
     for stations in walk(rng, start, 25, lattice=lattice):
         d, label = track(stations)
-        d0, label0 = nearest(stations, pts, 6.0)
+        d0, label0 = nearest(stations, pts, reach)
         assert np.array_equal(d, d0) and np.array_equal(label, label0) and label.dtype == label0.dtype
         d2 = brute(stations, pts)
         low = d2.min(axis=1)
         assert np.array_equal(d, np.sqrt(low))
         assert np.all(d2[np.arange(len(pts)), label] == low)
         ties += int(np.count_nonzero(np.count_nonzero(d2 == low[:, None], axis=1) > 1))
+        beyond += int(np.count_nonzero(d > reach))
+        lone += int(np.count_nonzero(np.partition(d2, 1, axis=1)[:, 1] > reach**2))
+    assert lone > 1000 and (beyond > 1000 or reach > 5.0)  # both of the query's answers beyond reach are met
     if lattice:
         assert ties > 100  # the case really has points with two nearest stations
     assert track.queried < 0.6 * 26 * len(pts)  # and the tracker really skips queries

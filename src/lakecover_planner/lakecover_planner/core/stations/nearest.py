@@ -7,6 +7,10 @@ point, its nearest station a and a lower bound B on its distance to every other 
 a step, the stations within RINGS tiles of the point have moved at most Δ and the others were at
 least RINGS tiles away, so every other station is at least min(B − Δ, RINGS·tile − max move)
 away: a nearer than that is still the point's one nearest station, and that bound is its new B.
+A point not proved is queried for its nearest two stations within ``reach`` (B: the second's
+distance, or ``reach`` when the second lies beyond it: a quicker search, and a bound adaptive's
+trackers lose nothing by, as their RINGS·tile is reach), and again without the cut-off when even
+its nearest lies beyond.
 """
 
 from __future__ import annotations
@@ -136,8 +140,14 @@ class Tracker:
         self.queried += todo.size
         at = _within(sel, todo)
         tree = cKDTree(stations)
+        pts = self.pts[at]
         with finish_then_interrupt():
-            dk, ik = tree.query(self.pts[at], k=2, workers=-1)
+            dk, ik = tree.query(pts, k=2, workers=-1, distance_upper_bound=self.reach)
+            far = np.flatnonzero(~np.isfinite(dk[:, 0]))  # no station within reach: searched again without
+            if far.size:
+                dk[far], ik[far] = tree.query(pts[far], k=2, workers=-1)
+        # a second station beyond reach is not returned (inf): every other is at least reach away (less a hair)
+        np.minimum(dk[:, 1], self.reach * (1.0 - SLACK), out=dk[:, 1], where=~np.isfinite(dk[:, 1]))
         d[todo], self._near[at], self._bound[at] = dk[:, 0], ik[:, 0], dk[:, 1]
         tie = np.flatnonzero(~(dk[:, 0] < dk[:, 1]))  # the tree's own choice between equals decides
         if tie.size:

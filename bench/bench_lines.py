@@ -3,6 +3,7 @@ the station tour, on the thesis lakebed, the sample lake and a lake with islands
 4 km² scale target.
 
     .venv/bin/python bench/bench_lines.py [--skip-scale]
+    .venv/bin/python bench/bench_lines.py --pond [--baseline OTHER/src] [--limit S]
 
 Targets (issue 13): coverage 100 % of the surveyed cells at the swath model; path length
 ≤ 1.10 L*, L* = Σ cell_area / (2r) (a sweep that sees every cell exactly once); every turn
@@ -43,6 +44,65 @@ def islands_lake():
         depth -= 30.0 * np.exp(-((x - ix) ** 2 + (y - iy) ** 2) / (2.0 * radius**2))
     depth = np.where(depth > 0, depth, np.nan)
     return Bathymetry(depth, 0.5, 399.5, 1.0, -1.0, None, 'islands')
+
+
+def pond_survey():
+    """120 m × 80 m of 2.2–3.2 m water (footprints 1.3–1.8 m at θ = 30°): the large-turning-radius case (ρ = 30 m)."""
+    import numpy as np
+
+    from lakecover_planner.core.bathymetry import Bathymetry
+    from lakecover_planner.core.survey import make_survey
+
+    x, y = np.meshgrid(np.arange(0.5, 124.0), np.arange(83.5, 0.0, -1.0))
+    inside = (x > 2) & (x < 122) & (y > 2) & (y < 82)
+    rho = np.maximum(np.abs(x - 62) / 60, np.abs(y - 42) / 40)
+    depth = np.where(inside, 2.2 + 1.0 * (1 - rho**2), np.nan)
+    return make_survey(Bathymetry(depth, 0.5, 83.5, 1.0, -1.0, None, 'pond'), half_angle_deg=30.0)
+
+
+def run_pond() -> dict:
+    """The pond at ρ = 30 m: time, coverage, cells reported unreachable, path/L* and searches run (−1: not counted)."""
+    from lakecover_planner.core.lines.plan import plan_lines_path
+    from lakecover_planner.core.lines.sweep import l_star, sweep_report
+
+    t0 = time.perf_counter()
+    survey = pond_survey()
+    opts = {'turn_radius': 30.0, 'overlap': 0.1, 'path_spacing': 0.0, 'closed': False}
+    drv, seen, _, _ = plan_lines_path(opts, survey, None, lambda _t: None)
+    return {
+        'time_s': time.perf_counter() - t0,
+        'coverage': sweep_report(survey, seen).coverage,
+        'unreachable': int(drv.unreachable.sum()),
+        'per_l_star': drv.drive.length() / l_star(survey),
+        'searches': getattr(drv, 'searches', -1),
+    }
+
+
+def pond(baseline: str | None, limit: float) -> None:
+    """The pond case with these sources and (if given) a baseline's, side by side (each stopped after ``limit`` s)."""
+    import os
+    from pathlib import Path
+
+    print('== large turning radius: 120 m x 80 m pond, footprints 1.3-1.8 m, rho 30 m (target: well under a minute)')
+    for name, src in (('baseline', baseline), ('this', None)):
+        if name == 'baseline' and not src:
+            continue
+        env = dict(os.environ)
+        if src:
+            env['PYTHONPATH'] = os.pathsep.join(str(p) for p in sorted(Path(src).glob('*/')))
+        try:
+            done = subprocess.run(
+                [sys.executable, __file__, '--one', 'pond', '', '0.1'], env=env, check=True, capture_output=True,
+                text=True, timeout=limit,
+            )  # fmt: skip
+        except subprocess.TimeoutExpired:
+            print(f'{name:8} stopped after {limit:.0f} s')
+            continue
+        r = json.loads(done.stdout.strip().splitlines()[-1])
+        print(
+            f'{name:8} {r["time_s"]:7.1f} s  coverage {100 * r["coverage"]:6.2f} %  unreachable {r["unreachable"]:5d} '
+            f'cells  path {r["per_l_star"]:6.3f} L*  searches {r["searches"]}'
+        )
 
 
 def survey_of(case: str):
@@ -171,6 +231,7 @@ def one(what: str, case: str, overlap: float) -> dict:
         'mower': lambda: run_mower(case, overlap),
         'stations': lambda: run_stations(case),
         'scale': run_scale,
+        'pond': run_pond,
     }[what]()
     out['peak_mb'] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     return out
@@ -186,10 +247,16 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--one', nargs=3, help=argparse.SUPPRESS)
     ap.add_argument('--skip-scale', action='store_true', help='skip the 4 km² scale run')
+    ap.add_argument('--pond', action='store_true', help='only the large-turning-radius pond case')
+    ap.add_argument('--baseline', help='with --pond: a src/ directory (another checkout) to run side by side')
+    ap.add_argument('--limit', type=float, default=900.0, help='with --pond: stop a run after this many s')
     args = ap.parse_args()
     if args.one:
         what, case, overlap = args.one
         print(json.dumps(one(what, case, float(overlap))))
+        return
+    if args.pond:
+        pond(args.baseline, args.limit)
         return
     print('== survey lines side by side (targets: coverage 100 %, path <= 1.10 L*, every turn radius >= --turn-radius)')
     print(

@@ -213,3 +213,80 @@ def test_shore_rings_stop_once_a_ring_sees_nothing_new():
     assert len({p.tobytes() for p in pieces}) == len(pieces) > 0
     again, seen_again = shore_rings(survey, survey.surveyed, 0.1, 30.0, 1_000_000, survey.bathy.bounds()[:2], 7.5)
     assert len(again) == len(pieces) and np.array_equal(seen, seen_again)
+
+
+def test_repair_runs_give_up_a_corner_once_not_point_by_point():
+    """60 m × 60 m of 2.5 m water (r = 1.44 m at θ = 30°), ρ = 15 m, one line along y = 30 from x = 16
+    to 44: 900 repair points. A path bending no tighter than ρ inside the square keeps to it with
+    its corners rounded at radius ρ, so the cells in a corner further than r from that arc are
+    seen by no path; the rest of the repair points can be reached. Every surveyed cell ends seen
+    or reported unreachable, the unreachable ones all in the corners' ρ × ρ squares (and all those
+    that must be), and the work is bounded: a point a run passed over is not visited, and no search
+    is run that must end free to turn where no pose is (proved, turnproof). Main: 77 searches
+    and a 70-73 km path; now 9-20 searches and 6.5-8 km (the repair order has a time budget, so
+    runs differ; 118-150 cells unreachable on either)."""
+    from lakecover_planner.core.lines.plan import _repair_runs
+    from lakecover_planner.core.lines.sweep import swept
+
+    survey = make_survey(Bathymetry(np.full((60, 60), 2.5), 0.5, 59.5, 1.0, -1.0, None, 'sq'), half_angle_deg=30.0)
+    drv = Driver(survey, 15.0, 3.75)
+    drv.add_line(np.array([[16.0, 30.0], [44.0, 30.0]]))
+    seen = _repair_runs(survey, drv, swept(survey, drv.drive.arrays()[0]), lambda _m: None)
+    assert np.array_equal(survey.surveyed & ~seen, drv.unreachable)
+    xy = survey.bathy.centres(*np.indices(seen.shape).reshape(2, -1)).reshape(60, 60, 2)
+    cx, cy = np.clip(xy[..., 0], 15, 45), np.clip(xy[..., 1], 15, 45)  # nearest centre of a circle of radius ρ inside
+    beyond = np.hypot(xy[..., 0] - cx, xy[..., 1] - cy) - 15.0  # how far outside the rounded square
+    corner = (np.minimum(xy[..., 0], 60 - xy[..., 0]) < 15) & (np.minimum(xy[..., 1], 60 - xy[..., 1]) < 15)
+    assert np.all(drv.unreachable[beyond > survey.radius + 1e-9])  # no path sees these
+    assert not np.any(drv.unreachable & ~corner)
+    assert 0 < drv.unreachable.sum() <= 4 * 15 * 15 * (1 - math.pi / 4)  # at most the corners outside the arcs
+    assert drv.searches <= 30
+    assert drv.drive.length() < 20_000.0
+
+
+def test_lazy_dubins_pieces_are_the_eager_ones_in_the_same_order():
+    """Driver.pieces samples a word only once no shorter piece can still come first; it must give
+    exactly what sampling every goal's first word on water and sorting by sampled length gives
+    (ties in the goals' order), on a pond with two walls, at three radii, from random poses."""
+    depth = np.full((60, 60), 5.0)
+    depth[20:40, 28:32] = depth[5:12, 40:50] = np.nan
+    survey = make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'walls'), half_angle_deg=45.0)
+    rng = np.random.default_rng(1)
+    for rho, step in ((3.0, 0.75), (5.0, 1.25), (8.0, 2.0)):
+        drv = Driver(survey, rho, step)
+        for _ in range(40):
+            p = np.array([*rng.uniform(2, 58, 2), rng.uniform(-math.pi, math.pi)])
+            goals = [np.array([*rng.uniform(2, 58, 2), rng.uniform(-math.pi, math.pi)]) for _ in range(8)]
+            eager = [piece for g in goals if (piece := drv.dubins(p, g)) is not None]
+            eager.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
+            lazy = list(drv.pieces(p, goals))
+            assert len(lazy) == len(eager)
+            assert all(np.array_equal(a[0], b[0]) and a[1] == b[1] for a, b in zip(lazy, eager, strict=True))
+
+
+def test_a_point_proved_never_free_to_turn_has_no_free_heading():
+    """Driver.never_free is a proof (turnproof): where it holds, free_to_turn fails at every one of
+    720 headings. On a 60 m square with a 6 m island at ρ = 15 m a circle of radius 15 through a
+    point clears the walls only if its centre is 15 m or more inside them: a point 1.5 m from two
+    walls (a corner) has none; the centre of a quarter (15 m from two walls, 13 m from the
+    island) has some. Of 100 random points (40 near two corners) none proved is free, every
+    corner point is proved, and the proof leaves few undecided (42 proved, 54 free, 4 neither)."""
+    depth = np.full((60, 60), 2.5)
+    depth[27:33, 27:33] = np.nan  # island x 27..33, y 27..33
+    survey = make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'isle'), half_angle_deg=30.0)
+    drv = Driver(survey, 15.0, 3.75)
+    headings = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
+
+    def free(p):
+        return any(free_to_turn(drv, np.array([p[0], p[1], a])) for a in headings)
+
+    assert drv.never_free(np.array([1.5, 1.5])) and not free((1.5, 1.5))
+    assert not drv.never_free(np.array([15.0, 15.0])) and free((15.0, 15.0))
+    rng = np.random.default_rng(3)
+    pts = np.vstack([rng.uniform(0.0, 60.0, (60, 2)), rng.uniform(0.0, 8.0, (20, 2)), rng.uniform(52.0, 60.0, (20, 2))])
+    proved = [bool(drv.never_free(p)) for p in pts]
+    frees = [free(p) for p in pts]
+    assert not any(n and f for n, f in zip(proved, frees, strict=True))  # never a free point proved
+    corners = [i for i, p in enumerate(pts) if np.hypot(*(np.minimum(p, 60.0 - p))) < 3.0]
+    assert corners and all(proved[i] for i in corners)
+    assert sum(proved) + sum(frees) >= 90

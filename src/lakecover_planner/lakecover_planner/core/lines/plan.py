@@ -317,18 +317,33 @@ def _repair_runs(survey: Survey, drv: Driver, seen: NDArray[np.bool_], say: Call
         pts = pts[order_stations(pts, start=(float(here[0]), float(here[1]))).order]
         for i, p in enumerate(pts):
             spots = repair_spots(survey, drv, p, seen | given_up)
+            if not spots and not _unseen_near(survey, p, seen | given_up).any():
+                continue  # the runs to the points before passed over it
+            pieces = len(drv.drive.xy)
             got = _arrival(drv, spots)
+            nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
             if got is not None:
                 drv.add_turn(*got)
-                continue
-            nxt = pts[i + 1] if i + 1 < len(pts) else p + (p - drv.drive.pose()[:2])
-            if not _smoothest_run(drv, spots or [p], nxt):
+            elif not _smoothest_run(drv, spots or [p], nxt):
                 given_up |= _unseen_near(survey, p, seen)
+                continue
+            seen = seen | _seen_by(survey, np.vstack(drv.drive.xy[max(pieces - 1, 0) :]), seen)
         seen = swept(survey, drv.drive.arrays()[0])
     drv.unreachable = given_up & ~seen
     if drv.unreachable.any():
         say(f'{int(drv.unreachable.sum())} unseen cells no drivable path reaches at turn radius {drv.radius:g}')
     return seen
+
+
+def _seen_by(survey: Survey, xy: NDArray[np.float64], seen: NDArray[np.bool_]) -> NDArray[np.bool_]:
+    """The cells not in ``seen`` that the polyline ``xy`` sees (:func:`.sweep.swept`, over its bounding box)."""
+    b = survey.bathy
+    pad = survey.r_max + max(abs(b.dx), abs(b.dy))
+    lo, hi = xy.min(axis=0) - pad, xy.max(axis=0) + pad
+    r, c = b.cell_of(np.array([lo[0], hi[0]]), np.array([lo[1], hi[1]]))
+    box = np.zeros_like(seen)
+    box[int(r.min()) : int(r.max()) + 1, int(c.min()) : int(c.max()) + 1] = True
+    return swept(survey, xy, box & ~seen)
 
 
 def _unseen_near(survey: Survey, p: NDArray[np.float64], seen: NDArray[np.bool_]) -> NDArray[np.bool_]:
@@ -366,17 +381,8 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
     """The shortest Dubins piece on water from the drive's pose to one of ``spots`` (in any of
     ``HEADINGS`` directions) that leaves the boat free to turn (:func:`.tour.free_to_turn`), else one
     from whose end it can get to such a pose (:func:`.tour.leaving`); None if there is none."""
-    here = drv.drive.pose()
-    got = [
-        piece
-        for q in spots
-        for k in range(HEADINGS)
-        if (piece := drv.dubins(here, np.array([q[0], q[1], 2 * math.pi * k / HEADINGS]))) is not None
-    ]
-    if not got:
-        return None
-    got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
-    return leaving(drv, got)
+    goals = [np.array([q[0], q[1], 2 * math.pi * k / HEADINGS]) for q in spots for k in range(HEADINGS)]
+    return leaving(drv, drv.pieces(drv.drive.pose(), goals), never_free=all(drv.never_free(q) for q in spots))
 
 
 def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> bool:
@@ -387,6 +393,8 @@ def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[n
     goals = np.array([[q[0], q[1], math.atan2(nxt[1] - q[1], nxt[0] - q[0])] for q in spots])
     if any(drv.go_to(q, free_heading=True, search=False) for q in goals[:FALLBACK_SPOTS]):
         return True
+    if all(drv.never_free(q) for q in goals):  # the search must end free to turn there: it cannot (proved)
+        return False
     here = drv.drive.pose()
     found = drv.curve(here, goals, free=True, via=water_leg(drv.survey, drv.nav, here[:2], goals[0, :2]))
     if found is not None:

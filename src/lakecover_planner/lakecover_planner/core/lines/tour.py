@@ -15,8 +15,10 @@ cells go to repair runs), so no bend of the path is ever tighter than the turnin
 
 from __future__ import annotations
 
+import heapq
 import itertools
 import math
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +30,7 @@ from lakecover_planner.core.lines.curvepath import CurvePath, search
 from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
+from lakecover_planner.core.lines.turnproof import TurnProof
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
@@ -155,6 +158,9 @@ class Driver:
         self.unreachable = np.zeros(survey.surveyed.shape, dtype=bool)  # unseen cells no drivable path reaches
         self.notes: list[str] = []  # what the drive could not do at this turning radius (for the plan's warnings)
         self.order: list[tuple[int, bool]] = []  # the lines' (index, forward) in the order driven (see drive_lines)
+        self.searches = 0  # curvature-constrained searches run (see curve): the costly part of a drive
+        self._proof: TurnProof | None = None  # for never_free, made when first asked ...
+        self._never_free: tuple[NDArray[np.bool_], dict[bytes, bool]] | None = None  # ... its answers on which water
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -230,26 +236,59 @@ class Driver:
     ) -> CurvePath | None:
         """A path of bends ≥ the turning radius on water from one of the poses ``starts`` to one of
         ``goals`` (:func:`.curvepath.search`; a free-heading goal is reached free to turn), or None."""
+        self.searches += 1
         found = search(
             self.survey, self.nav, starts, goals, self.radius, self.drive.step, free=free,
             start_costs=start_costs, goal_costs=goal_costs, arrive=lambda pose: free_to_turn(self, pose), via=via,
         )  # fmt: skip
         return found if found is not None and self.clear(found.poses) else None
 
+    def never_free(self, q: NDArray[np.float64]) -> bool:
+        """Whether it is proved that no pose at the point Q is free to turn on the driver's water
+        (:func:`free_to_turn`; :class:`.turnproof.TurnProof`); False where not proved."""
+        if self._proof is None:
+            self._proof = TurnProof(self.survey, self.radius, CIRCLE_SAMPLES)
+        if self._never_free is None or self._never_free[0] is not self.nav:
+            self._never_free = (self.nav, {})
+        known = self._never_free[1]
+        key = np.asarray(q[:2], dtype=np.float64).tobytes()
+        if key not in known:
+            known[key] = self._proof.never_free(self.nav, q[:2])
+        return known[key]
+
     def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
         """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
         ``HEADINGS`` directions, the one :func:`leaving` picks (a pass point at the shore reached
         facing the land is a dead end)."""
-        p = self.drive.pose()
-        got = [
-            piece
-            for k in range(HEADINGS if free else 1)
-            if (piece := self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))) is not None
-        ]
-        if not got:
-            return None
-        got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
-        return leaving(self, got) if free else got[0]
+        goals = [np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]) for k in range(HEADINGS if free else 1)]
+        if free:
+            return leaving(self, self.pieces(self.drive.pose(), goals), never_free=self.never_free(q))
+        return next(self.pieces(self.drive.pose(), goals), None)
+
+    def pieces(
+        self, p: NDArray[np.float64], goals: list[NDArray[np.float64]]
+    ) -> Iterator[tuple[NDArray[np.float64], float]]:
+        """:meth:`dubins` P → each goal pose (those that exist), shortest as sampled first (ties: in
+        the goals' order), computed lazily: a word is sampled and checked on water only once no
+        piece shorter than it can be left (its sampled length is at least its length times the
+        chord/arc ratio ``sinc`` of a sample step on a turning circle)."""
+        h = 0.5 * self.drive.step / self.radius
+        shrink = math.sin(h) / h * (1 - 1e-9) if h < math.pi / 2 else 0.0
+        words = [all_paths(tuple(p), tuple(g), self.radius) for g in goals]
+        todo = [(shrink * w[0].length, i, 0) for i, w in enumerate(words)]  # (lower bound, goal, word)
+        heapq.heapify(todo)
+        found: list[tuple[float, int, NDArray[np.float64], float]] = []
+        while todo or found:
+            while todo and (not found or todo[0][0] <= found[0][0]):
+                _, i, k = heapq.heappop(todo)
+                poses = words[i][k].sample(self.drive.step)
+                if self.clear(poses):
+                    heapq.heappush(found, (polyline.length(poses[:, :2]), i, poses, words[i][k].turning_length))
+                elif k + 1 < len(words[i]):
+                    heapq.heappush(todo, (shrink * words[i][k + 1].length, i, k + 1))
+            if found:
+                _, _, poses, turning = heapq.heappop(found)
+                yield poses, turning
 
     def leave_end(self) -> bool:
         """Pull the end of the drive back (by the first of ``TRIMS`` that does) where it is a survey
@@ -329,13 +368,22 @@ def room_to_turn(survey: Survey, nav: NDArray[np.bool_], radius: float) -> bool:
     return True
 
 
-def leaving(drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]) -> tuple[NDArray[np.float64], float] | None:
+def leaving(
+    drv: Driver, pieces: Iterable[tuple[NDArray[np.float64], float]], never_free: bool = False
+) -> tuple[NDArray[np.float64], float] | None:
     """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
-    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None."""
-    free = next((piece for piece in pieces if free_to_turn(drv, piece[0][-1])), None)
-    if free is not None:
-        return free
-    return next((piece for piece in pieces[:LEAVE_TRIES] if can_leave(drv, piece[0][-1:])), None)
+    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None.
+    ``never_free``: it is proved that none of them ends free to turn (:meth:`Driver.never_free`), so
+    only the ``LEAVE_TRIES`` shortest are made."""
+    if never_free:
+        pieces = itertools.islice(pieces, LEAVE_TRIES)
+    first = []
+    for piece in pieces:
+        if free_to_turn(drv, piece[0][-1]):
+            return piece
+        if len(first) < LEAVE_TRIES:
+            first.append(piece)
+    return next((piece for piece in first if can_leave(drv, piece[0][-1:])), None)
 
 
 def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:

@@ -1,0 +1,85 @@
+"""Proofs that no pose at a point is free to turn, so that a search which must end free to turn
+there (a repair run's, :func:`.tour.free_to_turn`) is not run when it cannot succeed.
+
+A pose is free to turn when the polygon of ``samples`` sides inscribed in its left or right
+turning circle (first vertex on the pose) lies over navigable water, checked at its vertices
+and at points along its chords (:func:`.tour.chords_on_water`). The circles through a point Q
+have their centres ρ from it, in every direction φ, and as φ changes the whole polygon turns
+rigidly about Q. So over an arc of directions of width δ a checked point at distance d from Q
+stays within d·δ/2 of where it is at the arc's middle: if every cell that box touches is off
+the water (or the box is off the grid), every circle of that arc has a point off water. If
+each of the arcs has such a point, no pose at Q is free to turn. That is a proof, not a
+screen: an arc not proved off only means the search is run.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+
+from lakecover_planner.core.passage import SAMPLES_PER_CELL
+from lakecover_planner.core.survey import Survey
+
+ARC_CELLS = 0.25  # the arcs of directions are narrow enough that no checked point moves more than this many cells
+SLACK = 1e-6  # grid units kept spare: a search ends within rounding of its goal point, and the points are rounded
+NEAR_INTEGER = 1e-6  # a chord this near a whole number of check steps may be split either way: its points are not used
+
+
+def ring_points(radius: float, samples: int, cell: float) -> NDArray[np.float64]:
+    """The points checked on the polygon of a turning circle through the origin whose centre lies
+    on +x (P×2): its vertices, and the points along its chords where every chord is split alike."""
+    turn = 2 * math.pi * np.arange(samples + 1) / samples
+    ring = radius * (np.array([1.0, 0.0]) - np.column_stack([np.cos(turn), np.sin(turn)]))
+    steps = 2 * radius * math.sin(math.pi / samples) / (cell / SAMPLES_PER_CELL)
+    if abs(steps - round(steps)) < NEAR_INTEGER * max(1.0, steps):
+        return ring
+    n = math.ceil(steps)
+    t = np.arange(1, n) / n
+    along = ring[:-1, None, :] + t[None, :, None] * (ring[1:] - ring[:-1])[:, None, :]
+    return np.vstack([ring, along.reshape(-1, 2)])
+
+
+class TurnProof:
+    """Proves points where no pose is free to turn at ``radius`` on a survey's grid (see the module
+    text): the points checked on a turning circle's polygon (of ``samples`` sides), turned to the
+    middle of each arc of directions, kept for every point asked about."""
+
+    def __init__(self, survey: Survey, radius: float, samples: int):
+        b = survey.bathy
+        self.bathy = b
+        self.bounds = b.bounds()
+        cell = min(abs(b.dx), abs(b.dy))
+        w0 = ring_points(radius, samples, cell)
+        d = np.hypot(w0[:, 0], w0[:, 1])
+        arcs = max(8, math.ceil(2 * math.pi * float(d.max()) / (2 * ARC_CELLS * cell)))
+        width = 2 * math.pi / arcs
+        phi = (np.arange(arcs) + 0.5) * width
+        c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
+        rel = np.stack([c * w0[None, :, 0] - s * w0[None, :, 1], s * w0[None, :, 0] + c * w0[None, :, 1]], axis=-1)
+        half = np.broadcast_to(d * width / 2 + SLACK, rel.shape[:2])  # half the side of the box a point keeps to
+        self.stages = [(rel[:, : samples + 1], half[:, : samples + 1]), (rel[:, samples + 1 :], half[:, samples + 1 :])]
+
+    def never_free(self, nav: NDArray[np.bool_], q: NDArray[np.float64]) -> bool:
+        """Whether it is proved that no pose at the point Q is free to turn on ``nav`` water (every
+        polygon inscribed in a turning circle through Q has a checked point off water); False
+        where not proved. The vertices are tried first, the points along the chords only for the
+        arcs of directions they leave unproved."""
+        todo = np.ones(self.stages[0][0].shape[0], dtype=bool)
+        for rel, half in self.stages:
+            if rel.shape[1] == 0:
+                continue
+            rel, half = rel[todo], half[todo]
+            x, y = q[0] + rel[..., 0], q[1] + rel[..., 1]
+            wet = np.zeros(x.shape, dtype=bool)
+            for xs in (x - half, x + half):
+                for ys in (y - half, y + half):
+                    r, c = self.bathy.cell_of(xs, ys)
+                    wet |= nav[r, c]
+            xmin, ymin, xmax, ymax = self.bounds
+            gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
+            todo[np.flatnonzero(todo)[(~wet | gone).any(axis=1)]] = False
+            if not todo.any():
+                return True
+        return False

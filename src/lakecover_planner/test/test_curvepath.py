@@ -290,3 +290,28 @@ def test_a_point_proved_never_free_to_turn_has_no_free_heading():
     corners = [i for i, p in enumerate(pts) if np.hypot(*(np.minimum(p, 60.0 - p))) < 3.0]
     assert corners and all(proved[i] for i in corners)
     assert sum(proved) + sum(frees) >= 90
+
+
+def test_a_search_asked_again_with_the_same_inputs_is_answered_from_the_memo():
+    """drive_lines(memo=...) keeps searches' answers by their exact inputs and the water: asked again
+    (the drive with ``via`` asks many of the first drive's), the same path comes back without a
+    search; other water, radius or inputs search afresh."""
+    survey = _walled_pond()
+    memo: dict = {}
+    start, goal = np.array([10.0, 30.0, 0.0]), np.array([50.0, 30.0, 0.0])
+    first = Driver(survey, 3.0, 0.75)
+    first.memo = memo
+    found = first.curve(start, goal)
+    assert found is not None and first.searches == 1
+    again = Driver(survey, 3.0, 0.75)
+    again.memo = memo
+    assert again.curve(start, goal) is found and again.searches == 0
+    assert again.curve(start, goal + np.array([0.0, 1.0, 0.0])) is not None and again.searches == 1
+    open_water = Driver(survey, 3.0, 0.75, navigable=np.ones_like(survey.station_water))
+    open_water.memo = memo
+    other = open_water.curve(start, goal)
+    assert open_water.searches == 1 and other is not None and len(other.poses) < len(found.poses)  # straight through
+    wider = Driver(survey, 4.0, 0.75)
+    wider.memo = memo
+    wider.curve(start, goal)
+    assert wider.searches == 1

@@ -238,7 +238,8 @@ def _drive_and_repair(
 ) -> tuple[Driver, NDArray[np.bool_], list[Holiday]]:
     """The drivable path through the lines, with repair runs to any holiday it leaves."""
     say(f'driving {sum(len(c.lines) for c in cells)} lines (turn radius {rho:g}, samples every {step:.3g})')
-    drv = drive_lines(survey, cells, start, rho, step)
+    memo: dict[tuple, object] = {}  # the searches of both drives (the second asks many of the first's again)
+    drv = drive_lines(survey, cells, start, rho, step, memo=memo)
     seen = swept(survey, drv.drive.arrays()[0])
     before = holidays(survey, seen)
     seen = _detoured(survey, drv, _nudged(survey, drv, seen, rho, step, say), rho, step, say)
@@ -248,7 +249,7 @@ def _drive_and_repair(
         via = repairs_on_the_way(drv.joins, repair_points(survey, seen), rho, limit)
         if via:
             say(f'{len(via)} repair points passed over in turns')
-            again = drive_lines(survey, cells, start, rho, step, via=via, order=drv.order)
+            again = drive_lines(survey, cells, start, rho, step, via=via, order=drv.order, memo=memo)
             again_seen = _nudged(survey, again, swept(survey, again.drive.arrays()[0]), rho, step, say)
             tries.append((again, _detoured(survey, again, again_seen, rho, step, say)))
     best: tuple[Driver, NDArray[np.bool_]] | None = None

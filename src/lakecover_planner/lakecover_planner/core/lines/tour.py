@@ -15,6 +15,7 @@ cells go to repair runs), so no bend of the path is ever tighter than the turnin
 
 from __future__ import annotations
 
+import hashlib
 import heapq
 import itertools
 import math
@@ -161,6 +162,8 @@ class Driver:
         self.searches = 0  # curvature-constrained searches run (see curve): the costly part of a drive
         self._proof: TurnProof | None = None  # for never_free, made when first asked ...
         self._never_free: tuple[NDArray[np.bool_], dict[bytes, bool]] | None = None  # ... its answers on which water
+        self.memo: dict[tuple, object] | None = None  # searches' answers by their exact inputs (see curve), if kept
+        self._water_key: tuple[NDArray[np.bool_], bytes] | None = None  # the water's digest, for memo keys
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -236,12 +239,25 @@ class Driver:
     ) -> CurvePath | None:
         """A path of bends ≥ the turning radius on water from one of the poses ``starts`` to one of
         ``goals`` (:func:`.curvepath.search`; a free-heading goal is reached free to turn), or None."""
+        key = ('curve', self.water_key(), _exact(starts), _exact(goals), free, _exact(via), _exact(start_costs),
+               _exact(goal_costs))  # fmt: skip
+        if self.memo is not None and key in self.memo:
+            return self.memo[key]  # type: ignore[return-value]
         self.searches += 1
         found = search(
             self.survey, self.nav, starts, goals, self.radius, self.drive.step, free=free,
             start_costs=start_costs, goal_costs=goal_costs, arrive=lambda pose: free_to_turn(self, pose), via=via,
         )  # fmt: skip
-        return found if found is not None and self.clear(found.poses) else None
+        found = found if found is not None and self.clear(found.poses) else None
+        if self.memo is not None:
+            self.memo[key] = found
+        return found
+
+    def water_key(self) -> tuple[float, float, bytes]:
+        """What a search's answer depends on besides its inputs: turning radius, step and water (a digest)."""
+        if self._water_key is None or self._water_key[0] is not self.nav:
+            self._water_key = (self.nav, hashlib.sha256(np.ascontiguousarray(self.nav).tobytes()).digest())
+        return self.radius, self.drive.step, self._water_key[1]
 
     def never_free(self, q: NDArray[np.float64]) -> bool:
         """Whether it is proved that no pose at the point Q is free to turn on the driver's water
@@ -391,8 +407,22 @@ def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:
     radius on water reaches a pose free to turn (:func:`free_to_turn`: then it can go on anywhere)."""
     if any(free_to_turn(drv, p) for p in poses):
         return True
-    return search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
-                  stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+    key = ('leave', drv.water_key(), _exact(poses))
+    if drv.memo is not None and key in drv.memo:
+        return bool(drv.memo[key])
+    found = search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
+                   stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+    if drv.memo is not None:
+        drv.memo[key] = found
+    return found
+
+
+def _exact(a: NDArray[np.float64] | None) -> tuple[tuple[int, ...], bytes] | None:
+    """An array as a memo key part: its shape and its float64 bytes (the same key only for the same values)."""
+    if a is None:
+        return None
+    a = np.asarray(a, dtype=np.float64)
+    return a.shape, a.tobytes()
 
 
 def _drivable(drv: Driver, poly: NDArray[np.float64]) -> bool:
@@ -432,14 +462,18 @@ def drive_lines(
     step: float,
     via: dict[int, NDArray[np.float64]] | None = None,
     order: list[tuple[int, bool]] | None = None,
+    memo: dict[tuple, object] | None = None,
 ) -> Driver:
     """Order every cell's lines into one route from ``start`` and join them (see the module text);
     ``via`` maps a turn's number (0: the one after the first line) to a point it is to pass over
     (a repair point), in the ``order`` given (the ``order`` of an earlier drive of the same cells:
     the tour has a time budget, so ordering again may come out otherwise and the turn numbers
     would name other turns). The driver's ``joins`` are the poses each turn joins, its ``order``
-    the lines' (index, forward) as ordered."""
+    the lines' (index, forward) as ordered. ``memo``: searches' answers kept by their exact inputs,
+    shared by drives of the same survey, turning radius and step (the drive again with ``via``
+    asks many of the same ones, and gets the same answers)."""
     drv = Driver(survey, turn_radius, step)
+    drv.memo = memo
     nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
         r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))

@@ -64,7 +64,10 @@ def test_lines_mode_publishes_the_drivable_path_and_replans_on_its_parameters(po
 
             # more overlap, closer lines: over the same flat pond the swept length grows as 1 / (1 − overlap),
             # by 0.9 / 0.7 from 0.1 to 0.3 (not the line count: a pattern of shore rings may win at one overlap
-            # and straight lines at the other; not always the path: at 0.1 the corners take repair runs)
+            # and straight lines at the other; not always the path: at 0.1 the corners take repair runs). At
+            # least that: the plan kept at 0.1 may leave more of the pond to repair runs that pass over many
+            # points at once (8 lines, 358 m of line, path 615.6 m, all seen; before they did: 13 lines, 427 m
+            # of line, path 621.7 m, all seen: the shorter plan is kept, its line length grows by 1.46-1.52)
             assert probe.spin_until(lambda: float(latest()['overlap']) == 0.3, timeout=30), node.output
             grown = float(latest()['line_length']) / float(values['line_length'])
-            assert grown == pytest.approx(0.9 / 0.7, rel=0.1)
+            assert grown >= 0.9 / 0.7 * (1 - 0.1)

@@ -262,6 +262,16 @@ def test_lazy_dubins_pieces_are_the_eager_ones_in_the_same_order():
             lazy = list(drv.pieces(p, goals))
             assert len(lazy) == len(eager)
             assert all(np.array_equal(a[0], b[0]) and a[1] == b[1] for a, b in zip(lazy, eager, strict=True))
+            # once 2 pieces are given, the goals dropped are left out and the rest come in the same order
+            tagged = sorted(
+                ((i, piece) for i, g in enumerate(goals) if (piece := drv.dubins(p, g)) is not None),
+                key=lambda t: polyline.length(t[1][0][:, :2]),
+            )
+            dropped = set(rng.choice(8, 4, replace=False).tolist())
+            want = [t[1] for t in tagged[:2]] + [t[1] for t in tagged[2:] if t[0] not in dropped]
+            got = list(drv.pieces(p, goals, drop=lambda i, d=dropped: i in d, keep=2))
+            assert len(got) == len(want)
+            assert all(np.array_equal(a[0], b[0]) and a[1] == b[1] for a, b in zip(got, want, strict=True))
 
 
 def test_a_point_proved_never_free_to_turn_has_no_free_heading():

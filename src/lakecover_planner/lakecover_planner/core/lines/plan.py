@@ -32,7 +32,15 @@ from lakecover_planner.core.lines.nudge import nudge
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine, plan_lines
 from lakecover_planner.core.lines.rings import FITS, shore_rings
 from lakecover_planner.core.lines.sweep import Holiday, SweepReport, holidays, swept
-from lakecover_planner.core.lines.tour import HEADINGS, Driver, drive_lines, leaving, room_to_turn, via_headings
+from lakecover_planner.core.lines.tour import (
+    HEADINGS,
+    LEAVE_TRIES,
+    Driver,
+    drive_lines,
+    leaving,
+    room_to_turn,
+    via_headings,
+)
 from lakecover_planner.core.passage import water_leg
 from lakecover_planner.core.route import order_stations
 from lakecover_planner.core.survey import Survey
@@ -383,7 +391,9 @@ def _arrival(drv: Driver, spots: list[NDArray[np.float64]]) -> tuple[NDArray[np.
     ``HEADINGS`` directions) that leaves the boat free to turn (:func:`.tour.free_to_turn`), else one
     from whose end it can get to such a pose (:func:`.tour.leaving`); None if there is none."""
     goals = [np.array([q[0], q[1], 2 * math.pi * k / HEADINGS]) for q in spots for k in range(HEADINGS)]
-    return leaving(drv, drv.pieces(drv.drive.pose(), goals), never_free=all(drv.never_free(q) for q in spots))
+    # a piece to a spot proved never free to turn is only wanted among the LEAVE_TRIES shortest (see leaving)
+    pieces = drv.pieces(drv.drive.pose(), goals, drop=lambda i: drv.never_free(spots[i // HEADINGS]), keep=LEAVE_TRIES)
+    return leaving(drv, pieces)
 
 
 def _smoothest_run(drv: Driver, spots: list[NDArray[np.float64]], nxt: NDArray[np.float64]) -> bool:

@@ -19,7 +19,7 @@ import hashlib
 import heapq
 import itertools
 import math
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -282,28 +282,40 @@ class Driver:
         return next(self.pieces(self.drive.pose(), goals), None)
 
     def pieces(
-        self, p: NDArray[np.float64], goals: list[NDArray[np.float64]]
+        self,
+        p: NDArray[np.float64],
+        goals: list[NDArray[np.float64]],
+        drop: Callable[[int], bool] | None = None,
+        keep: int = 0,
     ) -> Iterator[tuple[NDArray[np.float64], float]]:
         """:meth:`dubins` P → each goal pose (those that exist), shortest as sampled first (ties: in
         the goals' order), computed lazily: a word is sampled and checked on water only once no
         piece shorter than it can be left (its sampled length is at least its length times the
-        chord/arc ratio ``sinc`` of a sample step on a turning circle)."""
+        chord/arc ratio ``sinc`` of a sample step on a turning circle). Once ``keep`` pieces are
+        given, the goals (by index) for which ``drop`` holds are left out, unsampled; the others
+        come in the same order."""
         h = 0.5 * self.drive.step / self.radius
         shrink = math.sin(h) / h * (1 - 1e-9) if h < math.pi / 2 else 0.0
         words = [all_paths(tuple(p), tuple(g), self.radius) for g in goals]
         todo = [(shrink * w[0].length, i, 0) for i, w in enumerate(words)]  # (lower bound, goal, word)
         heapq.heapify(todo)
         found: list[tuple[float, int, NDArray[np.float64], float]] = []
+        given = 0
         while todo or found:
             while todo and (not found or todo[0][0] <= found[0][0]):
                 _, i, k = heapq.heappop(todo)
+                if drop is not None and given >= keep and drop(i):
+                    continue
                 poses = words[i][k].sample(self.drive.step)
                 if self.clear(poses):
                     heapq.heappush(found, (polyline.length(poses[:, :2]), i, poses, words[i][k].turning_length))
                 elif k + 1 < len(words[i]):
                     heapq.heappush(todo, (shrink * words[i][k + 1].length, i, k + 1))
             if found:
-                _, _, poses, turning = heapq.heappop(found)
+                _, i, poses, turning = heapq.heappop(found)
+                if drop is not None and given >= keep and drop(i):
+                    continue
+                given += 1
                 yield poses, turning
 
     def leave_end(self) -> bool:

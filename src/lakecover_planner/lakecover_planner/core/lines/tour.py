@@ -15,8 +15,11 @@ cells go to repair runs), so no bend of the path is ever tighter than the turnin
 
 from __future__ import annotations
 
+import hashlib
+import heapq
 import itertools
 import math
+from collections.abc import Callable, Iterable, Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -28,6 +31,7 @@ from lakecover_planner.core.lines.curvepath import CurvePath, search
 from lakecover_planner.core.lines.dubins import all_paths, shortest_length
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
+from lakecover_planner.core.lines.turnproof import TurnProof
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, leg_is_clear, water_leg
 from lakecover_planner.core.survey import Survey
 
@@ -155,6 +159,11 @@ class Driver:
         self.unreachable = np.zeros(survey.surveyed.shape, dtype=bool)  # unseen cells no drivable path reaches
         self.notes: list[str] = []  # what the drive could not do at this turning radius (for the plan's warnings)
         self.order: list[tuple[int, bool]] = []  # the lines' (index, forward) in the order driven (see drive_lines)
+        self.searches = 0  # curvature-constrained searches run (see curve): the costly part of a drive
+        self._proof: TurnProof | None = None  # for never_free, made when first asked ...
+        self._never_free: tuple[NDArray[np.bool_], dict[bytes, bool]] | None = None  # ... its answers on which water
+        self.memo: dict[tuple, object] | None = None  # searches' answers by their exact inputs (see curve), if kept
+        self._water_key: tuple[NDArray[np.bool_], bytes] | None = None  # the water's digest, for memo keys
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
         """Whether the polyline through the poses (as published) stays on navigable water."""
@@ -230,26 +239,84 @@ class Driver:
     ) -> CurvePath | None:
         """A path of bends ≥ the turning radius on water from one of the poses ``starts`` to one of
         ``goals`` (:func:`.curvepath.search`; a free-heading goal is reached free to turn), or None."""
+        key = ('curve', self.water_key(), _exact(starts), _exact(goals), free, _exact(via), _exact(start_costs),
+               _exact(goal_costs))  # fmt: skip
+        if self.memo is not None and key in self.memo:
+            return self.memo[key]  # type: ignore[return-value]
+        self.searches += 1
         found = search(
             self.survey, self.nav, starts, goals, self.radius, self.drive.step, free=free,
             start_costs=start_costs, goal_costs=goal_costs, arrive=lambda pose: free_to_turn(self, pose), via=via,
         )  # fmt: skip
-        return found if found is not None and self.clear(found.poses) else None
+        found = found if found is not None and self.clear(found.poses) else None
+        if self.memo is not None:
+            self.memo[key] = found
+        return found
+
+    def water_key(self) -> tuple[float, float, bytes]:
+        """What a search's answer depends on besides its inputs: turning radius, step and water (a digest)."""
+        if self._water_key is None or self._water_key[0] is not self.nav:
+            self._water_key = (self.nav, hashlib.sha256(np.ascontiguousarray(self.nav).tobytes()).digest())
+        return self.radius, self.drive.step, self._water_key[1]
+
+    def never_free(self, q: NDArray[np.float64]) -> bool:
+        """Whether it is proved that no pose at the point Q is free to turn on the driver's water
+        (:func:`free_to_turn`; :class:`.turnproof.TurnProof`); False where not proved."""
+        if self._proof is None:
+            self._proof = TurnProof(self.survey, self.radius, CIRCLE_SAMPLES)
+        if self._never_free is None or self._never_free[0] is not self.nav:
+            self._never_free = (self.nav, {})
+        known = self._never_free[1]
+        key = np.asarray(q[:2], dtype=np.float64).tobytes()
+        if key not in known:
+            known[key] = self._proof.never_free(self.nav, q[:2])
+        return known[key]
 
     def reach(self, q: NDArray[np.float64], free: bool) -> tuple[NDArray[np.float64], float] | None:
         """The shortest Dubins piece on water from the current pose to Q; if ``free``, in any of
         ``HEADINGS`` directions, the one :func:`leaving` picks (a pass point at the shore reached
         facing the land is a dead end)."""
-        p = self.drive.pose()
-        got = [
-            piece
-            for k in range(HEADINGS if free else 1)
-            if (piece := self.dubins(p, np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]))) is not None
-        ]
-        if not got:
-            return None
-        got.sort(key=lambda piece: polyline.length(piece[0][:, :2]))
-        return leaving(self, got) if free else got[0]
+        goals = [np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]) for k in range(HEADINGS if free else 1)]
+        if free:
+            return leaving(self, self.pieces(self.drive.pose(), goals), never_free=self.never_free(q))
+        return next(self.pieces(self.drive.pose(), goals), None)
+
+    def pieces(
+        self,
+        p: NDArray[np.float64],
+        goals: list[NDArray[np.float64]],
+        drop: Callable[[int], bool] | None = None,
+        keep: int = 0,
+    ) -> Iterator[tuple[NDArray[np.float64], float]]:
+        """:meth:`dubins` P → each goal pose (those that exist), shortest as sampled first (ties: in
+        the goals' order), computed lazily: a word is sampled and checked on water only once no
+        piece shorter than it can be left (its sampled length is at least its length times the
+        chord/arc ratio ``sinc`` of a sample step on a turning circle). Once ``keep`` pieces are
+        given, the goals (by index) for which ``drop`` holds are left out, unsampled; the others
+        come in the same order."""
+        h = 0.5 * self.drive.step / self.radius
+        shrink = math.sin(h) / h * (1 - 1e-9) if h < math.pi / 2 else 0.0
+        words = [all_paths(tuple(p), tuple(g), self.radius) for g in goals]
+        todo = [(shrink * w[0].length, i, 0) for i, w in enumerate(words)]  # (lower bound, goal, word)
+        heapq.heapify(todo)
+        found: list[tuple[float, int, NDArray[np.float64], float]] = []
+        given = 0
+        while todo or found:
+            while todo and (not found or todo[0][0] <= found[0][0]):
+                _, i, k = heapq.heappop(todo)
+                if drop is not None and given >= keep and drop(i):
+                    continue
+                poses = words[i][k].sample(self.drive.step)
+                if self.clear(poses):
+                    heapq.heappush(found, (polyline.length(poses[:, :2]), i, poses, words[i][k].turning_length))
+                elif k + 1 < len(words[i]):
+                    heapq.heappush(todo, (shrink * words[i][k + 1].length, i, k + 1))
+            if found:
+                _, i, poses, turning = heapq.heappop(found)
+                if drop is not None and given >= keep and drop(i):
+                    continue
+                given += 1
+                yield poses, turning
 
     def leave_end(self) -> bool:
         """Pull the end of the drive back (by the first of ``TRIMS`` that does) where it is a survey
@@ -329,13 +396,22 @@ def room_to_turn(survey: Survey, nav: NDArray[np.bool_], radius: float) -> bool:
     return True
 
 
-def leaving(drv: Driver, pieces: list[tuple[NDArray[np.float64], float]]) -> tuple[NDArray[np.float64], float] | None:
+def leaving(
+    drv: Driver, pieces: Iterable[tuple[NDArray[np.float64], float]], never_free: bool = False
+) -> tuple[NDArray[np.float64], float] | None:
     """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
-    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None."""
-    free = next((piece for piece in pieces if free_to_turn(drv, piece[0][-1])), None)
-    if free is not None:
-        return free
-    return next((piece for piece in pieces[:LEAVE_TRIES] if can_leave(drv, piece[0][-1:])), None)
+    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None.
+    ``never_free``: it is proved that none of them ends free to turn (:meth:`Driver.never_free`), so
+    only the ``LEAVE_TRIES`` shortest are made."""
+    if never_free:
+        pieces = itertools.islice(pieces, LEAVE_TRIES)
+    first = []
+    for piece in pieces:
+        if free_to_turn(drv, piece[0][-1]):
+            return piece
+        if len(first) < LEAVE_TRIES:
+            first.append(piece)
+    return next((piece for piece in first if can_leave(drv, piece[0][-1:])), None)
 
 
 def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:
@@ -343,8 +419,22 @@ def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:
     radius on water reaches a pose free to turn (:func:`free_to_turn`: then it can go on anywhere)."""
     if any(free_to_turn(drv, p) for p in poses):
         return True
-    return search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
-                  stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+    key = ('leave', drv.water_key(), _exact(poses))
+    if drv.memo is not None and key in drv.memo:
+        return bool(drv.memo[key])
+    found = search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
+                   stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+    if drv.memo is not None:
+        drv.memo[key] = found
+    return found
+
+
+def _exact(a: NDArray[np.float64] | None) -> tuple[tuple[int, ...], bytes] | None:
+    """An array as a memo key part: its shape and its float64 bytes (the same key only for the same values)."""
+    if a is None:
+        return None
+    a = np.asarray(a, dtype=np.float64)
+    return a.shape, a.tobytes()
 
 
 def _drivable(drv: Driver, poly: NDArray[np.float64]) -> bool:
@@ -384,14 +474,18 @@ def drive_lines(
     step: float,
     via: dict[int, NDArray[np.float64]] | None = None,
     order: list[tuple[int, bool]] | None = None,
+    memo: dict[tuple, object] | None = None,
 ) -> Driver:
     """Order every cell's lines into one route from ``start`` and join them (see the module text);
     ``via`` maps a turn's number (0: the one after the first line) to a point it is to pass over
     (a repair point), in the ``order`` given (the ``order`` of an earlier drive of the same cells:
     the tour has a time budget, so ordering again may come out otherwise and the turn numbers
     would name other turns). The driver's ``joins`` are the poses each turn joins, its ``order``
-    the lines' (index, forward) as ordered."""
+    the lines' (index, forward) as ordered. ``memo``: searches' answers kept by their exact inputs,
+    shared by drives of the same survey, turning radius and step (the drive again with ``via``
+    asks many of the same ones, and gets the same answers)."""
     drv = Driver(survey, turn_radius, step)
+    drv.memo = memo
     nav = survey.station_water.copy()
     if start is not None and survey.over_water(np.array([start]), np.ones_like(nav))[0]:
         r, c = survey.bathy.cell_of(np.array([start[0]]), np.array([start[1]]))

@@ -111,7 +111,12 @@ def test_a_replay_replaces_an_earlier_one_whole_and_ctrl_c_leaves_it_as_it_was(p
         os.kill(os.getpid(), signal.SIGINT)
 
     monkeypatch.setattr(export, 'write_seen_raster', ctrl_c)  # Ctrl-C while the outputs are written
-    assert main([str(DRIVE), '--out', str(out), *ARGS, '--no-plot']) == 130
+    # as in the command's own process: rclpy, once initialised by a graph test, takes SIGINT itself
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        assert main([str(DRIVE), '--out', str(out), *ARGS, '--no-plot']) == 130
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert {p.name: p.read_bytes() for p in out.iterdir()} == before
     assert [p.name for p in tmp_path.iterdir()] == ['out']
 

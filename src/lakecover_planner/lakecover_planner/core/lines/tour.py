@@ -278,7 +278,9 @@ class Driver:
         facing the land is a dead end)."""
         goals = [np.array([q[0], q[1], q[2] + 2 * math.pi * k / HEADINGS]) for k in range(HEADINGS if free else 1)]
         if free:
-            return leaving(self, self.pieces(self.drive.pose(), goals), never_free=self.never_free(q))
+            # proved never free to turn at Q: only the LEAVE_TRIES shortest are wanted (see leaving)
+            pieces = self.pieces(self.drive.pose(), goals, drop=lambda _i: self.never_free(q), keep=LEAVE_TRIES)
+            return leaving(self, pieces)
         return next(self.pieces(self.drive.pose(), goals), None)
 
     def pieces(
@@ -397,14 +399,10 @@ def room_to_turn(survey: Survey, nav: NDArray[np.bool_], radius: float) -> bool:
 
 
 def leaving(
-    drv: Driver, pieces: Iterable[tuple[NDArray[np.float64], float]], never_free: bool = False
+    drv: Driver, pieces: Iterable[tuple[NDArray[np.float64], float]]
 ) -> tuple[NDArray[np.float64], float] | None:
     """Of Dubins pieces (shortest first), the first that leaves the boat free to turn, else the first
-    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None.
-    ``never_free``: it is proved that none of them ends free to turn (:meth:`Driver.never_free`), so
-    only the ``LEAVE_TRIES`` shortest are made."""
-    if never_free:
-        pieces = itertools.islice(pieces, LEAVE_TRIES)
+    of the ``LEAVE_TRIES`` shortest from whose end it can get to such a pose (:func:`can_leave`), else None."""
     first = []
     for piece in pieces:
         if free_to_turn(drv, piece[0][-1]):

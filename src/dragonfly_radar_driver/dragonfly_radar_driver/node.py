@@ -15,7 +15,6 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import QoSProfile, ReliabilityPolicy
 
@@ -63,10 +62,7 @@ class RadarNode(Node):
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
-        # after the publishers: their qos_overrides parameters are declared through this callback too
-        self.add_on_set_parameters_callback(
-            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
-        )
+        ros.fixed_after_start(self, 'driver')  # after the publishers (see its docstring)
         self._reader = None
         if values['interface'] == 'topic':
             self.create_subscription(cls('can_msgs/msg/Frame'), values['frames_topic'], self._on_frame_msg, FRAME_QOS)

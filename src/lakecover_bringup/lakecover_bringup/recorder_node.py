@@ -9,7 +9,6 @@ start-up.
 
 from __future__ import annotations
 
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -39,9 +38,6 @@ class RecorderNode(Node):
         super().__init__(NODE_NAME)
         self._backend = RclpyBackend()
         values = ros.declare(self, PARAMS)
-        self.add_on_set_parameters_callback(
-            lambda _p: SetParametersResult(successful=False, reason='restart the recorder to change its parameters')
-        )
         self._recorder = DriveRecorder.from_params(values)
         self.missing: list[str] = []
         for topic in RECORDED:
@@ -61,6 +57,7 @@ class RecorderNode(Node):
         self._diag_pub = self.create_publisher(
             self._backend.msg_class('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
+        ros.fixed_after_start(self, 'recorder')
         self._reported_stop = False
         self.create_timer(1.0, self._publish_diagnostics)
         self.get_logger().info(f'recording {len(RECORDED) - len(self.missing)} topics into {self._recorder.folder}')

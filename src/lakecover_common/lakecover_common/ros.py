@@ -95,6 +95,17 @@ def declare(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     return {s.name: s.check(node.get_parameter(s.name).value) for s in specs}
 
 
+def fixed_after_start(node: Node, what: str) -> None:
+    """Refuse every parameter change from now on, with the reason "restart the <what> to change
+    its parameters": for nodes that open a device or a bag with their parameters at start-up.
+
+    Call it after the node's publishers and subscriptions are made: rclpy declares their
+    ``qos_overrides`` parameters through the same on-set callbacks, so a refusal installed
+    earlier makes start-up fail."""
+    reason = f'restart the {what} to change its parameters'
+    node.add_on_set_parameters_callback(lambda _params: SetParametersResult(successful=False, reason=reason))
+
+
 def current(node: Node, specs: Sequence[ParamSpec]) -> dict[str, Any]:
     """The node's current values of the table's parameters."""
     return {s.name: node.get_parameter(s.name).value for s in specs}

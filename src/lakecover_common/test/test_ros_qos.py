@@ -74,3 +74,20 @@ def test_a_bad_override_is_one_line_naming_the_parameter(entity, overrides, mess
 @pytest.mark.parametrize('entity', ENTITIES)
 def test_a_depth_is_free_with_keep_all(entity):
     assert create(entity, history='keep_all', depth=0).history == HistoryPolicy.KEEP_ALL
+
+
+def test_fixed_after_start_refuses_changes_but_keeps_the_overrides_made_before_it():
+    node = rclpy.create_node(
+        'fixed_probe',
+        context=CONTEXT,
+        parameter_overrides=[Parameter('qos_overrides./gps/fix.publisher.depth', value=9)],
+    )
+    try:
+        node.declare_parameter('baud', 115200)
+        made = ros.overridable_publisher(node, String, 'gps/fix', ros.SENSOR_QOS)
+        ros.fixed_after_start(node, 'driver')
+        (result,) = node.set_parameters([Parameter('baud', value=9600)])
+        assert not result.successful and result.reason == 'restart the driver to change its parameters'
+        assert node.get_parameter('baud').value == 115200 and made.qos_profile.depth == 9
+    finally:
+        node.destroy_node()

@@ -11,7 +11,6 @@ from __future__ import annotations
 import threading
 from typing import Any
 
-from rcl_interfaces.msg import SetParametersResult
 from rclpy.node import Node
 
 from lakecover_common import ros
@@ -64,10 +63,7 @@ class WitGpsNode(Node):
         self._diag_pub = self.create_publisher(
             cls('diagnostic_msgs/msg/DiagnosticArray'), '/diagnostics', ros.DEFAULT_QOS
         )
-        # after the publishers: their qos_overrides parameters are declared through this callback too
-        self.add_on_set_parameters_callback(
-            lambda _p: SetParametersResult(successful=False, reason='restart the driver to change its parameters')
-        )
+        ros.fixed_after_start(self, 'driver')  # after the publishers (see its docstring)
         self._status = 'starting'
         self._last_good = 0
         self._port = values['port']

@@ -22,6 +22,7 @@ from lakecover_common.progress import Reporter
 # load is handled by cli.run like any other (a clean "interrupted", exit 130).
 NODE_NAME = 'lakecover_planner'
 _SPECIAL = {'bathymetry', 'sample', 'start_x', 'start_y'}
+INPUT_FILES = ('bathymetry', 'boundary', 'seen')  # options naming files the plan reads (never inside --out)
 EXIT_UNSEEN = 3
 
 
@@ -102,9 +103,11 @@ def _main(argv: Sequence[str] | None) -> int:
     from lakecover_planner.layers import length_text
 
     args = build_parser().parse_args(argv)
-    check_out_dir(args.out)
+    options = options_from_args(args)
+    inputs = [options[k] for k in INPUT_FILES if options.get(k)] + ([args.params_file] if args.params_file else [])
+    check_out_dir(args.out, inputs)
     say = Reporter.for_terminal('lakecover-plan', quiet=args.quiet)
-    plan = make_plan(options_from_args(args), say)
+    plan = make_plan(options, say)
     say('writing outputs')
     written = write_outputs(plan, args.out, plot=not args.no_plot)
     rep = plan.report()

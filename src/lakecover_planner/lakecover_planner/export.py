@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 import math
 import time
+from collections.abc import Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -37,6 +38,8 @@ DATUM_TOPIC = '/lakecover/datum'
 NAVIGABLE_TOPIC = '/lakecover/navigable'
 DIAGNOSTICS_TOPIC = '/diagnostics'
 PLAN_MARKER = 'plan.json'  # the file that marks a folder as a plan's
+# every name write_outputs may write: a folder holding anything else is not replaced
+PLAN_FILES = frozenset({PLAN_MARKER, 'plan.geojson', 'mission.waypoints', 'plan_bag', 'plan.png', 'plan.html'})
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_FRAME_GLOBAL, MAV_FRAME_GLOBAL_RELATIVE_ALT = 0, 3
 FOOTPRINT_VERTICES = 24
@@ -184,10 +187,11 @@ def write_bag(plan: Plan | LinesPlan, path: Path, stamp: int) -> None:
         bag.write(DIAGNOSTICS_TOPIC, plan_diagnostics(backend, plan, stamp), stamp)
 
 
-def check_out_dir(out_dir: str | Path) -> Path:
+def check_out_dir(out_dir: str | Path, inputs: Sequence[str | Path] = ()) -> Path:
     """``out_dir`` if a plan may be written there: new, empty, or an earlier plan's folder
-    (it holds plan.json), with a writable parent; else LakecoverError. Checked before planning."""
-    return outdir.check_out_dir(out_dir, PLAN_MARKER, 'a plan')
+    (plan.json and the other PLAN_FILES only), with a writable parent, holding none of the
+    ``inputs`` (the bathymetry, boundary ...); else LakecoverError. Checked before planning."""
+    return outdir.check_out_dir(out_dir, PLAN_MARKER, 'a plan', PLAN_FILES, inputs)
 
 
 def write_outputs(
@@ -201,7 +205,7 @@ def write_outputs(
     """Write every output into a scratch folder, then swap it in as ``out_dir``; return the
     written paths. ``unreachable``: water cells the boat cannot reach, drawn on the maps."""
     stamp = time.time_ns() if stamp is None else stamp
-    with outdir.written_whole(out_dir, PLAN_MARKER, 'a plan') as scratch:
+    with outdir.written_whole(out_dir, PLAN_MARKER, 'a plan', PLAN_FILES) as scratch:
         (scratch / PLAN_MARKER).write_text(json.dumps(plan_document(plan), indent=1) + '\n')
         lines = None
         if plot and isinstance(plan, LinesPlan):

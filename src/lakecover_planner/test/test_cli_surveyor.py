@@ -101,6 +101,15 @@ def test_out_with_foreign_files_is_refused(tmp_path, capsys):
     assert code == 2 and 'not a plan' in err and (tmp_path / 'notes.txt').read_text() == 'mine'
 
 
+def test_the_bathymetry_inside_out_is_refused_before_planning(tmp_path, shore, capsys):
+    code, _, _ = run([shore, '--half-angle-deg', 30, '--no-plot', '--quiet', '--out', tmp_path / 'plan'], capsys)
+    assert code == 0
+    inside = (tmp_path / 'plan' / 'shore.tif').write_bytes(shore.read_bytes())
+    code, _, err = run([tmp_path / 'plan' / 'shore.tif', '--half-angle-deg', 30, '--out', tmp_path / 'plan'], capsys)
+    assert code == 2 and err.count('\n') == 1 and 'replaces the folder whole' in err and 'cells to survey' not in err
+    assert (tmp_path / 'plan' / 'shore.tif').stat().st_size == inside
+
+
 def test_reused_out_folder_keeps_no_stale_file(tmp_path, shore, capsys):
     out = tmp_path / 'plan'
     code, _, _ = run([shore, '--half-angle-deg', 30, '--no-plot', '--quiet', '--out', out], capsys)

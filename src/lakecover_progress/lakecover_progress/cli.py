@@ -64,9 +64,11 @@ def _main(argv: Sequence[str] | None) -> int:
     args = build_parser().parse_args(argv)
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
-    check_out_dir(args.out)
-    progress = Progress(options(args))
+    values = options(args)
     path = state_path(str(args.state or ''))
+    files = [args.bag, path, args.params_file, values.get('bathymetry'), values.get('boundary')]
+    check_out_dir(args.out, [f for f in files if f])
+    progress = Progress(values)
     state = None if path is None else StateFile(path, print, lambda text: print(f'warning: {text}', file=sys.stderr))
     estimate = None
     replay = node_params(args.params_file) if args.params_file else None

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -15,6 +16,7 @@ from lakecover_planner.core.bathymetry import Bathymetry
 from lakecover_progress.core.progress import Progress
 
 REPORT = 'progress.json'  # the file that marks a folder as a progress replay's
+REPORT_FILES = frozenset({REPORT, 'seen.tif', 'holes.geojson', 'seen.png'})  # every name write_outputs may write
 
 
 def _transform(bathy: Bathymetry) -> Any:
@@ -88,10 +90,11 @@ def report(progress: Progress, plan_estimate_s: float | None) -> dict[str, Any]:
     return out
 
 
-def check_out_dir(out: str | Path) -> Path:
+def check_out_dir(out: str | Path, inputs: Sequence[str | Path] = ()) -> Path:
     """``out`` if a progress replay may be written there: new, empty, or an earlier replay's
-    folder (it holds progress.json); else LakecoverError. Checked before the bag is read."""
-    return outdir.check_out_dir(out, REPORT, 'a progress replay')
+    folder (progress.json and the other REPORT_FILES only), holding none of the ``inputs``
+    (the bag, the state file ...); else LakecoverError. Checked before the bag is read."""
+    return outdir.check_out_dir(out, REPORT, 'a progress replay', REPORT_FILES, inputs)
 
 
 def write_outputs(
@@ -101,7 +104,7 @@ def write_outputs(
     scratch folder that then replaces ``out`` whole: a Ctrl-C or error leaves ``out`` as it was."""
     bathy = progress.survey.bathy
     unseen = progress.survey.surveyed & ~progress.seen()
-    with outdir.written_whole(out, REPORT, 'a progress replay') as scratch:
+    with outdir.written_whole(out, REPORT, 'a progress replay', REPORT_FILES) as scratch:
         (scratch / REPORT).write_text(json.dumps(report(progress, plan_estimate_s), indent=1))
         write_seen_raster(scratch / 'seen.tif', bathy, progress.counts)
         (scratch / 'holes.geojson').write_text(json.dumps(holes_geojson(bathy, unseen)))

@@ -91,6 +91,25 @@ def test_a_folder_of_other_files_is_refused_before_the_bag_is_read(tmp_path, cap
     assert [p.name for p in tmp_path.iterdir()] == ['notes.txt'] and (tmp_path / 'notes.txt').read_text() == 'mine'
 
 
+def test_a_bag_or_state_file_inside_out_is_refused_before_the_replay(progress_dir, tmp_path, capsys, monkeypatch):
+    """The replay replaces --out whole, so a recorded bag or the state file in it would go with it."""
+    import shutil
+
+    from lakecover_progress import cli
+
+    out = tmp_path / 'out'
+    shutil.copytree(progress_dir, out)
+    shutil.copytree(DRIVE, out / 'drive_bag')
+    monkeypatch.setattr(cli, 'drive_messages', lambda *_a, **_k: pytest.fail('the bag was read'))
+    assert main([str(out / 'drive_bag'), '--out', str(out), *ARGS]) == 2
+    err = capsys.readouterr().err
+    assert err.count('\n') == 1 and 'drive_bag' in err and 'replaces the folder whole' in err
+    assert sorted(p.name for p in (out / 'drive_bag').iterdir()) == sorted(p.name for p in DRIVE.iterdir())
+    new = tmp_path / 'new'  # not there yet: the state file the replay would write into it is refused too
+    assert main([str(DRIVE), '--out', str(new), '--state', str(new / 'state.json'), *ARGS]) == 2
+    assert 'state.json' in capsys.readouterr().err and not new.exists()
+
+
 def test_a_replay_replaces_an_earlier_one_whole_and_ctrl_c_leaves_it_as_it_was(progress_dir, tmp_path, monkeypatch):
     """The outputs go into a scratch folder that replaces --out whole: an earlier replay's stale
     files go, and a Ctrl-C while writing leaves the earlier replay untouched, with no scratch left."""
@@ -102,7 +121,7 @@ def test_a_replay_replaces_an_earlier_one_whole_and_ctrl_c_leaves_it_as_it_was(p
 
     out = tmp_path / 'out'
     shutil.copytree(progress_dir, out)
-    (out / 'stale.txt').write_text('of an earlier replay')
+    assert (out / 'seen.png').is_file()  # the earlier replay's plot, which a replay with --no-plot does not write
     assert main([str(DRIVE), '--out', str(out), *ARGS, '--no-plot']) == 0
     assert sorted(p.name for p in out.iterdir()) == ['holes.geojson', 'progress.json', 'seen.tif']
     before = {p.name: p.read_bytes() for p in out.iterdir()}

@@ -18,7 +18,8 @@ class ParamSpec:
     """One parameter: name, default (its type is the parameter's type), text and limits.
 
     ``low``/``high`` bound numbers (``open_low``/``open_high`` exclude the bound itself);
-    ``choices`` lists the allowed values (strings, or numbers such as the ±1 of a sign).
+    ``choices`` lists the allowed values (strings, or numbers such as the ±1 of a sign). A float
+    must be finite, unless it is NaN and so is the default (:attr:`nan_allowed`).
     """
 
     name: str
@@ -43,16 +44,23 @@ class ParamSpec:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise LakecoverError(f'{self.name} must be a number, got {value!r}')
             value = float(value)
+            if not math.isfinite(value) and not (math.isnan(value) and self.nan_allowed):
+                raise LakecoverError(f'{self.name} must be a finite number, got {value}')
         elif not isinstance(value, str):
             raise LakecoverError(f'{self.name} must be a string, got {value!r}')
         if self.choices and value not in self.choices:
             raise LakecoverError(f'{self.name} must be one of {", ".join(map(str, self.choices))}, got {value!r}')
-        if kind in (int, float) and not (isinstance(value, float) and math.isnan(value)):
+        if kind in (int, float) and not (isinstance(value, float) and math.isnan(value)):  # NaN: nan_allowed
             if self.low is not None and (value < self.low or (self.open_low and value == self.low)):
                 raise LakecoverError(f'{self.name} must be {">" if self.open_low else ">="} {self.low}, got {value}')
             if self.high is not None and (value > self.high or (self.open_high and value == self.high)):
                 raise LakecoverError(f'{self.name} must be {"<" if self.open_high else "<="} {self.high}, got {value}')
         return value
+
+    @property
+    def nan_allowed(self) -> bool:
+        """NaN is a value only where it is the default (the "not given" of a start, say); infinity never is."""
+        return isinstance(self.default, float) and math.isnan(self.default)
 
 
 def validate(specs: Sequence[ParamSpec], values: Mapping[str, Any]) -> dict[str, Any]:

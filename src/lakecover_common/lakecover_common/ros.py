@@ -150,9 +150,14 @@ def _overridable(node: Node, topic: str, entity: str, create: Callable[[QoSOverr
     naming the ``qos_overrides./<topic>.<entity>`` parameter."""
     prefix = f'qos_overrides.{node.resolve_topic_name(topic)}.{entity}'
 
-    def check(got: QoSProfile) -> SetParametersResult:  # rcl refuses other depths with no reason
-        if got.history == HistoryPolicy.KEEP_LAST and not 1 <= got.depth <= DEPTH_LIMIT:
-            raise LakecoverError(f'{prefix}.depth must be in [1, {DEPTH_LIMIT}], got {got.depth}')
+    def check(got: QoSProfile) -> SetParametersResult:  # rcl refuses these with no reason, or a traceback
+        for policy, kind in (('reliability', ReliabilityPolicy), ('history', HistoryPolicy)):
+            if getattr(got, policy) == kind.UNKNOWN:
+                names = ', '.join(m.lower() for m in kind.__members__ if m != 'UNKNOWN')
+                raise LakecoverError(f'{prefix}.{policy} must be one of {names}, got unknown')
+        least = 1 if got.history == HistoryPolicy.KEEP_LAST else 0
+        if not least <= got.depth <= DEPTH_LIMIT:
+            raise LakecoverError(f'{prefix}.depth must be in [{least}, {DEPTH_LIMIT}], got {got.depth}')
         return SetParametersResult(successful=True)
 
     try:

@@ -64,3 +64,13 @@ def test_numeric_choices_such_as_a_sign():
     assert validate([spec], {'sign': -1})['sign'] == -1.0
     with pytest.raises(LakecoverError, match=r'sign must be one of 1.0, -1.0, got 0.5'):
         validate([spec], {'sign': 0.5})
+
+
+def test_nan_only_where_it_is_the_default_and_infinity_never():
+    speed = ParamSpec('speed', 1.5, 'boat speed (m/s)', low=0.0, open_low=True)
+    spacing = ParamSpec('spacing', 0.0, 'path spacing (m)', low=0.0)  # no upper bound: inf used to pass
+    start = ParamSpec('start_x', math.nan, 'start x; NaN = none')
+    for spec, value in [(speed, math.nan), (spacing, math.inf), (spacing, math.nan), (start, -math.inf)]:
+        with pytest.raises(LakecoverError, match=rf'^{spec.name} must be a finite number, got {value}$'):
+            spec.check(value)
+    assert math.isnan(start.check(math.nan)) and start.check(-3) == -3.0

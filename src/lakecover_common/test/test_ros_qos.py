@@ -62,6 +62,10 @@ def test_overrides_set_reliability_depth_and_history_and_leave_the_given_profile
         ({'depth': 2**31}, '{p}.depth must be in [1, 2147483647], got 2147483648'),
         ({'reliability': 'sometimes'}, '{p}: Unexpected QoS override for policy `reliability`: `sometimes`'),
         ({'depth': 'ten'}, "{p}: Trying to set parameter '{p}.depth' to 'ten' of type 'STRING'"),
+        ({'reliability': 'unknown'}, '{p}.reliability must be one of system_default, reliable, best_effort, '),
+        ({'history': 'unknown'}, '{p}.history must be one of system_default, keep_last, keep_all, got unknown'),
+        ({'history': 'keep_all', 'depth': -1}, '{p}.depth must be in [0, 2147483647], got -1'),
+        ({'history': 'system_default', 'depth': 2**31}, '{p}.depth must be in [0, 2147483647], got 2147483648'),
     ],
 )
 def test_a_bad_override_is_one_line_naming_the_parameter(entity, overrides, message):

@@ -76,6 +76,7 @@ def test_room_to_turn_is_a_circle_on_water_anywhere_round_an_island_too():
     survey = make_survey(Bathymetry(channel, 0.5, 59.5, 1.0, -1.0, None, 'channel'), half_angle_deg=45.0)
     assert not room_to_turn(survey, survey.station_water, 6.0)
     assert room_to_turn(survey, survey.station_water, 4.0)
+    assert not room_to_turn(survey, survey.station_water, 1e7)  # a typo's radius: answered before 2.5e8 samples
     y, x = np.mgrid[0:40, 0:40] + 0.5
     r = np.hypot(x - 20.0, y - 20.0)
     ring = np.where((r > 5.0) & (r < 11.0), 5.0, np.nan)

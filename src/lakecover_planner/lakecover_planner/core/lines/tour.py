@@ -383,9 +383,11 @@ def room_to_turn(survey: Survey, nav: NDArray[np.bool_], radius: float) -> bool:
     through (sampled a quarter cell apart) all navigable. Where none does, no pose is free to
     turn (:func:`free_to_turn`) and no drivable path can be planned at all."""
     dx, dy = abs(survey.bathy.dx), abs(survey.bathy.dy)
+    h, w = nav.shape
+    if radius * math.cos(math.pi / 8) >= min((h + 0.5) * dy, (w + 0.5) * dx):
+        return False  # wider than the grid: the sample nearest ±90° (or 0°) below would shift by the whole grid
     a = np.linspace(0.0, 2 * math.pi, max(8, math.ceil(8 * math.pi * radius / min(dx, dy))), endpoint=False)
     offsets = np.unique(np.column_stack([np.round(radius * np.sin(a) / dy), np.round(radius * np.cos(a) / dx)]), axis=0)
-    h, w = nav.shape
     fits = np.ones_like(nav)
     for dr, dc in offsets.astype(int):
         shifted = np.zeros_like(nav)  # beyond the grid is no water

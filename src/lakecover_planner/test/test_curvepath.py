@@ -303,6 +303,23 @@ def test_a_point_proved_never_free_to_turn_has_no_free_heading():
     assert sum(proved) + sum(frees) >= 90
 
 
+def test_the_proof_takes_its_arcs_in_chunks_with_the_same_answers(monkeypatch):
+    """TurnProof checks CHUNK_ARCS arcs of directions at a time and stops at the first arc left
+    unproved: one arc at a time or all at once, the answers are the same, proved or not."""
+    from lakecover_planner.core.lines import turnproof
+
+    depth = np.full((60, 60), 2.5)
+    depth[27:33, 27:33] = np.nan
+    survey = make_survey(Bathymetry(depth, 0.5, 59.5, 1.0, -1.0, None, 'isle'), half_angle_deg=30.0)
+    pts = np.random.default_rng(4).uniform(-2.0, 62.0, (80, 2))
+    answers = []
+    for chunk in (1, 7, 10**6):
+        monkeypatch.setattr(turnproof, 'CHUNK_ARCS', chunk)
+        proof = turnproof.TurnProof(survey, 15.0, 32)
+        answers.append([proof.never_free(survey.station_water, p) for p in pts])
+    assert answers[0] == answers[1] == answers[2] and 10 < sum(answers[0]) < 70
+
+
 def test_a_search_asked_again_with_the_same_inputs_is_answered_from_the_memo():
     """drive_lines(memo=...) keeps searches' answers by their exact inputs and the water: asked again
     (the drive with ``via`` asks many of the first drive's), the same path comes back without a

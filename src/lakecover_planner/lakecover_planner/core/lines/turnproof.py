@@ -24,6 +24,7 @@ from lakecover_planner.core.survey import Survey
 
 ARC_CELLS = 0.25  # the arcs of directions are narrow enough that no checked point moves more than this many cells
 SLACK = 1e-6  # grid units kept spare: a search ends within rounding of its goal point, and the points are rounded
+CHUNK_ARCS = 64  # arcs of directions whose points are checked together (bounds the memory; see TurnProof)
 NEAR_INTEGER = 1e-6  # a chord this near a whole number of check steps may be split either way: its points are not used
 
 
@@ -44,7 +45,8 @@ def ring_points(radius: float, samples: int, cell: float) -> NDArray[np.float64]
 class TurnProof:
     """Proves points where no pose is free to turn at ``radius`` on a survey's grid (see the module
     text): the points checked on a turning circle's polygon (of ``samples`` sides), turned to the
-    middle of each arc of directions, kept for every point asked about."""
+    middle of each arc of directions, CHUNK_ARCS arcs at a time (the points of every arc at once
+    grow as (ρ / cell)²: 145 MB at ρ = 120 cells)."""
 
     def __init__(self, survey: Survey, radius: float, samples: int):
         b = survey.bathy
@@ -53,33 +55,48 @@ class TurnProof:
         cell = min(abs(b.dx), abs(b.dy))
         w0 = ring_points(radius, samples, cell)
         d = np.hypot(w0[:, 0], w0[:, 1])
-        arcs = max(8, math.ceil(2 * math.pi * float(d.max()) / (2 * ARC_CELLS * cell)))
-        width = 2 * math.pi / arcs
-        phi = (np.arange(arcs) + 0.5) * width
-        c, s = np.cos(phi)[:, None], np.sin(phi)[:, None]
-        rel = np.stack([c * w0[None, :, 0] - s * w0[None, :, 1], s * w0[None, :, 0] + c * w0[None, :, 1]], axis=-1)
-        half = np.broadcast_to(d * width / 2 + SLACK, rel.shape[:2])  # half the side of the box a point keeps to
-        self.stages = [(rel[:, : samples + 1], half[:, : samples + 1]), (rel[:, samples + 1 :], half[:, samples + 1 :])]
+        self.arcs = max(8, math.ceil(2 * math.pi * float(d.max()) / (2 * ARC_CELLS * cell)))
+        width = 2 * math.pi / self.arcs
+        phi = (np.arange(self.arcs) + 0.5) * width
+        self.cos, self.sin = np.cos(phi)[:, None], np.sin(phi)[:, None]
+        half = d * width / 2 + SLACK  # half the side of the box a point keeps to
+        self.stages = [(w0[: samples + 1], half[: samples + 1]), (w0[samples + 1 :], half[samples + 1 :])]
 
     def never_free(self, nav: NDArray[np.bool_], q: NDArray[np.float64]) -> bool:
         """Whether it is proved that no pose at the point Q is free to turn on ``nav`` water (every
         polygon inscribed in a turning circle through Q has a checked point off water); False
         where not proved. The vertices are tried first, the points along the chords only for the
-        arcs of directions they leave unproved."""
-        todo = np.ones(self.stages[0][0].shape[0], dtype=bool)
-        for rel, half in self.stages:
-            if rel.shape[1] == 0:
-                continue
-            rel, half = rel[todo], half[todo]
-            x, y = q[0] + rel[..., 0], q[1] + rel[..., 1]
-            wet = np.zeros(x.shape, dtype=bool)
-            for xs in (x - half, x + half):
-                for ys in (y - half, y + half):
-                    r, c = self.bathy.cell_of(xs, ys)
-                    wet |= nav[r, c]
-            xmin, ymin, xmax, ymax = self.bounds
-            gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
-            todo[np.flatnonzero(todo)[(~wet | gone).any(axis=1)]] = False
-            if not todo.any():
+        arcs of directions they leave unproved, and the answer is False at the first arc those
+        leave unproved too."""
+        stages = [(w, half) for w, half in self.stages if len(w)]
+        todo = np.arange(self.arcs)
+        for k, (w, half) in enumerate(stages):
+            left = []
+            for a0 in range(0, len(todo), CHUNK_ARCS):
+                arcs = todo[a0 : a0 + CHUNK_ARCS]
+                unproved = arcs[~self._proved(nav, q, w, half, arcs)]
+                if len(unproved) and k == len(stages) - 1:
+                    return False
+                left.append(unproved)
+            todo = np.concatenate(left)
+            if not len(todo):
                 return True
         return False
+
+    def _proved(
+        self, nav: NDArray[np.bool_], q: NDArray[np.float64], w: NDArray[np.float64], half: NDArray[np.float64],
+        arcs: NDArray[np.intp],
+    ) -> NDArray[np.bool_]:  # fmt: skip
+        """For each of the ``arcs``, whether one of the points ``w`` (turned to its middle about Q)
+        keeps to a box of side 2·``half`` whose every cell is off ``nav`` water, or that is off the grid."""
+        c, s = self.cos[arcs], self.sin[arcs]
+        x = q[0] + (c * w[None, :, 0] - s * w[None, :, 1])
+        y = q[1] + (s * w[None, :, 0] + c * w[None, :, 1])
+        wet = np.zeros(x.shape, dtype=bool)
+        for xs in (x - half, x + half):
+            for ys in (y - half, y + half):
+                r, col = self.bathy.cell_of(xs, ys)
+                wet |= nav[r, col]
+        xmin, ymin, xmax, ymax = self.bounds
+        gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
+        return (~wet | gone).any(axis=1)

@@ -25,6 +25,7 @@ from scipy.spatial.distance import cdist
 from lakecover_common.errors import LakecoverError
 from lakecover_common.geodesy import Datum
 from lakecover_common.gridmap import WaterGrid
+from lakecover_planner.core.coverage import window_slices
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.detour import detours
 from lakecover_planner.core.lines.dubins import shortest_length
@@ -356,9 +357,15 @@ def _seen_by(survey: Survey, xy: NDArray[np.float64], seen: NDArray[np.bool_]) -
 
 
 def _unseen_near(survey: Survey, p: NDArray[np.float64], seen: NDArray[np.bool_]) -> NDArray[np.bool_]:
-    """The surveyed cells not in ``seen`` that a pass over P sees (within their footprints)."""
-    xy = survey.bathy.centres(*np.indices(seen.shape).reshape(2, -1)).reshape(*seen.shape, 2)
-    return survey.surveyed & ~seen & (np.hypot(xy[..., 0] - p[0], xy[..., 1] - p[1]) <= np.nan_to_num(survey.radius))
+    """The surveyed cells not in ``seen`` that a pass over P sees (within their footprints: all
+    within r_max of P, so only that window is looked at)."""
+    rs, cs = window_slices(survey, float(p[0]), float(p[1]), survey.r_max)
+    rows, cols = np.mgrid[rs, cs]
+    xy = survey.bathy.centres(rows.ravel(), cols.ravel()).reshape(*rows.shape, 2)
+    out = np.zeros_like(seen)
+    near = np.hypot(xy[..., 0] - p[0], xy[..., 1] - p[1]) <= np.nan_to_num(survey.radius[rs, cs])
+    out[rs, cs] = survey.surveyed[rs, cs] & ~seen[rs, cs] & near
+    return out
 
 
 def repair_spots(

@@ -75,9 +75,10 @@ def local_window(survey: Survey, x: float, y: float, spread: float) -> tuple[sli
     """Row and column slices holding every cell a station within ``spread`` of (x, y) sees: the
     window of r_max + spread, shrunk to the largest radius in it (a cell outside the smaller window
     is farther than that radius, plus spread, so none is lost). Where footprints vary, far fewer
-    cells: on the 1 M-cell bench case r_max is 2.8× the median radius."""
+    cells: on the 1 M-cell bench case r_max is 2.8× the median radius. (np.fmax passes over the NaN
+    off the surveyed cells, as fast as a max: no grid of radii without NaN is kept for it.)"""
     rs, cs = window_slices(survey, x, y, survey.r_max + spread)
-    local = float(survey.reach[rs, cs].max(initial=0.0))
+    local = float(np.fmax.reduce(survey.radius[rs, cs], axis=None, initial=0.0))
     if local < survey.r_max:
         rs, cs = window_slices(survey, x, y, local + spread)
     return rs, cs

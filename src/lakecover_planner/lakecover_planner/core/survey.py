@@ -91,12 +91,6 @@ class Survey:
         return float(np.nanmax(self.radius))
 
     @cached_property
-    def reach(self) -> NDArray[np.float64]:
-        """Footprint radius of every cell, 0 where there is none (NaN): its maximum over a window
-        is the largest radius there, quickly (coverage.local_window)."""
-        return np.nan_to_num(self.radius, nan=0.0)
-
-    @cached_property
     def r_min(self) -> float:
         """Smallest footprint radius (grid units)."""
         return float(np.nanmin(self.radius))

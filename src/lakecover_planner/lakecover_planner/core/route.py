@@ -15,6 +15,7 @@ from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
 from lakecover_common.errors import LakecoverError
+from lakecover_common.memory import trim
 
 SOLVERS = ('fast-tsp', 'python-tsp')
 _UINT16_MAX = 65535
@@ -100,6 +101,7 @@ def order_stations(
     if k > MAX_MATRIX_STATIONS and distances is None:
         order = strip_order(pts, start)
         return Tour(order, route_length(pts[order], start, closed))
+    trim()  # the matrices below are the plan's peak: first give back what numpy freed before
     matrix, n = _matrix(pts, start, closed, distances)
     budget = default_budget(k) if budget_s is None else float(budget_s)
     if solver == 'fast-tsp':

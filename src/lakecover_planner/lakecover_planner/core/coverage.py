@@ -137,6 +137,10 @@ class Cover:
     cells: list[NDArray[np.intp]] = field(default_factory=list)
     alive: list[bool] = field(default_factory=list)
     counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
+    # xy and alive as arrays, caught up with the lists when read (:meth:`_live`): a list of ~10^4
+    # stations made an array on every look-up cost 2.5 ms, and close_holes looks some 800 times
+    _xy: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    _alive: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool), repr=False)
 
     @classmethod
     def of(cls, survey: Survey, stations: NDArray[np.float64]) -> Cover:
@@ -162,6 +166,8 @@ class Cover:
     def remove(self, index: NDArray[np.intp]) -> None:
         for i in index:
             self.alive[i] = False
+            if i < len(self._alive):
+                self._alive[i] = False
             self.counts[self.cells[i]] -= 1
 
     def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
@@ -196,8 +202,12 @@ class Cover:
         return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
 
     def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        idx = np.flatnonzero(self.alive)
-        return np.asarray(self.xy, dtype=np.float64).reshape(-1, 2)[idx], idx
+        done = len(self._xy)
+        if done < len(self.xy):  # stations put since: their rows appended (removals since are in the list)
+            self._xy = np.vstack([self._xy, np.asarray(self.xy[done:], dtype=np.float64).reshape(-1, 2)])
+            self._alive = np.concatenate([self._alive, np.asarray(self.alive[done:], dtype=bool)])
+        idx = np.flatnonzero(self._alive)
+        return self._xy[idx], idx
 
 
 def n_star(survey: Survey) -> float:

@@ -91,6 +91,12 @@ class Survey:
         return float(np.nanmax(self.radius))
 
     @cached_property
+    def _bounds(self) -> tuple[float, float, float, float]:
+        """The grid's bounds (Bathymetry.bounds), once: over_water is asked of single points some 30,000
+        times in a 1 M-cell plan, and the bounds take two aranges of the grid's rows and columns."""
+        return self.bathy.bounds()
+
+    @cached_property
     def r_min(self) -> float:
         """Smallest footprint radius (grid units)."""
         return float(np.nanmin(self.radius))
@@ -127,7 +133,7 @@ class Survey:
     def over_water(self, pts: NDArray[np.float64], navigable: NDArray[np.bool_] | None = None) -> NDArray[np.bool_]:
         """Which points lie inside the grid over a reachable navigable cell (of ``navigable`` if given)."""
         pts = np.asarray(pts, dtype=np.float64).reshape(-1, 2)
-        xmin, ymin, xmax, ymax = self.bathy.bounds()
+        xmin, ymin, xmax, ymax = self._bounds
         inside = (pts[:, 0] >= xmin) & (pts[:, 0] <= xmax) & (pts[:, 1] >= ymin) & (pts[:, 1] <= ymax)
         rows, cols = self.bathy.cell_of(pts[:, 0], pts[:, 1])
         return inside & (self.station_water if navigable is None else navigable)[rows, cols]

@@ -20,6 +20,7 @@ from lakecover_common.memory import trim
 SOLVERS = ('fast-tsp', 'python-tsp')
 _UINT16_MAX = 65535
 MAX_MATRIX_STATIONS = 25_000  # beyond this the solver's distance matrix (n² × 2 bytes) is too large
+MATRIX_ROWS = 128  # rows of the distance matrix computed at a time: a block of float64 that stays in cache
 
 
 @dataclass(frozen=True)
@@ -65,8 +66,9 @@ def _matrix(
         longest = float(np.max(distances)) or 1.0
     scale = (_UINT16_MAX - 1) / (2.0 * longest)
     m = np.zeros((size, size), dtype=np.uint16)
-    for i0 in range(0, n, 1024):
-        block = cdist(pts[i0 : i0 + 1024], pts) if distances is None else distances[i0 : i0 + 1024].astype(np.float64)
+    for i0 in range(0, n, MATRIX_ROWS):
+        rows = slice(i0, i0 + MATRIX_ROWS)
+        block = cdist(pts[rows], pts) if distances is None else distances[rows].astype(np.float64)
         block *= scale
         np.rint(block, out=block)
         m[i0 : i0 + len(block), :n] = block

@@ -114,7 +114,7 @@ def place(survey: Survey, effort: Effort | None = None, *, progress: Say | None 
         with task(progress, f'{label}: settling', len(SETTLE_TAUS) * effort.settle_iterations) as advance:
             stations = settle(survey, stations, effort.settle_iterations, advance=advance)
         say(f'{label}: {len(stations)} stations relaxed and settled; closing the holes')
-        stations = prune(survey, close_holes(survey, stations, effort.hole_window, progress=progress))
+        stations = _pruned(_closed(survey, stations, effort.hole_window, progress))
         say(f'adaptive: from {density:.2f} N*: {len(stations)} stations ({len(stations) / bound:.3f} N*)')
         if best is not None and len(stations) >= len(best):
             break  # fewer first stations only leave more holes from here on
@@ -123,7 +123,7 @@ def place(survey: Survey, effort: Effort | None = None, *, progress: Say | None 
     for _ in range(effort.polish_rounds):
         before = len(best)
         with task(progress, 'adaptive: polishing', effort.polish_passes * len(best)) as advance:
-            best = prune(survey, polish(survey, best, effort.polish_steps, effort.polish_passes, advance=advance))
+            best = _pruned(_polished(survey, best, effort.polish_steps, effort.polish_passes, advance))
         say(f'adaptive: polished: {len(best)} stations ({len(best) / bound:.3f} N*)')
         if before - len(best) < POLISH_GAIN * before:
             break
@@ -145,6 +145,18 @@ def polish(
     sees; so coverage stays complete and the overlap only falls. Up to ``passes`` passes;
     ``advance(n)`` is told of each station done.
     """
+    return _polished(survey, stations, steps, passes, advance).stations()
+
+
+def _polished(
+    survey: Survey,
+    stations: NDArray[np.float64],
+    steps: tuple[float, ...],
+    passes: int,
+    advance: Callable[[int], None] | None,
+) -> Cover:
+    """:func:`polish`, as the Cover of the polished stations (their seen cells and counts are kept as
+    they move, so :func:`_pruned` needs no second Cover.of)."""
     stations = np.array(stations, dtype=np.float64)
     cover = Cover.of(survey, stations)
     fps, counts = cover.cells, cover.counts  # edited in place below as stations move
@@ -179,7 +191,8 @@ def polish(
                 advance(100)
         if moved == 0:
             break
-    return stations
+    xy = [(float(x), float(y)) for x, y in stations]
+    return Cover(survey, xy, fps, [True] * len(xy), counts)
 
 
 def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -309,6 +322,11 @@ def close_holes(
     HOLE_CELLS_MAX cells (a few stations with lake-sized footprints), a set cover would grow
     with the square of the cells, so those are closed by :func:`repair` instead.
     """
+    return _closed(survey, stations, window, progress).stations()
+
+
+def _closed(survey: Survey, stations: NDArray[np.float64], window: float, progress: Say | None) -> Cover:
+    """:func:`close_holes`, as the Cover it ends with (removed stations in it, not alive)."""
     cover = Cover.of(survey, stations)
     patches = cover.unseen_patches()
     with task(progress, 'adaptive: closing holes', len(patches)) as advance:
@@ -323,8 +341,8 @@ def close_holes(
             if unseen.size <= HOLE_CELLS_MAX:
                 resolve_window(cover, x, y, window * radius, radius, unseen)
     if np.any(cover.counts[survey.surveyed.ravel()] == 0):
-        return repair(survey, cover.stations())
-    return cover.stations()
+        return _repaired(survey, cover)
+    return cover
 
 
 def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -332,8 +350,12 @@ def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
     patch off the reachable water (shallows seen from beside them, an obstacle's keep-out) gets
     its station at the nearest reachable cell centre; a patch that not even that sees is left
     (the coverage report counts it)."""
+    return _repaired(survey, Cover.of(survey, stations)).stations()
+
+
+def _repaired(survey: Survey, cover: Cover) -> Cover:
+    """:func:`repair` of the live stations of ``cover``, which is edited and returned."""
     shape = survey.surveyed.shape
-    cover = Cover.of(survey, stations)
     structure = np.ones((3, 3), dtype=bool)
     left = -1
     while True:
@@ -354,13 +376,18 @@ def repair(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]
         first = order[np.r_[True, lab[order][1:] != lab[order][:-1]]]
         for station in survey.snap_to_navigable(xy[first]):
             cover.add_nearby(station[None, :])
-    return cover.stations()
+    return cover
 
 
 def prune(survey: Survey, stations: NDArray[np.float64]) -> NDArray[np.float64]:
     """``stations`` without those whose seen cells are all seen by some other station."""
-    cover = Cover.of(survey, stations)
-    for i in np.argsort([len(c) for c in cover.cells], kind='stable'):
+    return _pruned(Cover.of(survey, stations))
+
+
+def _pruned(cover: Cover) -> NDArray[np.float64]:
+    """:func:`prune` of the live stations of ``cover`` (in their order, as Cover.of would hold them)."""
+    live = np.flatnonzero(cover.alive)
+    for i in live[np.argsort([len(cover.cells[i]) for i in live], kind='stable')]:
         cells = cover.cells[i]
         if cells.size == 0 or cover.counts[cells].min() >= 2:
             cover.remove(np.array([i]))

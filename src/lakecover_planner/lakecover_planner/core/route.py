@@ -103,8 +103,8 @@ def order_stations(
     if k > MAX_MATRIX_STATIONS and distances is None:
         order = strip_order(pts, start)
         return Tour(order, route_length(pts[order], start, closed))
-    trim()  # the matrices below are the plan's peak: first give back what numpy freed before
     matrix, n = _matrix(pts, start, closed, distances)
+    trim()  # the solver's copy of the matrix is the plan's peak: first give back what numpy freed (its blocks too)
     budget = default_budget(k) if budget_s is None else float(budget_s)
     if solver == 'fast-tsp':
         import fast_tsp

@@ -75,9 +75,10 @@ def local_window(survey: Survey, x: float, y: float, spread: float) -> tuple[sli
     """Row and column slices holding every cell a station within ``spread`` of (x, y) sees: the
     window of r_max + spread, shrunk to the largest radius in it (a cell outside the smaller window
     is farther than that radius, plus spread, so none is lost). Where footprints vary, far fewer
-    cells: on the 1 M-cell bench case r_max is 2.8× the median radius."""
+    cells: on the 1 M-cell bench case r_max is 2.8× the median radius. (np.fmax passes over the NaN
+    off the surveyed cells, as fast as a max: no grid of radii without NaN is kept for it.)"""
     rs, cs = window_slices(survey, x, y, survey.r_max + spread)
-    local = float(survey.reach[rs, cs].max(initial=0.0))
+    local = float(np.fmax.reduce(survey.radius[rs, cs], axis=None, initial=0.0))
     if local < survey.r_max:
         rs, cs = window_slices(survey, x, y, local + spread)
     return rs, cs
@@ -136,6 +137,10 @@ class Cover:
     cells: list[NDArray[np.intp]] = field(default_factory=list)
     alive: list[bool] = field(default_factory=list)
     counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
+    # xy and alive as arrays, caught up with the lists when read (:meth:`_live`): a list of ~10^4
+    # stations made an array on every look-up cost 2.5 ms, and close_holes looks some 800 times
+    _xy: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    _alive: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool), repr=False)
 
     @classmethod
     def of(cls, survey: Survey, stations: NDArray[np.float64]) -> Cover:
@@ -161,6 +166,8 @@ class Cover:
     def remove(self, index: NDArray[np.intp]) -> None:
         for i in index:
             self.alive[i] = False
+            if i < len(self._alive):
+                self._alive[i] = False
             self.counts[self.cells[i]] -= 1
 
     def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
@@ -195,8 +202,12 @@ class Cover:
         return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
 
     def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        idx = np.flatnonzero(self.alive)
-        return np.asarray(self.xy, dtype=np.float64).reshape(-1, 2)[idx], idx
+        done = len(self._xy)
+        if done < len(self.xy):  # stations put since: their rows appended (removals since are in the list)
+            self._xy = np.vstack([self._xy, np.asarray(self.xy[done:], dtype=np.float64).reshape(-1, 2)])
+            self._alive = np.concatenate([self._alive, np.asarray(self.alive[done:], dtype=bool)])
+        idx = np.flatnonzero(self._alive)
+        return self._xy[idx], idx
 
 
 def n_star(survey: Survey) -> float:

@@ -15,10 +15,12 @@ from numpy.typing import NDArray
 from scipy.spatial.distance import cdist
 
 from lakecover_common.errors import LakecoverError
+from lakecover_common.memory import trim
 
 SOLVERS = ('fast-tsp', 'python-tsp')
 _UINT16_MAX = 65535
 MAX_MATRIX_STATIONS = 25_000  # beyond this the solver's distance matrix (n² × 2 bytes) is too large
+MATRIX_ROWS = 128  # rows of the distance matrix computed at a time: a block of float64 that stays in cache
 
 
 @dataclass(frozen=True)
@@ -64,8 +66,9 @@ def _matrix(
         longest = float(np.max(distances)) or 1.0
     scale = (_UINT16_MAX - 1) / (2.0 * longest)
     m = np.zeros((size, size), dtype=np.uint16)
-    for i0 in range(0, n, 1024):
-        block = cdist(pts[i0 : i0 + 1024], pts) if distances is None else distances[i0 : i0 + 1024].astype(np.float64)
+    for i0 in range(0, n, MATRIX_ROWS):
+        rows = slice(i0, i0 + MATRIX_ROWS)
+        block = cdist(pts[rows], pts) if distances is None else distances[rows].astype(np.float64)
         block *= scale
         np.rint(block, out=block)
         m[i0 : i0 + len(block), :n] = block
@@ -101,6 +104,7 @@ def order_stations(
         order = strip_order(pts, start)
         return Tour(order, route_length(pts[order], start, closed))
     matrix, n = _matrix(pts, start, closed, distances)
+    trim()  # the solver's copy of the matrix is the plan's peak: first give back what numpy freed (its blocks too)
     budget = default_budget(k) if budget_s is None else float(budget_s)
     if solver == 'fast-tsp':
         import fast_tsp

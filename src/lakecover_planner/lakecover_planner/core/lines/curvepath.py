@@ -29,7 +29,8 @@ from numpy.typing import NDArray
 from scipy.sparse.csgraph import dijkstra
 
 from lakecover_planner.core.lines import polyline
-from lakecover_planner.core.lines.dubins import all_paths
+from lakecover_planner.core.lines.dubins import DubinsPath, word_lengths
+from lakecover_planner.core.lines.onwater import WaterCheck
 from lakecover_planner.core.passage import SAMPLES_PER_CELL, grid_graph
 from lakecover_planner.core.survey import Survey
 
@@ -96,10 +97,12 @@ class _WaterDistance:
         self.rows = slice(int(min(r0)), int(max(r0)) + 1)
         self.cols = slice(int(min(c0)), int(max(c0)) + 1)
         self.bathy = b
-        wet = nav[self.rows, self.cols]
+        self.wet = nav[self.rows, self.cols]
         self.slack = math.hypot(b.dx, b.dy)  # a point is up to half a diagonal from its cell's centre, at each end
-        self.index, self.graph = grid_graph(wet, b.dx, b.dy, cut_corners=True)
-        self.dist = np.full(int(wet.sum()), math.inf)
+        n = int(self.wet.sum())
+        self.index = np.full(self.wet.shape, -1, dtype=np.int64)  # the graph's node of each water cell ...
+        self.index[self.wet] = np.arange(n)  # ... as grid_graph numbers them (the graph is made for goals only)
+        self.dist = np.full(n, math.inf)
 
     def cells(self, xy: NDArray[np.float64]) -> NDArray[np.intp]:
         """Graph index of each point's cell (−1 outside the window or off water)."""
@@ -115,7 +118,8 @@ class _WaterDistance:
         at = self.cells(goals)
         at = at[at >= 0]
         if len(at):
-            dist = dijkstra(self.graph, directed=False, indices=np.unique(at), min_only=True)
+            _, graph = grid_graph(self.wet, self.bathy.dx, self.bathy.dy, cut_corners=True)  # numbered as self.index
+            dist = dijkstra(graph, directed=False, indices=np.unique(at), min_only=True)
             self.dist = np.asarray(dist, dtype=np.float64)
 
     def everywhere(self) -> None:
@@ -147,6 +151,7 @@ def search(
     via: NDArray[np.float64] | None = None,
     stop: Callable[[NDArray[np.float64]], bool] | None = None,
     budget: int = EXPANSIONS,
+    water_check: WaterCheck | None = None,
 ) -> CurvePath | None:
     """A short path (the first the search finds; length + costs, not always the least) from one of
     the ``starts`` (S×3 poses) to one of the ``goals`` (G×3 poses; with ``free`` any heading at
@@ -154,7 +159,8 @@ def search(
     for the pose it ends on, for a free goal (e.g. that the boat can turn there); ``via``: points
     (e.g. a water path) the window is to hold too; with ``stop`` (and no goals) the path ends on
     the first pose expanded for which it holds (goal −1). None if nothing is found within
-    ``budget`` expansions."""
+    ``budget`` expansions. ``water_check``: the on-water checks on ``nav`` (:class:`.onwater.WaterCheck`,
+    made here if not given)."""
     starts = np.atleast_2d(np.asarray(starts, dtype=np.float64))
     goals = np.atleast_2d(np.asarray(goals, dtype=np.float64))
     s_cost = np.zeros(len(starts)) if start_costs is None else np.asarray(start_costs, dtype=np.float64)
@@ -169,6 +175,9 @@ def search(
     else:
         water.everywhere()
     prims = _primitives(radius, step, check)
+    ends = [tuple(pr.poses[-1]) for pr in prims]  # (x, y, yaw) where each primitive ends, from the origin
+    reaches = [float(np.hypot(pr.dense[:, 0], pr.dense[:, 1]).max()) for pr in prims]  # how far each strays
+    on_water = WaterCheck(survey, nav) if water_check is None else water_check
     res = 2 * radius * math.sin(math.pi / ARC_BINS) / math.sqrt(2.0)  # a primitive always leaves its node's box
 
     def heuristic(xy: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -181,7 +190,9 @@ def search(
         return (round(p[0] / res), round(p[1] / res), round(p[2] * ARC_BINS / (2 * math.pi)) % ARC_BINS)
 
     def clear(poses: NDArray[np.float64]) -> bool:
-        return bool(survey.over_water(polyline.densify(poses[:, :2], check)[0], nav).all())
+        if len(poses) < 2:  # a single point (on_water.clear has no chord to check)
+            return bool(survey.over_water(poses[:, :2], nav).all())
+        return on_water.clear(poses[:, :2])
 
     # nodes: pose, cost so far, parent, primitive (−1 at a start), start index
     poses: list[NDArray[np.float64]] = []
@@ -220,14 +231,14 @@ def search(
             shot = _shot(p, goals, g_cost, radius, step, reach, free, clear, arrive)
             if shot is not None:
                 return _path(n, shot, poses, parent, prim, origin, prims)
-        ends = [_placed(pr.poses[-1:, :2], p)[0] for pr in prims]
-        for j, (pr, end) in enumerate(zip(prims, ends, strict=True)):
-            q = np.array([end[0], end[1], p[2] + pr.poses[-1, 2]])
+        c, s = math.cos(p[2]), math.sin(p[2])  # each primitive's end placed at P, as _placed places it
+        for j, (pr, (x, y, yaw)) in enumerate(zip(prims, ends, strict=True)):
+            q = np.array([p[0] + c * x - s * y, p[1] + s * x + c * y, p[2] + yaw])
             gq = g + radius * 2 * math.pi / ARC_BINS
             kq = key(q)
             if best.get(kq, math.inf) <= gq:
                 continue
-            if not survey.over_water(_placed(pr.dense, p), nav).all():
+            if not on_water.around(p, reaches[j]) and not survey.over_water(_placed(pr.dense, p), nav).all():
                 continue
             hq = float(heuristic(q[None, :2])[0])
             if not math.isfinite(hq):
@@ -256,16 +267,20 @@ def _shot(
 ) -> tuple[NDArray[np.float64], float, int] | None:
     """The cheapest Dubins piece on water from pose P to a goal within ``reach`` (its poses, turning length, goal)."""
     near = np.flatnonzero(np.hypot(goals[:, 0] - p[0], goals[:, 1] - p[1]) <= reach)
+    at = tuple(p)
     cands = []
     for i in near:
         yaws = [goals[i, 2]]
         if free:
             yaws = [2 * math.pi * k / FREE_HEADINGS for k in range(FREE_HEADINGS)]
             yaws.append(math.atan2(goals[i, 1] - p[1], goals[i, 0] - p[0]))
+        gx, gy = float(goals[i, 0]), float(goals[i, 1])
         for yaw in yaws:
-            for path in all_paths(tuple(p), (float(goals[i, 0]), float(goals[i, 1]), yaw), radius)[:SHOT_WORDS]:
-                cands.append((path.length + float(g_cost[i]), int(i), path))
-    for _, i, path in sorted(cands, key=lambda c: c[0])[:SHOT_CHECKS]:
+            for total, word, seg in word_lengths(at, (gx, gy, yaw), radius)[:SHOT_WORDS]:
+                cands.append((float(radius) * total + float(g_cost[i]), int(i), word, seg))  # the path's length + cost
+    start = (float(p[0]), float(p[1]), float(p[2]))
+    for _, i, word, seg in sorted(cands, key=lambda c: c[0])[:SHOT_CHECKS]:
+        path = DubinsPath(start, word, seg, float(radius))
         sampled = path.sample(step)
         if clear(sampled) and (not free or arrive is None or arrive(sampled[-1])):
             return sampled, path.turning_length, i

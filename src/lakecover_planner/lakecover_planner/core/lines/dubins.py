@@ -25,57 +25,49 @@ def _mod2pi(a: float) -> float:
     return a - TWO_PI * math.floor(a / TWO_PI)
 
 
-def _word(word: str, alpha: float, beta: float, d: float) -> tuple[float, float, float] | None:
-    """Normalised segment lengths (t, p, q) of one word, or None where it does not exist."""
+def _words(alpha: float, beta: float, d: float) -> list[tuple[str, tuple[float, float, float]]]:
+    """Normalised segment lengths (t, p, q) of each word that exists, in ``WORDS`` order (the
+    sines and cosines found once for all six)."""
     sa, sb, ca, cb = math.sin(alpha), math.sin(beta), math.cos(alpha), math.cos(beta)
     c_ab = math.cos(alpha - beta)
-    if word == 'LSL':
-        p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sa - sb)
-        if p2 < -EPS:
-            return None
+    out = []
+    p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sa - sb)  # LSL
+    if not p2 < -EPS:
         p2 = max(p2, 0.0)
         tmp = math.atan2(cb - ca, d + sa - sb)
-        return _mod2pi(tmp - alpha), math.sqrt(p2), _mod2pi(beta - tmp)
-    if word == 'RSR':
-        p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sb - sa)
-        if p2 < -EPS:
-            return None
+        out.append(('LSL', (_mod2pi(tmp - alpha), math.sqrt(p2), _mod2pi(beta - tmp))))
+    p2 = 2.0 + d * d - 2.0 * c_ab + 2.0 * d * (sb - sa)  # RSR
+    if not p2 < -EPS:
         p2 = max(p2, 0.0)
         tmp = math.atan2(ca - cb, d - sa + sb)
-        return _mod2pi(alpha - tmp), math.sqrt(p2), _mod2pi(tmp - beta)
-    if word == 'LSR':
-        p2 = -2.0 + d * d + 2.0 * c_ab + 2.0 * d * (sa + sb)
-        if p2 < -EPS:
-            return None
+        out.append(('RSR', (_mod2pi(alpha - tmp), math.sqrt(p2), _mod2pi(tmp - beta))))
+    p2 = -2.0 + d * d + 2.0 * c_ab + 2.0 * d * (sa + sb)  # LSR
+    if not p2 < -EPS:
         p2 = max(p2, 0.0)
         p = math.sqrt(p2)
         tmp = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
-        return _mod2pi(tmp - alpha), p, _mod2pi(tmp - beta)
-    if word == 'RSL':
-        p2 = -2.0 + d * d + 2.0 * c_ab - 2.0 * d * (sa + sb)
-        if p2 < -EPS:
-            return None
+        out.append(('LSR', (_mod2pi(tmp - alpha), p, _mod2pi(tmp - beta))))
+    p2 = -2.0 + d * d + 2.0 * c_ab - 2.0 * d * (sa + sb)  # RSL
+    if not p2 < -EPS:
         p2 = max(p2, 0.0)
         p = math.sqrt(p2)
         tmp = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
-        return _mod2pi(alpha - tmp), p, _mod2pi(beta - tmp)
-    if word == 'RLR':
-        c = (6.0 - d * d + 2.0 * c_ab + 2.0 * d * (sa - sb)) / 8.0
-        if abs(c) > 1.0 + EPS:
-            return None
+        out.append(('RSL', (_mod2pi(alpha - tmp), p, _mod2pi(beta - tmp))))
+    c = (6.0 - d * d + 2.0 * c_ab + 2.0 * d * (sa - sb)) / 8.0  # RLR
+    if not abs(c) > 1.0 + EPS:
         c = min(max(c, -1.0), 1.0)
         phi = math.atan2(ca - cb, d - sa + sb)
         p = _mod2pi(TWO_PI - math.acos(c))
         t = _mod2pi(alpha - phi + p / 2.0)
-        return t, p, _mod2pi(alpha - beta - t + p)
+        out.append(('RLR', (t, p, _mod2pi(alpha - beta - t + p))))
     c = (6.0 - d * d + 2.0 * c_ab + 2.0 * d * (sb - sa)) / 8.0  # LRL
-    if abs(c) > 1.0 + EPS:
-        return None
-    c = min(max(c, -1.0), 1.0)
-    phi = math.atan2(ca - cb, d + sa - sb)
-    p = _mod2pi(TWO_PI - math.acos(c))
-    t = _mod2pi(-alpha - phi + p / 2.0)
-    return t, p, _mod2pi(beta - alpha - t + p)
+    if not abs(c) > 1.0 + EPS:
+        c = min(max(c, -1.0), 1.0)
+        phi = math.atan2(ca - cb, d + sa - sb)
+        p = _mod2pi(TWO_PI - math.acos(c))
+        t = _mod2pi(-alpha - phi + p / 2.0)
+        out.append(('LRL', (t, p, _mod2pi(beta - alpha - t + p))))
+    return out
 
 
 @dataclass(frozen=True)
@@ -125,18 +117,26 @@ def _advance(x: NDArray, y: NDArray, yaw: NDArray, t: NDArray, kind: str) -> tup
 def all_paths(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> list[DubinsPath]:
     """Every Dubins word that exists from pose ``q0`` to pose ``q1`` (radius > 0), shortest first
     (the next ones turn the other way, for where the shortest leaves the water)."""
+    start = (float(q0[0]), float(q0[1]), float(q0[2]))
+    return [DubinsPath(start, w, seg, float(radius)) for _, w, seg in word_lengths(q0, q1, radius)]
+
+
+def word_lengths(
+    q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float
+) -> list[tuple[float, str, tuple[float, float, float]]]:
+    """(length in turning radii, word, segments) of :func:`all_paths` in its order, without making
+    the paths (for ranking many: a path's length is ``radius`` times the first)."""
     if radius <= 0:
         raise ValueError(f'turning radius must be > 0, got {radius}')
     dx, dy = q1[0] - q0[0], q1[1] - q0[1]
-    start = (float(q0[0]), float(q0[1]), float(q0[2]))
     if math.hypot(dx, dy) <= SAME_POSE and abs(math.remainder(q1[2] - q0[2], TWO_PI)) <= SAME_POSE:
-        return [DubinsPath(start, 'LSL', (0.0, 0.0, 0.0), float(radius))]  # already there (not a loop round)
+        return [(0.0, 'LSL', (0.0, 0.0, 0.0))]  # already there (not a loop round)
     d = math.hypot(dx, dy) / radius
     theta = _mod2pi(math.atan2(dy, dx)) if d > 0 else 0.0
     alpha, beta = _mod2pi(q0[2] - theta), _mod2pi(q1[2] - theta)
-    out = [DubinsPath(start, w, seg, float(radius)) for w in WORDS if (seg := _word(w, alpha, beta, d)) is not None]
+    out = [(sum(seg), w, seg) for w, seg in _words(alpha, beta, d)]
     assert out  # LSL or RSR always exists
-    return sorted(out, key=lambda p: sum(p.segments))
+    return sorted(out, key=lambda c: c[0])
 
 
 def shortest_path(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> DubinsPath:

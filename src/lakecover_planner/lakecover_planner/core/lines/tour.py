@@ -29,6 +29,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.curvepath import CurvePath, search
 from lakecover_planner.core.lines.dubins import all_paths, shortest_length
+from lakecover_planner.core.lines.onwater import WaterCheck
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
 from lakecover_planner.core.lines.turnproof import TurnProof
@@ -164,10 +165,18 @@ class Driver:
         self._never_free: tuple[NDArray[np.bool_], dict[bytes, bool]] | None = None  # ... its answers on which water
         self.memo: dict[tuple, object] | None = None  # searches' answers by their exact inputs (see curve), if kept
         self._water_key: tuple[NDArray[np.bool_], bytes] | None = None  # the water's digest, for memo keys
+        self._check: WaterCheck | None = None  # on-water checks on the current water (see water_check)
 
     def clear(self, poses: NDArray[np.float64]) -> bool:
-        """Whether the polyline through the poses (as published) stays on navigable water."""
-        return bool(chords_on_water(self.survey, self.nav, poses[:, :2]).all())
+        """Whether the polyline through the poses (as published) stays on navigable water
+        (:func:`chords_on_water`, answered by :meth:`.onwater.WaterCheck.clear`)."""
+        return self.water_check().clear(poses[:, :2])
+
+    def water_check(self) -> WaterCheck:
+        """The on-water checks on the driver's current water (made again when ``nav`` is replaced)."""
+        if self._check is None or self._check.nav is not self.nav:
+            self._check = WaterCheck(self.survey, self.nav)
+        return self._check
 
     def dubins(self, p: NDArray[np.float64], q: NDArray[np.float64]) -> tuple[NDArray[np.float64], float] | None:
         """Sampled Dubins poses P→Q and their turning length: the shortest word that stays on
@@ -247,6 +256,7 @@ class Driver:
         found = search(
             self.survey, self.nav, starts, goals, self.radius, self.drive.step, free=free,
             start_costs=start_costs, goal_costs=goal_costs, arrive=lambda pose: free_to_turn(self, pose), via=via,
+            water_check=self.water_check(),
         )  # fmt: skip
         found = found if found is not None and self.clear(found.poses) else None
         if self.memo is not None:
@@ -421,7 +431,8 @@ def can_leave(drv: Driver, poses: NDArray[np.float64]) -> bool:
     if drv.memo is not None and key in drv.memo:
         return bool(drv.memo[key])
     found = search(drv.survey, drv.nav, poses, np.zeros((0, 3)), drv.radius, drv.drive.step,
-                   stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS) is not None  # fmt: skip
+                   stop=lambda p: free_to_turn(drv, p), budget=ESCAPE_EXPANSIONS,
+                   water_check=drv.water_check()) is not None  # fmt: skip
     if drv.memo is not None:
         drv.memo[key] = found
     return found

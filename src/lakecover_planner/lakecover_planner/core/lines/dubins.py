@@ -90,11 +90,13 @@ class DubinsPath:
 
     def poses_at(self, s: NDArray[np.float64]) -> NDArray[np.float64]:
         """Poses (K×3) at arc lengths ``s`` along the path (clipped to [0, length])."""
-        s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length) / self.radius
+        # np.minimum(np.maximum()) is np.clip, faster: they differ only on NaN and on which of +0 and −0 they
+        # keep, and neither NaN nor −0 comes from sample (so its poses are the same to the bit)
+        s = np.minimum(np.maximum(np.asarray(s, dtype=np.float64), 0.0), self.length) / self.radius
         x, y, yaw = (np.full(s.shape, v) for v in (0.0, 0.0, self.start[2]))
         done = np.zeros_like(s)
         for seg, kind in zip(self.segments, self.word, strict=True):
-            t = np.clip(s - done, 0.0, seg)
+            t = np.minimum(np.maximum(s - done, 0.0), seg)
             x, y, yaw = _advance(x, y, yaw, t, kind)
             done = done + seg
         return np.column_stack([self.start[0] + self.radius * x, self.start[1] + self.radius * y, yaw])

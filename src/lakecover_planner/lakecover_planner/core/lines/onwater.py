@@ -43,8 +43,8 @@ class WaterCheck:
         """Grid coordinates (in cells) of points and the (row, col) of their cells, as :meth:`.Bathymetry.cell_of`."""
         rows, cols = self.shape
         u, v = (x - self.x0) / self.dx, (y - self.y0) / self.dy
-        c = np.clip(np.rint(u).astype(np.intp), 0, cols - 1)
-        r = np.clip(np.rint(v).astype(np.intp), 0, rows - 1)
+        c = np.minimum(np.maximum(np.rint(u).astype(np.intp), 0), cols - 1)  # np.clip, with less overhead
+        r = np.minimum(np.maximum(np.rint(v).astype(np.intp), 0), rows - 1)
         return u, v, r, c
 
     def wet(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:

@@ -1,12 +1,14 @@
 """Fast on-water checks (core/lines/onwater.py): the same answers as the point-by-point checks
-they stand in for (chords_on_water, Survey.over_water), on polylines near and across shores."""
+they stand in for (chords_on_water, Survey.over_water), on polylines near and across shores; and
+the probe points of Dubins paths by which a path is proved off water without sampling it."""
 
 import math
 
 import numpy as np
 
 from lakecover_planner.core.bathymetry import Bathymetry
-from lakecover_planner.core.lines.onwater import WaterCheck
+from lakecover_planner.core.lines.dubins import PROBES, all_paths, probe_points
+from lakecover_planner.core.lines.onwater import SPARE, WaterCheck
 from lakecover_planner.core.lines.tour import chords_on_water
 from lakecover_planner.core.survey import make_survey
 
@@ -85,3 +87,40 @@ def test_points_round_a_pose_are_proved_on_water_only_where_they_are():
     check = WaterCheck(survey := _pond(1.0, -1.0, rocks=False), survey.station_water)
     assert check.around(np.array([10.2, 21.8]), 5.5)
     assert not check.around(np.array([17.0, 16.0]), 2.0)
+
+
+def test_probe_points_are_the_sample_poses_they_stand_for():
+    """probe_points finds, for many paths at once, the poses sample puts PROBES eighths of the way
+    along each path (to far within the margin surely_off keeps), the empty path included."""
+    rng = np.random.default_rng(5)
+    paths = [all_paths((1.0, 2.0, 0.3), (1.0, 2.0, 0.3), 3.0)[0]]
+    for _ in range(300):
+        a, b = rng.uniform([-50, -50, -7], [150, 120, 7], (2, 3))
+        paths += all_paths(tuple(a), tuple(b), float(rng.choice([0.5, 3.0, 30.0])))
+    for step in (0.75, 7.5):
+        pts, owner = probe_points(paths, step)
+        for j, path in enumerate(paths):
+            sampled = path.sample(step)
+            n = len(sampled) - 1
+            at = [round(n * f / 8) for f in PROBES]
+            assert np.abs(pts[owner == j] - sampled[at, :2]).max() < 1e-9
+
+
+def test_points_surely_off_water_are_off_water_after_any_small_move():
+    for dx, dy in ((1.0, -1.0), (2.0, -0.5)):
+        survey = _pond(dx, dy)
+        nav = survey.station_water
+        check = WaterCheck(survey, nav)
+        rng = np.random.default_rng(11)
+        xmin, ymin, xmax, ymax = survey.bathy.bounds()
+        pts = rng.uniform([xmin - 3, ymin - 3], [xmax + 3, ymax + 3], (20000, 2))
+        size = np.array([abs(dx), abs(dy)])
+        pts[::3] = np.round(pts[::3] / size) * size + rng.choice([-1, 0, 1], (len(pts[::3]), 2)) * 1e-7 * size
+        off = check.surely_off(pts)
+        assert not (off & survey.over_water(pts, nav)).any()  # never a point on water
+        for _ in range(4):  # nor one moved by a little less than SPARE cells
+            moved = pts + rng.uniform(-1, 1, pts.shape) * 0.99 * SPARE * size
+            assert not (off & survey.over_water(moved, nav)).any()
+        loose = np.ones(len(pts), dtype=bool)
+        loose[::3] = False  # not put within SPARE of a cell edge: nearly all of those off water are found
+        assert off[loose].sum() > 0.99 * (~survey.over_water(pts[loose], nav)).sum()

@@ -116,6 +116,37 @@ def _advance(x: NDArray, y: NDArray, yaw: NDArray, t: NDArray, kind: str) -> tup
     return x + t * np.cos(yaw), y + t * np.sin(yaw), yaw
 
 
+PROBES = (1, 2, 3, 4, 5, 6, 7)  # eighths of a path's samples at which probe_points finds its sample poses
+
+
+def probe_points(paths: list[DubinsPath], step: float) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
+    """Where some of the poses of each path's :meth:`~DubinsPath.sample` lie (M×2: those ``PROBES``
+    eighths of the way through them), all paths at once, and the path each point is on. They are
+    found by other arithmetic than ``sample``'s, so they may differ from its points by rounding
+    (far less than 1e-9 of the paths' lengths and coordinates); enough to prove a path off water
+    at one of them with a margin (:meth:`.onwater.WaterCheck.surely_off`) without sampling it."""
+    if not paths:
+        return np.zeros((0, 2)), np.zeros(0, dtype=np.intp)
+    start = np.array([p.start for p in paths], dtype=np.float64)
+    segs = np.array([p.segments for p in paths], dtype=np.float64)
+    turn = np.array([[{'L': 1.0, 'R': -1.0, 'S': 0.0}[c] for c in p.word] for p in paths])
+    radius = np.array([p.radius for p in paths], dtype=np.float64)
+    n = np.array([max(1, math.ceil(p.length / step)) for p in paths], dtype=np.float64)  # as sample divides them
+    k = np.rint(n[:, None] * np.array(PROBES)[None, :] / 8.0)
+    owner = np.repeat(np.arange(len(paths)), len(PROBES))
+    s = (k / n[:, None]).ravel() * segs.sum(axis=1)[owner]  # in turning radii
+    x, y, yaw, done = np.zeros_like(s), np.zeros_like(s), start[owner, 2], np.zeros_like(s)
+    for j in range(3):
+        t = np.minimum(np.maximum(s - done, 0.0), segs[owner, j])
+        side = turn[owner, j]
+        arc = side != 0.0
+        ahead = yaw + side * t
+        x = np.where(arc, x + side * (np.sin(ahead) - np.sin(yaw)), x + t * np.cos(yaw))
+        y = np.where(arc, y + side * (np.cos(yaw) - np.cos(ahead)), y + t * np.sin(yaw))
+        yaw, done = ahead, done + segs[owner, j]
+    return np.column_stack([start[owner, 0] + radius[owner] * x, start[owner, 1] + radius[owner] * y]), owner
+
+
 def all_paths(q0: tuple[float, float, float], q1: tuple[float, float, float], radius: float) -> list[DubinsPath]:
     """Every Dubins word that exists from pose ``q0`` to pose ``q1`` (radius > 0), shortest first
     (the next ones turn the other way, for where the shortest leaves the water)."""

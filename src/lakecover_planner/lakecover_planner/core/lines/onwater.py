@@ -76,6 +76,19 @@ class WaterCheck:
             return True
         return bool(self.wet(_inner_points(pts, np.flatnonzero(~proved), self.delta)).all())
 
+    def surely_off(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
+        """Which points (K×2) are off water (:meth:`wet` False) and would stay off moved by up to
+        ``SPARE`` cells: beyond the grid by more, or in a cell off water more than that from its edges."""
+        rows, cols = self.shape
+        u, v = (pts[:, 0] - self.x0) / self.dx, (pts[:, 1] - self.y0) / self.dy
+        cu, cv = np.rint(u), np.rint(v)
+        beyond = (u < -0.5 - SPARE) | (u > cols - 0.5 + SPARE) | (v < -0.5 - SPARE) | (v > rows - 0.5 + SPARE)
+        firm = (np.abs(u - cu) < 0.5 - SPARE) & (np.abs(v - cv) < 0.5 - SPARE)
+        firm &= (cu >= 0) & (cu <= cols - 1) & (cv >= 0) & (cv <= rows - 1)
+        c = np.minimum(np.maximum(cu, 0), cols - 1).astype(np.intp)
+        r = np.minimum(np.maximum(cv, 0), rows - 1).astype(np.intp)
+        return beyond | (firm & ~self.nav[r, c])
+
     def around(self, centre: NDArray[np.float64], reach: float) -> bool:
         """Whether every point no further than ``reach`` (grid units) from the point ``centre`` is
         proved on water (:meth:`wet`); False where not proved."""

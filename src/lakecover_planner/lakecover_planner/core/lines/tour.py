@@ -28,7 +28,7 @@ from numpy.typing import NDArray
 from lakecover_common.errors import LakecoverError
 from lakecover_planner.core.lines import polyline
 from lakecover_planner.core.lines.curvepath import CurvePath, search
-from lakecover_planner.core.lines.dubins import all_paths, shortest_length
+from lakecover_planner.core.lines.dubins import all_paths, probe_points, shortest_length
 from lakecover_planner.core.lines.onwater import WaterCheck
 from lakecover_planner.core.lines.order import order_lines
 from lakecover_planner.core.lines.pattern import CellPlan, SurveyLine
@@ -309,6 +309,12 @@ class Driver:
         h = 0.5 * self.drive.step / self.radius
         shrink = math.sin(h) / h * (1 - 1e-9) if h < math.pi / 2 else 0.0
         words = [all_paths(tuple(p), tuple(g), self.radius) for g in goals]
+        # words a sample pose of which is surely off water fail the check: they are not sampled (the same answer)
+        flat = [w for ws in words for w in ws]
+        probes, owner = probe_points(flat, self.drive.step)
+        off = np.zeros(len(flat), dtype=bool)
+        off[owner[self.water_check().surely_off(probes)]] = True
+        first = np.cumsum([0] + [len(ws) for ws in words])  # each goal's first word in flat
         todo = [(shrink * w[0].length, i, 0) for i, w in enumerate(words)]  # (lower bound, goal, word)
         heapq.heapify(todo)
         found: list[tuple[float, int, NDArray[np.float64], float]] = []
@@ -318,8 +324,8 @@ class Driver:
                 _, i, k = heapq.heappop(todo)
                 if drop is not None and given >= keep and drop(i):
                     continue
-                poses = words[i][k].sample(self.drive.step)
-                if self.clear(poses):
+                poses = None if off[first[i] + k] else words[i][k].sample(self.drive.step)
+                if poses is not None and self.clear(poses):
                     heapq.heappush(found, (polyline.length(poses[:, :2]), i, poses, words[i][k].turning_length))
                 elif k + 1 < len(words[i]):
                     heapq.heappush(todo, (shrink * words[i][k + 1].length, i, k + 1))

@@ -73,9 +73,10 @@ class TurnProof:
             rel, half = rel[todo], half[todo]
             x, y = q[0] + rel[..., 0], q[1] + rel[..., 1]
             wet = np.zeros(x.shape, dtype=bool)
-            for xs in (x - half, x + half):
-                for ys in (y - half, y + half):
-                    r, c = self.bathy.cell_of(xs, ys)
+            b, (h, w) = self.bathy, self.bathy.depth.shape
+            cols = [self._index(xs, b.x0, b.dx, w) for xs in (x - half, x + half)]
+            for r in [self._index(ys, b.y0, b.dy, h) for ys in (y - half, y + half)]:
+                for c in cols:  # the box's corners' cells, as cell_of finds them
                     wet |= nav[r, c]
             xmin, ymin, xmax, ymax = self.bounds
             gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
@@ -83,3 +84,8 @@ class TurnProof:
             if not todo.any():
                 return True
         return False
+
+    @staticmethod
+    def _index(v: NDArray[np.float64], origin: float, size: float, count: int) -> NDArray[np.intp]:
+        """The row or column :meth:`.Bathymetry.cell_of` gives coordinates ``v`` (np.clip done as minimum/maximum)."""
+        return np.minimum(np.maximum(np.rint((v - origin) / size).astype(np.intp), 0), count - 1)

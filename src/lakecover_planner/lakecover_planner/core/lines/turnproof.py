@@ -93,10 +93,16 @@ class TurnProof:
         x = q[0] + (c * w[None, :, 0] - s * w[None, :, 1])
         y = q[1] + (s * w[None, :, 0] + c * w[None, :, 1])
         wet = np.zeros(x.shape, dtype=bool)
-        for xs in (x - half, x + half):
-            for ys in (y - half, y + half):
-                r, col = self.bathy.cell_of(xs, ys)
+        b, (h, w_) = self.bathy, self.bathy.depth.shape
+        cols = [self._index(xs, b.x0, b.dx, w_) for xs in (x - half, x + half)]
+        for r in [self._index(ys, b.y0, b.dy, h) for ys in (y - half, y + half)]:
+            for col in cols:  # the box's corners' cells, as cell_of finds them
                 wet |= nav[r, col]
         xmin, ymin, xmax, ymax = self.bounds
         gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
         return (~wet | gone).any(axis=1)
+
+    @staticmethod
+    def _index(v: NDArray[np.float64], origin: float, size: float, count: int) -> NDArray[np.intp]:
+        """The row or column :meth:`.Bathymetry.cell_of` gives coordinates ``v`` (np.clip done as minimum/maximum)."""
+        return np.minimum(np.maximum(np.rint((v - origin) / size).astype(np.intp), 0), count - 1)

@@ -76,9 +76,8 @@ class Bathymetry:
     def cell_of(self, x: NDArray[np.float64], y: NDArray[np.float64]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
         """(row, col) of the cells containing points, clipped to the grid."""
         rows, cols = self.depth.shape
-        c = np.clip(np.rint((np.asarray(x) - self.x0) / self.dx).astype(np.intp), 0, cols - 1)
-        r = np.clip(np.rint((np.asarray(y) - self.y0) / self.dy).astype(np.intp), 0, rows - 1)
-        return r, c
+        r = grid_index((np.asarray(y) - self.y0) / self.dy, rows)
+        return r, grid_index((np.asarray(x) - self.x0) / self.dx, cols)
 
     def centres(self, rows: ArrayLike, cols: ArrayLike) -> NDArray[np.float64]:
         """Cell-centre (x, y) of cells (K×2): the inverse of :meth:`cell_of`."""
@@ -103,6 +102,14 @@ class Bathymetry:
         xs, ys = self.xs(), self.ys()
         hx, hy = abs(self.dx) / 2, abs(self.dy) / 2
         return xs.min() - hx, ys.min() - hy, xs.max() + hx, ys.max() + hy
+
+
+def grid_index(u: NDArray[np.float64], count: int) -> NDArray[np.intp]:
+    """The index of the cell nearest grid coordinates ``u`` (in cells from the first cell's centre,
+    along a row or a column of ``count`` cells), clipped to the grid: :meth:`Bathymetry.cell_of`
+    along one axis (np.minimum/np.maximum, np.clip's values with less overhead: the hot loops of
+    the lines mode call it for a few points at a time)."""
+    return np.minimum(np.maximum(np.rint(u).astype(np.intp), 0), count - 1)
 
 
 @lru_cache(maxsize=8)

@@ -17,6 +17,7 @@ import numpy as np
 from numpy.typing import NDArray
 from scipy import ndimage
 
+from lakecover_planner.core.bathymetry import grid_index
 from lakecover_planner.core.passage import SAMPLES_PER_CELL
 from lakecover_planner.core.survey import Survey
 
@@ -43,9 +44,7 @@ class WaterCheck:
         """Grid coordinates (in cells) of points and the (row, col) of their cells, as :meth:`.Bathymetry.cell_of`."""
         rows, cols = self.shape
         u, v = (x - self.x0) / self.dx, (y - self.y0) / self.dy
-        c = np.minimum(np.maximum(np.rint(u).astype(np.intp), 0), cols - 1)  # np.clip, with less overhead
-        r = np.minimum(np.maximum(np.rint(v).astype(np.intp), 0), rows - 1)
-        return u, v, r, c
+        return u, v, grid_index(v, rows), grid_index(u, cols)
 
     def wet(self, pts: NDArray[np.float64]) -> NDArray[np.bool_]:
         """Which points (K×2) lie inside the grid over a navigable cell (:meth:`.Survey.over_water` on ``nav``)."""

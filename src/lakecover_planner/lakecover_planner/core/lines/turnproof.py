@@ -19,6 +19,7 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from lakecover_planner.core.bathymetry import grid_index
 from lakecover_planner.core.passage import SAMPLES_PER_CELL
 from lakecover_planner.core.survey import Survey
 
@@ -94,15 +95,10 @@ class TurnProof:
         y = q[1] + (s * w[None, :, 0] + c * w[None, :, 1])
         wet = np.zeros(x.shape, dtype=bool)
         b, (h, w_) = self.bathy, self.bathy.depth.shape
-        cols = [self._index(xs, b.x0, b.dx, w_) for xs in (x - half, x + half)]
-        for r in [self._index(ys, b.y0, b.dy, h) for ys in (y - half, y + half)]:
+        cols = [grid_index((xs - b.x0) / b.dx, w_) for xs in (x - half, x + half)]
+        for r in [grid_index((ys - b.y0) / b.dy, h) for ys in (y - half, y + half)]:
             for col in cols:  # the box's corners' cells, as cell_of finds them
                 wet |= nav[r, col]
         xmin, ymin, xmax, ymax = self.bounds
         gone = (x + half < xmin) | (x - half > xmax) | (y + half < ymin) | (y - half > ymax)
         return (~wet | gone).any(axis=1)
-
-    @staticmethod
-    def _index(v: NDArray[np.float64], origin: float, size: float, count: int) -> NDArray[np.intp]:
-        """The row or column :meth:`.Bathymetry.cell_of` gives coordinates ``v`` (np.clip done as minimum/maximum)."""
-        return np.minimum(np.maximum(np.rint((v - origin) / size).astype(np.intp), 0), count - 1)

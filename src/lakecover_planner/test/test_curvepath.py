@@ -343,3 +343,14 @@ def test_a_search_asked_again_with_the_same_inputs_is_answered_from_the_memo():
     wider.memo = memo
     wider.curve(start, goal)
     assert wider.searches == 1
+
+
+def test_the_waters_digest_tells_grids_of_the_same_cells_in_other_shapes_apart():
+    keys = []
+    for shape in ((10, 20), (20, 10)):
+        depth = np.full(shape, 3.0)
+        survey = make_survey(Bathymetry(depth, 0.5, shape[0] - 0.5, 1.0, -1.0, None, 'flat'), half_angle_deg=30.0)
+        drv = Driver(survey, 2.0, 0.5)
+        drv.nav = np.ones(shape, dtype=bool)  # the same bytes either way
+        keys.append(drv.water_key())
+    assert keys[0][:2] == keys[1][:2] and keys[0][2] != keys[1][2]

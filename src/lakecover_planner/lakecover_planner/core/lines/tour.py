@@ -266,7 +266,9 @@ class Driver:
     def water_key(self) -> tuple[float, float, bytes]:
         """What a search's answer depends on besides its inputs: turning radius, step and water (a digest)."""
         if self._water_key is None or self._water_key[0] is not self.nav:
-            self._water_key = (self.nav, hashlib.sha256(np.ascontiguousarray(self.nav).tobytes()).digest())
+            digest = hashlib.sha256(repr(self.nav.shape).encode())  # a 10 × 20 grid is not a 20 × 10 one
+            digest.update(np.ascontiguousarray(self.nav).tobytes())
+            self._water_key = (self.nav, digest.digest())
         return self.radius, self.drive.step, self._water_key[1]
 
     def never_free(self, q: NDArray[np.float64]) -> bool:

@@ -15,11 +15,16 @@ from __future__ import annotations
 import argparse
 import json
 import math
+import os
 import resource
 import subprocess
 import sys
 import time
+from pathlib import Path
 
+from bench_reservoir import sources  # beside this script: the same PYTHONPATH of a tree's sources
+
+TREE = Path(__file__).resolve().parents[1]
 PARTS = ('line', 'ring', 'turn', 'transit', 'repair', 'nudge')  # as lakecover_planner.core.lines.tour.PARTS
 
 CASES = {
@@ -80,14 +85,11 @@ def run_pond() -> dict:
 
 def pond(baseline: str | None, limit: float) -> None:
     """The pond case with these sources and (if given) a baseline's, side by side (each stopped after ``limit`` s)."""
-    import os
-    from pathlib import Path
-
     print('== large turning radius: 120 m x 80 m pond, footprints 1.3-1.8 m, rho 30 m (target: well under a minute)')
     for name, src in (('baseline', baseline), ('this', None)):
         if name == 'baseline' and not src:
             continue
-        env = dict(os.environ)
+        env = dict(os.environ, PYTHONPATH=sources(TREE))  # this tree's sources, not what is installed
         if src:
             env['PYTHONPATH'] = os.pathsep.join(str(p) for p in sorted(Path(src).glob('*/')))
         try:
@@ -239,7 +241,8 @@ def one(what: str, case: str, overlap: float) -> dict:
 
 def run(what: str, case: str = '', overlap: float = 0.1) -> dict:
     cmd = [sys.executable, __file__, '--one', what, case, str(overlap)]
-    done = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    env = dict(os.environ, PYTHONPATH=sources(TREE))
+    done = subprocess.run(cmd, check=True, capture_output=True, text=True, env=env).stdout
     return json.loads(done.strip().splitlines()[-1])
 
 

@@ -7,6 +7,8 @@ from __future__ import annotations
 
 import copy
 import math
+import signal
+import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
@@ -206,6 +208,28 @@ def _shutting_down(within: float = 1.0) -> bool:
     return True
 
 
+class _Interrupt:
+    """Python's side of SIGINT in a node's process, installed before ``rclpy.init``.
+
+    rclpy's own handler (which chains to this one) wakes the executor and shuts the context
+    down, so a spinning executor stops where rclpy checks for it. Python's default handler
+    would also raise KeyboardInterrupt wherever the main thread happens to be: in a callback
+    half done, or inside rclpy itself (a Task cut off in its ``__init__`` prints a traceback
+    from its ``__del__``). So once the node spins, the first SIGINT is left to rclpy; while the
+    node is still being made, and from the second SIGINT on, it raises KeyboardInterrupt.
+    """
+
+    def __init__(self) -> None:
+        self.spinning = False
+        self.seen = False
+
+    def __call__(self, signum: int, frame: object) -> None:
+        if self.spinning and not self.seen:
+            self.seen = True
+            return
+        raise KeyboardInterrupt
+
+
 def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None, *, threads: int = 1) -> int:
     """Initialise rclpy, spin the node, shut down cleanly; the process exit code.
 
@@ -215,11 +239,15 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
     multi-threaded executor runs callbacks of different callback groups side by side (a long
     service call does not hold up the subscriptions).
     """
+    interrupt = _Interrupt()
+    main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGINT, interrupt) if main_thread else None
     rclpy.init(args=args)
     node = None
     code = 0
     try:
         node = make_node()
+        interrupt.spinning = True
         if threads > 1:
             from rclpy.executors import MultiThreadedExecutor
 
@@ -238,4 +266,6 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
+        if previous is not None:
+            signal.signal(signal.SIGINT, previous)
     return code

@@ -49,22 +49,24 @@ SCAN_CDR = (
 )
 
 PUBLISHER = """
-import sys, rclpy
-from rclpy.executors import ExternalShutdownException
+import sys
+from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from can_msgs.msg import Frame
 from radar_msgs.msg import RadarScan
-scan = deserialize_message(bytes.fromhex(sys.argv[1]), RadarScan)
-frame = deserialize_message(bytes.fromhex(sys.argv[2]), Frame)
-rclpy.init()
-node = rclpy.create_node('interfaces_talker')
-pubs = [(node.create_publisher(RadarScan, 'scan', 10), scan), (node.create_publisher(Frame, 'can_rx', 10), frame)]
-node.create_timer(0.1, lambda: [pub.publish(msg) for pub, msg in pubs])
-print('talking', flush=True)
-try:
-    rclpy.spin(node)
-except (KeyboardInterrupt, ExternalShutdownException):
-    pass
+from lakecover_common import ros
+
+class Talker(Node):
+    def __init__(self):
+        super().__init__('interfaces_talker')
+        scan = deserialize_message(bytes.fromhex(sys.argv[1]), RadarScan)
+        frame = deserialize_message(bytes.fromhex(sys.argv[2]), Frame)
+        pubs = [(self.create_publisher(RadarScan, 'scan', 10), scan)]
+        pubs.append((self.create_publisher(Frame, 'can_rx', 10), frame))
+        self.create_timer(0.1, lambda: [pub.publish(msg) for pub, msg in pubs])
+        print('talking', flush=True)
+
+raise SystemExit(ros.spin(Talker, 'interfaces_talker'))
 """
 SUBSCRIBER = """
 import rclpy

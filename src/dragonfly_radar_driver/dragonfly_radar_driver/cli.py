@@ -24,6 +24,8 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.params import load_ros_params
 from lakecover_common.types import typestore
 
+PROG = 'dragonfly-radar-decode'
+
 NODE_NAME = 'dragonfly_radar_driver'
 
 
@@ -46,7 +48,7 @@ def bag_frames(path: Path, topic: str) -> Iterator[tuple[int, bytes, int]]:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='dragonfly-radar-decode', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('log', type=Path, help='candump -L log, or a bag directory with --bag')
     ap.add_argument('--bag', action='store_true', help='LOG is a rosbag2 bag with can_msgs/Frame messages')
     ap.add_argument('--topic', default=FRAMES_TOPIC, help=f'frame topic of --bag (default {FRAMES_TOPIC})')
@@ -80,7 +82,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

@@ -27,6 +27,8 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.params import load_ros_params, validate
 from wit_gps_driver.core.pipeline import PARAMS as GPS_PARAMS
 
+PROG = 'lakecover-preflight'
+
 NODE_NAME = 'lakecover_preflight'
 EXIT_NO_GO = 1
 
@@ -71,7 +73,7 @@ def observe_bag(path: Path, uere: float) -> pf.Observations:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='lakecover-preflight', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('--bag', type=Path, metavar='DIR', help='judge a recorded rosbag2 bag instead of the live graph')
     ap.add_argument(
         '--params-file',
@@ -97,7 +99,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    sys.exit(cli.run(_main, argv))
+    sys.exit(cli.run(_main, argv, prog=PROG))
 
 
 if __name__ == '__main__':

@@ -13,16 +13,16 @@ EXIT_BAD_INPUT = 2
 EXIT_INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
 
 
-def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None, prog: str = '') -> int:
+def run(main: Callable[[Sequence[str] | None], int], argv: Sequence[str] | None = None, *, prog: str) -> int:
     """Run ``main``; a LakecoverError or OSError becomes ``prog: error: ...`` and exit 2, Ctrl-C
-    ``prog: interrupted`` and exit 130. ``prog`` defaults to the name the command was run by.
+    ``prog: interrupted`` and exit 130. ``prog`` is the command's name, as its argparse parser
+    has it (``sys.argv[0]`` would be ``cli.py`` under ``python -m``).
 
     With ``argv`` None this process is the command (a console script): an interrupted run
     ends at once after its ``finally`` blocks (nothing half-written is left), skipping the
     interpreter's teardown, which native threads of numerical libraries can crash; and once
     it is done, a late Ctrl-C is ignored, so the exit code says what happened.
     """
-    prog = prog or (sys.argv[0].rsplit('/', 1)[-1] if sys.argv and sys.argv[0] else 'lakecover')
     as_program = argv is None
     if as_program:
         signal.signal(signal.SIGINT, _interrupt)

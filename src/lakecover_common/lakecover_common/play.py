@@ -27,6 +27,8 @@ from lakecover_common.backend import RclpyBackend
 from lakecover_common.bag import RawMessage, read_raw
 from lakecover_common.errors import LakecoverError
 
+PROG = 'lakecover-play'
+
 PLAY_HISTORY = 1000  # messages a topic keeps for a reliable reader that falls behind (25 s of fixes at 4×)
 LIVE_QOS = QoSProfile(depth=PLAY_HISTORY, reliability=ReliabilityPolicy.RELIABLE)
 QOS = {'latched': ros.LATCHED_QOS, 'sensor': LIVE_QOS, 'default': LIVE_QOS}
@@ -99,7 +101,7 @@ class BagPlayer:
 def _main(argv: Sequence[str] | None) -> int:
     import rclpy
 
-    ap = argparse.ArgumentParser(prog='lakecover-play', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('bag', type=Path)
     ap.add_argument('--rate', type=float, default=1.0, help='playback speed (× recorded)')
     ap.add_argument('--topics', nargs='+', help='topics to play (default: all)')
@@ -120,4 +122,4 @@ def _main(argv: Sequence[str] | None) -> int:
 if __name__ == '__main__':
     from lakecover_common import cli
 
-    sys.exit(cli.run(_main))
+    sys.exit(cli.run(_main, prog=PROG))

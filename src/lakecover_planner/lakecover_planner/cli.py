@@ -18,6 +18,8 @@ from lakecover_common import cli
 from lakecover_common.params import ParamSpec, load_ros_params
 from lakecover_common.progress import Reporter
 
+PROG = 'lakecover-plan'
+
 # numpy, scipy and the planner are imported inside the functions, so that a Ctrl-C while they
 # load is handled by cli.run like any other (a clean "interrupted", exit 130).
 NODE_NAME = 'lakecover_planner'
@@ -31,7 +33,7 @@ def build_parser() -> argparse.ArgumentParser:
     from lakecover_planner.core.samples import SAMPLES
 
     p = argparse.ArgumentParser(
-        prog='lakecover-plan',
+        prog=PROG,
         description=__doc__.splitlines()[0].split(': ', 1)[1],
         epilog='exit codes: 0 done, 2 bad input, 3 unseen cells with --strict, 130 interrupted (nothing written)',
     )
@@ -141,7 +143,7 @@ def _against_bound(rep: dict[str, Any]) -> str:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv, prog='lakecover-plan')
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

@@ -31,12 +31,14 @@ from lakecover_progress.core.state import StateFile, state_path
 from lakecover_progress.export import check_out_dir, write_outputs
 from lakecover_sim.replay import node_params
 
+PROG = 'lakecover-progress'
+
 NODE_NAME = 'lakecover_progress'
 _SPECIAL = {'bathymetry', 'sample', 'start_x', 'start_y', 'seen'}
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog='lakecover-progress', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    p = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     p.add_argument('bag', type=Path, help='drive bag (decoded or raw)')
     p.add_argument('--bathymetry', help='bathymetry file the drive was planned on')
     p.add_argument('--sample', choices=sorted(SAMPLES), help='or the bundled sample lakebed it was planned on')
@@ -106,7 +108,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

@@ -1,6 +1,8 @@
 """lakecover-progress over the committed drive bag, and its seen raster fed back to the planner."""
 
 import json
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -59,6 +61,17 @@ def test_seen_raster_on_another_grid_is_one_line_exit_2(tmp_path, capsys):
     err = capsys.readouterr().err
     assert err.count('\n') == 1 and 'not on the bathymetry grid' in err
     assert not (tmp_path / 'o').exists()
+
+
+def test_run_as_a_module_its_errors_name_the_command(tmp_path):
+    run = subprocess.run(
+        [sys.executable, '-m', 'lakecover_progress.cli', str(tmp_path / 'missing'), '--out', str(tmp_path / 'o')],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert run.returncode == 2
+    assert run.stderr.startswith('lakecover-progress: error: ') and run.stderr.count('\n') == 1, run.stderr
 
 
 def test_bag_without_a_datum_is_one_line_exit_2(tmp_path, capsys):

@@ -20,9 +20,11 @@ from lakecover_sim.core.scenario import DRIVES
 from lakecover_sim.record import write_drive_bag
 from lakecover_sim.run import simulate
 
+PROG = 'lakecover-sim'
+
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='lakecover-sim', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('--out', type=Path, required=True, metavar='BAG', help='output bag directory (must not exist)')
     ap.add_argument('--mode', choices=tuple(DRIVES), default='stations', help='survey mode of the plan driven')
     ap.add_argument('--seed', type=int, default=DRIVES['stations'].seed, help='GPS noise seed')
@@ -45,7 +47,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

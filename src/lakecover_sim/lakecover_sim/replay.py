@@ -41,6 +41,8 @@ from wit_gps_driver.core.pipeline import WitPipeline
 from wit_gps_driver.core.pipeline import config_from as wit_config
 from wit_gps_driver.messages import RAW_TOPIC, raw_bytes
 
+PROG = 'lakecover-replay'
+
 PLANNER_TOPICS = ('/lakecover/path', '/lakecover/datum', '/lakecover/navigable')
 
 
@@ -120,7 +122,7 @@ def replay_bag(bag: Path, out: Path, params: dict[str, dict[str, Any]], *, compr
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='lakecover-replay', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('bag', type=Path, help='drive bag with /gps/raw and /radar/can_frames')
     ap.add_argument('--out', type=Path, required=True, metavar='OUT', help='output bag (must not exist)')
     ap.add_argument('--params', type=Path, metavar='FILE', help='ROS 2 parameters file for the drivers and monitor')
@@ -140,7 +142,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

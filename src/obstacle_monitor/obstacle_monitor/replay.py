@@ -43,6 +43,8 @@ from obstacle_monitor.messages import (
     safe_path_msg,
 )
 
+PROG = 'obstacle-monitor-replay'
+
 NODE_NAME = 'obstacle_monitor'
 INPUTS = (PATH_TOPIC, NAVIGABLE_TOPIC, DATUM_TOPIC, SCAN_TOPIC, FIX_TOPIC, IMU_TOPIC, VEL_TOPIC)
 
@@ -107,7 +109,7 @@ class MonitorReplay:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='obstacle-monitor-replay', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('bag', type=Path, help='input rosbag2 bag')
     ap.add_argument('--out', type=Path, required=True, metavar='OUT_BAG', help='output bag (must not exist)')
     ap.add_argument('--params', type=Path, metavar='FILE', help=f'ROS 2 parameters file (node {NODE_NAME})')
@@ -126,7 +128,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

@@ -21,6 +21,8 @@ from lakecover_common.types import typestore
 from wit_gps_driver.core.pipeline import WitPipeline, config_from
 from wit_gps_driver.messages import RAW_TOPIC, raw_bytes, reading_json, reading_message
 
+PROG = 'wit-gps-decode'
+
 NODE_NAME = 'wit_gps_driver'
 CHUNK = 64  # bytes per synthetic read of a capture
 
@@ -41,7 +43,7 @@ def bag_chunks(path: Path) -> Iterator[tuple[bytes, int]]:
 
 
 def _main(argv: Sequence[str] | None) -> int:
-    ap = argparse.ArgumentParser(prog='wit-gps-decode', description=__doc__.splitlines()[0].split(': ', 1)[1])
+    ap = argparse.ArgumentParser(prog=PROG, description=__doc__.splitlines()[0].split(': ', 1)[1])
     ap.add_argument('capture', type=Path, help='raw byte capture, or a bag directory with --bag')
     ap.add_argument('--bag', action='store_true', help=f'CAPTURE is a rosbag2 bag: decode its {RAW_TOPIC} topic')
     out = ap.add_mutually_exclusive_group(required=True)
@@ -76,7 +78,7 @@ def _main(argv: Sequence[str] | None) -> int:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    return cli.run(_main, argv)
+    return cli.run(_main, argv, prog=PROG)
 
 
 if __name__ == '__main__':

@@ -36,7 +36,8 @@ def check_out_dir(
     out = Path(os.path.realpath(given))
     if out.exists() and not out.is_dir():
         raise LakecoverError(f'--out {given} is a file, not a folder')
-    if out == Path(out.anchor) or out in Path.cwd().resolve().parents or out == Path.cwd().resolve():
+    cwd = Path.cwd().resolve()
+    if out == cwd or out in cwd.parents:  # the file system's root among them
         raise LakecoverError(f'--out {given} is or holds the current folder: give a folder beside it or below it')
     for path in inputs:
         real = Path(os.path.realpath(path))

@@ -133,12 +133,10 @@ class Cover:
     """A station set with every station's seen cells and every cell's seen count, edited in place."""
 
     survey: Survey
-    xy: list[tuple[float, float]] = field(default_factory=list)
     cells: list[NDArray[np.intp]] = field(default_factory=list)
-    alive: list[bool] = field(default_factory=list)
     counts: NDArray[np.int32] = field(default_factory=lambda: np.zeros(0, dtype=np.int32))
-    # xy and alive as arrays, caught up with the lists when read (:meth:`_live`): a list of ~10^4
-    # stations made an array on every look-up cost 2.5 ms, and close_holes looks some 800 times
+    # every station's xy (grid units) and whether it is still in the set, in arrays with room to
+    # grow: the first len(cells) rows are in use (close_holes looks up the live ones ~800 times)
     _xy: NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
     _alive: NDArray[np.bool_] = field(default_factory=lambda: np.zeros(0, dtype=bool), repr=False)
 
@@ -150,6 +148,24 @@ class Cover:
             cover._put(xy, cells)
         return cover
 
+    @classmethod
+    def known(
+        cls, survey: Survey, stations: NDArray[np.float64], cells: list[NDArray[np.intp]], counts: NDArray[np.int32]
+    ) -> Cover:
+        """The Cover of ``stations`` whose seen ``cells`` and cell ``counts`` are already known."""
+        xy = np.array(stations, dtype=np.float64).reshape(-1, 2)
+        return cls(survey, list(cells), counts, xy, np.ones(len(xy), dtype=bool))
+
+    @property
+    def xy(self) -> NDArray[np.float64]:
+        """Every station's xy (N×2, grid units), removed ones too (a view)."""
+        return self._xy[: len(self.cells)]
+
+    @property
+    def alive(self) -> NDArray[np.bool_]:
+        """Whether each station is still in the set (a view)."""
+        return self._alive[: len(self.cells)]
+
     def add_nearby(self, xy: NDArray[np.float64]) -> None:
         """Stations added at ``xy`` (K×2, grid units), all within a few radii of each other."""
         for j0 in range(0, len(xy), NEARBY_BATCH):
@@ -158,16 +174,19 @@ class Cover:
                 self._put(station, cells)
 
     def _put(self, xy: NDArray[np.float64], cells: NDArray[np.intp]) -> None:
-        self.xy.append((float(xy[0]), float(xy[1])))
+        n = len(self.cells)
+        if n == len(self._xy):
+            room = max(n, 64)
+            self._xy = np.concatenate([self._xy, np.zeros((room, 2))])
+            self._alive = np.concatenate([self._alive, np.zeros(room, dtype=bool)])
+        self._xy[n] = xy
+        self._alive[n] = True
         self.cells.append(cells)
-        self.alive.append(True)
         self.counts[cells] += 1
 
     def remove(self, index: NDArray[np.intp]) -> None:
         for i in index:
             self.alive[i] = False
-            if i < len(self._alive):
-                self._alive[i] = False
             self.counts[self.cells[i]] -= 1
 
     def near(self, x: float, y: float, reach: float) -> NDArray[np.intp]:
@@ -202,11 +221,7 @@ class Cover:
         return np.split(flat[order], np.cumsum(np.bincount(labels.ravel()[flat], minlength=n + 1)[1:-1]))
 
     def _live(self) -> tuple[NDArray[np.float64], NDArray[np.intp]]:
-        done = len(self._xy)
-        if done < len(self.xy):  # stations put since: their rows appended (removals since are in the list)
-            self._xy = np.vstack([self._xy, np.asarray(self.xy[done:], dtype=np.float64).reshape(-1, 2)])
-            self._alive = np.concatenate([self._alive, np.asarray(self.alive[done:], dtype=bool)])
-        idx = np.flatnonzero(self._alive)
+        idx = np.flatnonzero(self.alive)
         return self._xy[idx], idx
 
 

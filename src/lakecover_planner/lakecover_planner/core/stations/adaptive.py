@@ -191,8 +191,7 @@ def _polished(
                 advance(100)
         if moved == 0:
             break
-    xy = [(float(x), float(y)) for x, y in stations]
-    return Cover(survey, xy, fps, [True] * len(xy), counts)
+    return Cover.known(survey, stations, fps, counts)
 
 
 def _sample_cells(survey: Survey, count: int, per_station: int) -> tuple[NDArray[np.float64], NDArray[np.float64]]:

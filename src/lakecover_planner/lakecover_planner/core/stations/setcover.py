@@ -38,7 +38,7 @@ def resolve_window(
     b = survey.bathy
     unseen = np.zeros(0, dtype=np.intp) if unseen is None else unseen
     window = cover.near(x, y, reach)
-    old = np.asarray([cover.xy[i] for i in window], dtype=np.float64).reshape(-1, 2)
+    old = cover.xy[window]
     cover.remove(window)
     cells = np.unique(np.concatenate([cover.cells[i] for i in window] + [unseen]))
     elements = cells[cover.counts[cells] == 0]

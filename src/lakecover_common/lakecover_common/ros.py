@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 import signal
 import threading
 import time
@@ -208,24 +209,61 @@ def _shutting_down(within: float = 1.0) -> bool:
     return True
 
 
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+GRACE = 2.0  # s a callback still running after the first stop signal gets before it is interrupted
+
+
 class _Interrupt:
-    """Python's side of SIGINT in a node's process, installed before ``rclpy.init``.
+    """Python's side of SIGINT and SIGTERM in a node's process, installed before ``rclpy.init``.
 
     rclpy's own handler (which chains to this one) wakes the executor and shuts the context
     down, so a spinning executor stops where rclpy checks for it. Python's default handler
     would also raise KeyboardInterrupt wherever the main thread happens to be: in a callback
     half done, or inside rclpy itself (a Task cut off in its ``__init__`` prints a traceback
-    from its ``__del__``). So once the node spins, the first SIGINT is left to rclpy; while the
-    node is still being made, and from the second SIGINT on, it raises KeyboardInterrupt.
+    from its ``__del__``). So:
+
+    - while the node is being made, a stop signal raises KeyboardInterrupt (nothing to finish);
+    - while it spins, the first is left to rclpy; a callback that blocks the main thread for
+      :data:`GRACE` s after it, or a second signal, gets a KeyboardInterrupt;
+    - once the node is being destroyed, signals are only noted: a bag is closed, a state file
+      written, to the end (a stuck teardown is what SIGKILL is for).
     """
 
     def __init__(self) -> None:
-        self.spinning = False
-        self.seen = False
+        self._phase = 'making'
+        self._first = threading.Event()
+        self._closed = threading.Event()
+        self._previous: dict[int, Any] = {}
+
+    def install(self) -> None:
+        """Become the Python handler of both signals (only the main thread may set handlers)."""
+        if threading.current_thread() is threading.main_thread():
+            self._previous = {sig: signal.signal(sig, self) for sig in STOP_SIGNALS}
+
+    def spinning(self) -> None:
+        self._phase = 'spinning'
+        threading.Thread(target=self._watch, name='stop-grace', daemon=True).start()
+
+    def closing(self) -> None:
+        self._phase = 'closing'
+        self._closed.set()
+        self._first.set()  # the watchdog ends
+
+    def restore(self) -> None:
+        for sig, previous in self._previous.items():
+            if previous is not None:
+                signal.signal(sig, previous)
+
+    def _watch(self) -> None:
+        self._first.wait()
+        if not self._closed.wait(GRACE):  # a second SIGINT, to the main thread: it wakes a blocking call too
+            signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
 
     def __call__(self, signum: int, frame: object) -> None:
-        if self.spinning and not self.seen:
-            self.seen = True
+        if self._phase == 'closing':
+            return
+        if self._phase == 'spinning' and not self._first.is_set():
+            self._first.set()
             return
         raise KeyboardInterrupt
 
@@ -233,21 +271,25 @@ class _Interrupt:
 def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None, *, threads: int = 1) -> int:
     """Initialise rclpy, spin the node, shut down cleanly; the process exit code.
 
-    0 after Ctrl-C, SIGTERM or an external shutdown; 2 with one logged line when the node
-    cannot start (an invalid parameter, a missing interface package). The node is destroyed,
-    and with it its threads stopped, before rclpy shuts down. With ``threads`` > 1 a
-    multi-threaded executor runs callbacks of different callback groups side by side (a long
-    service call does not hold up the subscriptions).
+    0 after Ctrl-C, SIGTERM or an external shutdown (see :class:`_Interrupt` for when a signal
+    stops what); 2 with one logged line when the node cannot start (bad ``--ros-args``, an
+    invalid parameter, a missing interface package). The node is destroyed, and with it its
+    threads stopped, before rclpy shuts down. With ``threads`` > 1 a multi-threaded executor
+    runs callbacks of different callback groups side by side (a long service call does not
+    hold up the subscriptions).
     """
     interrupt = _Interrupt()
-    main_thread = threading.current_thread() is threading.main_thread()
-    previous = signal.signal(signal.SIGINT, interrupt) if main_thread else None
-    rclpy.init(args=args)
+    interrupt.install()
     node = None
     code = 0
     try:
+        try:
+            rclpy.init(args=args)
+        except RuntimeError as exc:  # RCLError: --ros-args that rcl cannot parse, a params file it cannot read
+            rclpy.logging.get_logger(name).fatal(re.sub(r', at \S+:\d+', '', str(exc).splitlines()[0]))
+            return 2
         node = make_node()
-        interrupt.spinning = True
+        interrupt.spinning()
         if threads > 1:
             from rclpy.executors import MultiThreadedExecutor
 
@@ -263,9 +305,9 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
         rclpy.logging.get_logger(name).fatal(str(exc))
         code = 2
     finally:
+        interrupt.closing()
         if node is not None:
             node.destroy_node()
         rclpy.try_shutdown()
-        if previous is not None:
-            signal.signal(signal.SIGINT, previous)
+        interrupt.restore()
     return code

@@ -1,8 +1,8 @@
-"""``ros.spin`` and SIGINT: a spinning node stops where rclpy checks, not wherever Python is.
+"""``ros.spin`` and the stop signals: a spinning node stops where rclpy checks, not wherever
+Python is; a callback that blocks is interrupted after ``ros.GRACE``; a teardown runs to its end.
 
-Each case runs a node in a child process (signals are per process) and sends it SIGINT at a
-known moment: while a callback runs pure Python for a few seconds, or while the node is still
-being made.
+Each case runs a node in a child process (signals are per process) and signals it at a known
+moment: while a callback works or sleeps, while the node is being made or being destroyed.
 """
 
 from __future__ import annotations
@@ -19,10 +19,12 @@ import sys, time
 from rclpy.node import Node
 from lakecover_common import ros
 
-class Busy(Node):
+MODE = sys.argv[1]
+
+class Node_(Node):
     def __init__(self):
-        super().__init__('busy')
-        if sys.argv[1] == 'starting':
+        super().__init__('stop_test')
+        if MODE == 'starting':
             print('starting', flush=True)
             time.sleep(30)
         self.started = False
@@ -33,22 +35,36 @@ class Busy(Node):
             return
         self.started = True
         print('busy', flush=True)
-        end = time.monotonic() + 3.0
         try:
-            while time.monotonic() < end:
-                pass
+            if MODE == 'work':  # pure Python for 1 s, well within ros.GRACE
+                end = time.monotonic() + 1.0
+                while time.monotonic() < end:
+                    pass
+            elif MODE == 'stuck':
+                end = time.monotonic() + 30.0
+                while time.monotonic() < end:
+                    pass
+            elif MODE == 'sleep':
+                time.sleep(30)
         except KeyboardInterrupt:
             print('interrupted', flush=True)
             raise
         print('finished', flush=True)
 
-raise SystemExit(ros.spin(Busy, 'busy'))
+    def destroy_node(self):
+        print('destroying', flush=True)
+        if MODE == 'slow_destroy':
+            time.sleep(1.5)
+        print('destroyed', flush=True)
+        super().destroy_node()
+
+raise SystemExit(ros.spin(Node_, 'stop_test', sys.argv[2:] or None))
 """
 
 
-def _run(phase: str, signals: int) -> tuple[int, str]:
-    """Start the node, wait for ``phase``'s line, send ``signals`` SIGINTs 0.3 s apart; its exit
-    code and all it printed (within 20 s: a node left asleep or spinning fails the test)."""
+def _run(mode: str, signals: list[tuple[str, int]], args: tuple[str, ...] = ()) -> tuple[int, str]:
+    """Start the node; for each (line, signal), wait for the line it prints, then send the
+    signal. Its exit code and all it printed (within 20 s: a node left running fails the test)."""
     env = {
         **os.environ,
         'ROS_PYTHON_CHECK_FIELDS': '1',
@@ -56,20 +72,23 @@ def _run(phase: str, signals: int) -> tuple[int, str]:
         'ROS_DOMAIN_ID': str(random.SystemRandom().randint(1, 100)),
     }
     proc = subprocess.Popen(
-        [sys.executable, '-u', '-c', NODE, phase], env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True
+        [sys.executable, '-u', '-c', NODE, mode, *args],
+        env=env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
     )
+    lines: list[str] = []
     try:
-        lines = []
-        while (line := proc.stdout.readline()) and line.strip() != phase:
-            lines.append(line)
-        assert line, ''.join(lines)
-        lines.append(line)
-        for i in range(signals):
-            if i:
-                time.sleep(0.3)
-            proc.send_signal(signal.SIGINT)
+        for wanted, sig in signals:
+            while wanted not in lines:
+                line = proc.stdout.readline()
+                assert line, ''.join(lines)
+                lines.append(line.strip())
+            time.sleep(0.2)
+            proc.send_signal(sig)
         rest, _ = proc.communicate(timeout=20)
-        return proc.returncode, ''.join(lines) + rest
+        return proc.returncode, '\n'.join(lines) + '\n' + rest
     finally:
         if proc.poll() is None:
             proc.kill()
@@ -77,20 +96,49 @@ def _run(phase: str, signals: int) -> tuple[int, str]:
 
 
 def test_a_sigint_lets_the_running_callback_finish_then_exits_0():
-    code, out = _run('busy', 1)
+    code, out = _run('work', [('busy', signal.SIGINT)])
     assert code == 0, out
-    assert 'finished' in out and 'interrupted' not in out, out
+    assert 'finished' in out and 'interrupted' not in out and 'destroyed' in out, out
+    assert 'Traceback' not in out, out
+
+
+def test_a_sigterm_does_the_same():
+    code, out = _run('work', [('busy', signal.SIGTERM)])
+    assert code == 0, out
+    assert 'finished' in out and 'interrupted' not in out and 'destroyed' in out, out
     assert 'Traceback' not in out, out
 
 
 def test_a_second_sigint_interrupts_the_callback():
-    code, out = _run('busy', 2)
+    code, out = _run('stuck', [('busy', signal.SIGINT), ('busy', signal.SIGINT)])
     assert code == 0, out
-    assert 'interrupted' in out and 'finished' not in out, out
+    assert 'interrupted' in out and 'finished' not in out and 'destroyed' in out, out
     assert 'Traceback' not in out, out
 
 
+def test_a_callback_blocked_past_the_grace_is_interrupted():
+    code, out = _run('sleep', [('busy', signal.SIGINT)])  # else asleep for 30 s: past communicate's 20
+    assert code == 0, out
+    assert 'interrupted' in out and 'finished' not in out and 'destroyed' in out, out
+    assert 'Traceback' not in out, out
+
+
+def test_a_signal_while_the_node_is_destroyed_lets_the_teardown_end():
+    code, out = _run('slow_destroy', [('busy', signal.SIGINT), ('destroying', signal.SIGINT)])
+    assert code == 0, out
+    assert 'destroyed' in out and 'Traceback' not in out, out
+
+
 def test_a_sigint_while_the_node_is_made_stops_it_at_once():
-    code, out = _run('starting', 1)
+    code, out = _run('starting', [('starting', signal.SIGINT)])
     assert code == 0, out
     assert 'busy' not in out and 'Traceback' not in out, out
+
+
+def test_ros_args_rcl_cannot_read_are_one_line_and_exit_2(tmp_path):
+    missing = tmp_path / 'missing.yaml'
+    code, out = _run('work', [], ('--ros-args', '--params-file', str(missing)))
+    assert code == 2, out
+    assert 'Traceback' not in out and 'busy' not in out, out
+    fatal = [line for line in out.splitlines() if '[FATAL]' in line]
+    assert len(fatal) == 1 and str(missing) in fatal[0] and '.c:' not in fatal[0], out

@@ -30,6 +30,7 @@ from lakecover_common import ros
 from lakecover_common.backend import RclpyBackend
 from lakecover_common.errors import LakecoverError
 from lakecover_common.messages import Pose2D, fix_fields, imu_orientation, path_poses
+from lakecover_common.progress import Reporter
 from lakecover_progress.core.mapgrid import MapGrid
 from lakecover_progress.core.progress import NODE_PARAMS, PARAMS, Progress
 from lakecover_progress.core.state import StateFile, capture, state_path, write
@@ -59,6 +60,13 @@ def _topic(name: str) -> str:
     return name.lstrip('/')
 
 
+REPLAN_STOP_WAIT = 30.0  # s the node's teardown waits for a running replan to give up
+
+
+class _Stopping(Exception):
+    """Raised inside a replan once the node's context is shut down: its plan would not be followed."""
+
+
 class ProgressNode(Node):
     """Thin wrapper around :class:`Progress`."""
 
@@ -72,6 +80,7 @@ class ProgressNode(Node):
         self._grid: MapGrid | None = None
         self._lock = threading.Lock()
         self._replanning = False
+        self._replan_done = threading.Condition(self._lock)  # notified when a replan ends
         self._published: tuple[Any, ...] | None = None
         self._seen_version = self._published_seen = -1
         self._skips_seen = 0
@@ -147,12 +156,18 @@ class ProgressNode(Node):
         try:
             with self._lock:
                 request = self._progress.replan_request()
-            plan = request.run()
+            plan = request.run(Reporter(self._say, self.get_logger().warning))  # counted steps: a line every few s
+            if not self.context.ok():
+                raise _Stopping
+        except _Stopping:
+            self.get_logger().info('replan abandoned: the node is stopping')
+            return False, 'the node is stopping: replan abandoned'
         except LakecoverError as exc:
             return False, str(exc)
         finally:
             with self._lock:
                 self._replanning = False
+                self._replan_done.notify_all()
         poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
         with self._lock:
             self._progress.follow(poses)
@@ -161,6 +176,12 @@ class ProgressNode(Node):
         self.get_logger().info(text)
         self._publish()
         return True, text
+
+    def _say(self, text: str) -> None:
+        """A replan's progress lines: logged, and where a replan stops once the node is stopping."""
+        if not self.context.ok():
+            raise _Stopping
+        self.get_logger().info(text)
 
     def _on_replan(self, _request: Any, response: Any) -> Any:
         response.success, response.message = self._replan()
@@ -195,6 +216,8 @@ class ProgressNode(Node):
         self._write_failed = False
 
     def destroy_node(self) -> None:
+        with self._lock:  # a replan sees the shut-down context at its next progress line
+            self._replan_done.wait_for(lambda: not self._replanning, timeout=REPLAN_STOP_WAIT)
         self._save(final=True)
         super().destroy_node()
 

@@ -31,7 +31,7 @@ from lakecover_planner.core.coverage import seen_counts
 from lakecover_progress.bagfeed import apply
 from lakecover_progress.core.mapgrid import MapGrid
 from lakecover_progress.core.progress import Progress
-from lakecover_progress.core.state import StateFile
+from lakecover_progress.core.state import StateFile, read
 
 ROOT = Path(__file__).resolve().parents[3]
 DECODED = ROOT / 'bags' / 'drive_sample_expected'  # the drive's replay: fixes, path, datum
@@ -151,6 +151,28 @@ def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
         path = frames.map_to_grid([p.x for p in poses], [p.y for p in poses])
         covered = offline.seen() | swept(offline.survey, path)
         assert covered[offline.survey.surveyed].all()
+
+
+def test_a_node_stopped_during_a_replan_abandons_it_and_exits_clean(tmp_path):
+    """SIGINT while ~/replan runs: the replan gives up at its next progress line, the final state
+    is written after it, and the node exits 0 with no traceback (the teardown once ran under
+    the replan, and the process then waited for the whole replan)."""
+    state = tmp_path / 'progress_state.npz'
+    params = {**PARAMS, 'mode': 'lines', 'turn_radius': 4.0}
+    node_params = {**params, **RELIABLE_FIXES, 'replan_on_skip': False, 'publish_period': 0.2}
+    node_params['state_file'] = str(state)
+    with Probe() as probe, NodeProcess('lakecover_progress', 'progress', params=node_params) as node:
+        play_drive(probe, node, seconds=20.0)
+        client = probe.node.create_client(Trigger, '/lakecover_progress/replan')
+        assert probe.spin_until(client.service_is_ready), node.output
+        client.call_async(Trigger.Request())
+        assert probe.spin_until(lambda: 'cells to survey' in node.output, timeout=30.0), node.output
+        assert node.stop() == 0, node.output
+        assert node.wait_for_output('replan abandoned: the node is stopping', timeout=1.0), node.output
+        written = node.output.index('progress state written')
+        assert written > node.output.index('replan abandoned'), node.output
+        assert 'replanned' not in node.output
+    assert read(state)[0]['format']  # whole: its format is read back
 
 
 CUT = 30.05  # s into the drive: the node is stopped here (between two fixes)

@@ -15,7 +15,7 @@ from collections.abc import Collection, Sequence
 from typing import Any
 
 from lakecover_common import cli
-from lakecover_common.params import ParamSpec, load_ros_params
+from lakecover_common.params import ParamSpec, load_ros_params, validate
 from lakecover_common.progress import Reporter
 
 PROG = 'lakecover-plan'
@@ -100,13 +100,14 @@ def options_from_args(
 
 def _main(argv: Sequence[str] | None) -> int:
     from lakecover_planner.core.lines.plan import LinesPlan
-    from lakecover_planner.core.planner import make_plan
+    from lakecover_planner.core.planner import PARAMS, make_plan
     from lakecover_planner.export import check_out_dir, write_outputs
     from lakecover_planner.layers import length_text
 
     args = build_parser().parse_args(argv)
     options = options_from_args(args)
-    inputs = [options[k] for k in INPUT_FILES if options.get(k)] + ([args.params_file] if args.params_file else [])
+    checked = validate(PARAMS, options)  # before the inputs are looked at as paths (a params file's `boundary: 1`)
+    inputs = [checked[k] for k in INPUT_FILES if checked.get(k)] + ([args.params_file] if args.params_file else [])
     check_out_dir(args.out, inputs)
     say = Reporter.for_terminal('lakecover-plan', quiet=args.quiet)
     plan = make_plan(options, say)

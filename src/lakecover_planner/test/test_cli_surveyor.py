@@ -101,6 +101,14 @@ def test_out_with_foreign_files_is_refused(tmp_path, capsys):
     assert code == 2 and 'not a plan' in err and (tmp_path / 'notes.txt').read_text() == 'mine'
 
 
+def test_a_path_option_that_is_no_string_in_a_params_file_is_one_line(tmp_path, capsys):
+    params = tmp_path / 'params.yaml'
+    params.write_text('lakecover_planner:\n  ros__parameters:\n    boundary: 1\n')
+    code, _, err = run(['--sample', 'lake', '--params-file', params, '--out', tmp_path / 'plan'], capsys)
+    assert code == 2 and err == 'lakecover-plan: error: boundary must be a string, got 1\n'
+    assert not (tmp_path / 'plan').exists()
+
+
 def test_the_bathymetry_inside_out_is_refused_before_planning(tmp_path, shore, capsys):
     code, _, _ = run([shore, '--half-angle-deg', 30, '--no-plot', '--quiet', '--out', tmp_path / 'plan'], capsys)
     assert code == 0

@@ -23,6 +23,7 @@ from typing import Any
 
 from lakecover_common import cli
 from lakecover_common.errors import LakecoverError
+from lakecover_common.params import validate
 from lakecover_planner.cli import add_param_flags, options_from_args
 from lakecover_planner.core.samples import SAMPLES
 from lakecover_progress.bagfeed import apply, drive_messages
@@ -67,8 +68,9 @@ def _main(argv: Sequence[str] | None) -> int:
     if not args.bag.exists():
         raise LakecoverError(f'{args.bag} does not exist')
     values = options(args)
+    checked = validate(PARAMS, values)  # before the inputs are looked at as paths (a params file's `bathymetry: 7`)
     path = state_path(str(args.state or ''))
-    files = [args.bag, path, args.params_file, values.get('bathymetry'), values.get('boundary')]
+    files = [args.bag, path, args.params_file, checked['bathymetry'], checked['boundary']]
     check_out_dir(args.out, [f for f in files if f])
     progress = Progress(values)
     state = None if path is None else StateFile(path, print, lambda text: print(f'warning: {text}', file=sys.stderr))

@@ -74,6 +74,14 @@ def test_run_as_a_module_its_errors_name_the_command(tmp_path):
     assert run.stderr.startswith('lakecover-progress: error: ') and run.stderr.count('\n') == 1, run.stderr
 
 
+def test_a_path_option_that_is_no_string_in_a_params_file_is_one_line(tmp_path, capsys):
+    params = tmp_path / 'params.yaml'
+    params.write_text('lakecover_progress:\n  ros__parameters:\n    bathymetry: 7\n')
+    assert main([str(DRIVE), '--params-file', str(params), '--out', str(tmp_path / 'o')]) == 2
+    assert capsys.readouterr().err == 'lakecover-progress: error: bathymetry must be a string, got 7\n'
+    assert not (tmp_path / 'o').exists()
+
+
 def test_bag_without_a_datum_is_one_line_exit_2(tmp_path, capsys):
     from lakecover_common.backend import RosbagsBackend
     from lakecover_common.bag import BagWriter

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,9 +41,13 @@ class ParamSpec:
         elif kind is int:
             if isinstance(value, bool) or not isinstance(value, int):
                 raise LakecoverError(f'{self.name} must be an integer, got {value!r}')
+            if not -(2**63) <= value < 2**63:  # a ROS parameter's integer is an int64
+                raise LakecoverError(f'{self.name} must be a 64-bit integer, got one beyond it')
         elif kind is float:
             if isinstance(value, bool) or not isinstance(value, (int, float)):
                 raise LakecoverError(f'{self.name} must be a number, got {value!r}')
+            if isinstance(value, int) and abs(value) > sys.float_info.max:  # float() would raise OverflowError
+                raise LakecoverError(f'{self.name} must be a finite number, got an integer beyond any float')
             value = float(value)
             if not math.isfinite(value) and not (math.isnan(value) and self.nan_allowed):
                 raise LakecoverError(f'{self.name} must be a finite number, got {value}')

@@ -74,3 +74,14 @@ def test_nan_only_where_it_is_the_default_and_infinity_never():
         with pytest.raises(LakecoverError, match=rf'^{spec.name} must be a finite number, got {value}$'):
             spec.check(value)
     assert math.isnan(start.check(math.nan)) and start.check(-3) == -3.0
+
+
+def test_integers_too_large_for_their_type_are_one_line():
+    speed = ParamSpec('speed', 1.5, 'boat speed (m/s)', low=0.0, open_low=True)
+    rounds = ParamSpec('rounds', 4, 'rounds')
+    with pytest.raises(LakecoverError, match=r'^speed must be a finite number, got an integer beyond any float$'):
+        speed.check(10**400)  # YAML reads it as an int; float() of it raised OverflowError
+    with pytest.raises(LakecoverError, match=r'^rounds must be a 64-bit integer, got one beyond it$'):
+        rounds.check(2**63)
+    assert rounds.check(-(2**63)) == -(2**63) and rounds.check(2**63 - 1) == 2**63 - 1
+    assert speed.check(10**300) == 1e300

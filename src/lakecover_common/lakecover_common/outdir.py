@@ -3,10 +3,10 @@
 Everything goes into a scratch folder beside ``DIR``, which then replaces ``DIR`` (an earlier
 ``DIR`` is renamed aside and removed), so ``DIR`` never holds a partial result or a stale file
 of an earlier run, whatever Ctrl-C or an error does meanwhile. Because the old ``DIR`` goes,
-only a folder that holds nothing but this command's own outputs is replaced: one with any
-other file (notes, photos, a recorded bag, the command's own input) is refused before the work,
-not emptied. ``DIR`` given as a symbolic link is written where the link points, and keeps its
-permission bits.
+only a folder that holds nothing but this command's own outputs is replaced (and a GIS's
+``<output>.aux.xml`` beside one of them): one with any other file (notes, photos, a recorded
+bag, the command's own input) is refused before the work, not emptied. ``DIR`` given as a
+symbolic link is written where the link points, and keeps its permission bits.
 """
 
 from __future__ import annotations
@@ -22,6 +22,7 @@ from lakecover_common.errors import LakecoverError
 from lakecover_common.interrupts import sigint_deferred
 
 SHOWN = 3  # foreign names an error lists
+SIDECAR = '.aux.xml'  # what GDAL and QGIS write beside a raster they opened (statistics, styles)
 
 
 def check_out_dir(
@@ -45,7 +46,7 @@ def check_out_dir(
             raise LakecoverError(f'--out {given} holds {path}, and {what} replaces the folder whole: keep it elsewhere')
     if out.is_dir():
         names = sorted(item.name for item in out.iterdir())
-        foreign = [n for n in names if n not in owned]
+        foreign = [n for n in names if n not in owned and n.removesuffix(SIDECAR) not in owned]
         if names and (foreign or not (out / marker).is_file()):
             listed = ', '.join(foreign[:SHOWN]) + (', ...' if len(foreign) > SHOWN else '')
             also = f' ({listed})' if foreign else ''
@@ -99,7 +100,8 @@ def _swap_in(scratch: Path, out: Path) -> None:
     """``scratch`` renamed to ``out``; an earlier ``out`` is renamed aside first, then removed.
     A Ctrl-C during the swap is too late to matter and is dropped (the result is complete), so
     ``out`` is always one whole result; before it, it cancels the write (nothing written)."""
-    old = out.with_name(f'.lakecover-old-{os.getpid()}') if out.exists() else None
+    # a random name, not the pid: one left by a killed run (pid 1 on every run in a container) blocked the next
+    old = out.with_name(f'.lakecover-old-{secrets.token_hex(4)}') if out.exists() else None
     with sigint_deferred() as caught:
         if caught:
             raise KeyboardInterrupt

@@ -26,6 +26,26 @@ def test_an_earlier_output_is_replaced_whole(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ['plan']  # no scratch or old copy left beside it
 
 
+def test_a_gis_sidecar_of_an_output_goes_with_the_folder(tmp_path):
+    out = tmp_path / 'plan'
+    write(out)
+    (out / 'plan.png.aux.xml').write_text('<PAMDataset/>')  # QGIS opened the plot
+    write(out)
+    assert sorted(p.name for p in out.iterdir()) == ['plan.json', 'plan.png']
+    (out / 'notes.aux.xml').write_text('<PAMDataset/>')  # beside no output of ours: someone else's
+    with pytest.raises(LakecoverError, match=r'not a plan \(notes.aux.xml\)'):
+        write(out)
+
+
+def test_an_old_copy_left_by_a_killed_run_does_not_block_the_next(tmp_path):
+    out = tmp_path / 'plan'
+    write(out)
+    left = tmp_path / f'.lakecover-old-{os.getpid()}'  # killed while it removed the earlier folder
+    (left / 'plan_bag').mkdir(parents=True)
+    write(out, ['plan.json'])
+    assert [p.name for p in out.iterdir()] == ['plan.json']
+
+
 def test_a_folder_with_a_file_it_does_not_own_is_refused_and_kept(tmp_path):
     out = tmp_path / 'plan'
     write(out)

@@ -2,6 +2,11 @@
 
 import subprocess
 import sys
+from pathlib import Path
+
+import pytest
+
+from lakecover_common import memory
 
 # In a fresh process: a 16 MB array freed raises glibc's mmap threshold to 16 MB, so six 8 MB
 # arrays made next come from the heap, and a small one after them; once the six are freed their
@@ -26,6 +31,10 @@ print(before, kept, rss_mb(), keep.size)
 """
 
 
+@pytest.mark.skipif(
+    memory._malloc_trim() is None or not Path('/proc/self/status').exists(),
+    reason='trim is a no-op without glibc, and resident memory is read from Linux /proc',
+)
 def test_trim_hands_back_the_freed_heap() -> None:
     out = subprocess.run([sys.executable, '-c', SCRIPT], check=True, capture_output=True, text=True).stdout
     before, kept, after, _ = (float(v) for v in out.split())

@@ -86,16 +86,23 @@ def load_ros_params(path: str | Path, node_name: str) -> dict[str, Any]:
     ``--params-file`` does.
     """
     try:
-        data = yaml.safe_load(Path(path).read_text())
+        data = yaml.safe_load(Path(path).read_text(encoding='utf-8'))
     except (OSError, yaml.YAMLError) as exc:
         raise LakecoverError(f'cannot read parameters file {path}: {exc}') from exc
+    except UnicodeDecodeError:
+        raise LakecoverError(f'{path} is not a ROS 2 parameters file (not UTF-8 text)') from None
+    except ValueError as exc:  # an integer past Python's digit limit for int()
+        raise LakecoverError(f'cannot read parameters file {path}: {exc}') from None
     if not isinstance(data, dict):
         raise LakecoverError(f'{path} is not a ROS 2 parameters file')
     merged: dict[str, Any] = {}
     for key in ('/**', '**', node_name, '/' + node_name.lstrip('/')):
         section = data.get(key)
         if isinstance(section, dict):
-            merged.update(section.get('ros__parameters') or {})
+            values = section.get('ros__parameters') or {}
+            if not isinstance(values, dict):
+                raise LakecoverError(f'{path}: ros__parameters of {key} must be a mapping of names to values')
+            merged.update(values)
     if not merged and not any(k in data for k in ('/**', '**', node_name, '/' + node_name)):
         raise LakecoverError(f'{path} has no section for node {node_name}')
     return merged

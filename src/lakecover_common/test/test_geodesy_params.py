@@ -85,3 +85,18 @@ def test_integers_too_large_for_their_type_are_one_line():
         rounds.check(2**63)
     assert rounds.check(-(2**63)) == -(2**63) and rounds.check(2**63 - 1) == 2**63 - 1
     assert speed.check(10**300) == 1e300
+
+
+@pytest.mark.parametrize(
+    ('body', 'message'),
+    [
+        (b'n:\n  ros__parameters: 5\n', r'ros__parameters of n must be a mapping of names to values$'),
+        (b'n:\n  ros__parameters:\n    rounds: 1' + b'0' * 5000 + b'\n', r'cannot read parameters file .*4300 digits'),
+        (bytes(range(128, 256)), r'is not a ROS 2 parameters file \(not UTF-8 text\)$'),
+    ],
+)
+def test_a_parameters_file_yaml_cannot_give_values_of_is_one_error(tmp_path, body, message):
+    path = tmp_path / 'params.yaml'
+    path.write_bytes(body)
+    with pytest.raises(LakecoverError, match=message):
+        load_ros_params(path, 'n')

@@ -109,7 +109,7 @@ def _main(argv: Sequence[str] | None) -> int:
     checked = validate(PARAMS, options)  # before the inputs are looked at as paths (a params file's `boundary: 1`)
     inputs = [checked[k] for k in INPUT_FILES if checked.get(k)] + ([args.params_file] if args.params_file else [])
     check_out_dir(args.out, inputs)
-    say = Reporter.for_terminal('lakecover-plan', quiet=args.quiet)
+    say = Reporter.for_terminal(PROG, quiet=args.quiet)
     plan = make_plan(options, say)
     say('writing outputs')
     written = write_outputs(plan, args.out, plot=not args.no_plot)

@@ -233,6 +233,7 @@ class _Interrupt:
         self._phase = 'making'
         self._first = threading.Event()
         self._closed = threading.Event()
+        self._lock = threading.Lock()  # the watchdog's signal is sent only while the phase is 'spinning'
         self._previous: dict[int, Any] = {}
 
     def install(self) -> None:
@@ -245,7 +246,8 @@ class _Interrupt:
         threading.Thread(target=self._watch, name='stop-grace', daemon=True).start()
 
     def closing(self) -> None:
-        self._phase = 'closing'
+        with self._lock:
+            self._phase = 'closing'
         self._closed.set()
         self._first.set()  # the watchdog ends
 
@@ -256,8 +258,10 @@ class _Interrupt:
 
     def _watch(self) -> None:
         self._first.wait()
-        if not self._closed.wait(GRACE):  # a second SIGINT, to the main thread: it wakes a blocking call too
-            signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
+        if not self._closed.wait(GRACE):
+            with self._lock:
+                if self._phase == 'spinning':  # a second SIGINT, to the main thread: it wakes a blocking call too
+                    signal.pthread_kill(threading.main_thread().ident, signal.SIGINT)
 
     def __call__(self, signum: int, frame: object) -> None:
         if self._phase == 'closing':
@@ -290,12 +294,15 @@ def spin(make_node: Callable[[], Node], name: str, args: list[str] | None = None
             return 2
         node = make_node()
         interrupt.spinning()
-        if threads > 1:
-            from rclpy.executors import MultiThreadedExecutor
+        try:
+            if threads > 1:
+                from rclpy.executors import MultiThreadedExecutor
 
-            rclpy.spin(node, executor=MultiThreadedExecutor(num_threads=threads))
-        else:
-            rclpy.spin(node)
+                rclpy.spin(node, executor=MultiThreadedExecutor(num_threads=threads))
+            else:
+                rclpy.spin(node)
+        finally:  # here, inside the try: the watchdog's signal, sent just before, is caught below
+            interrupt.closing()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except RuntimeError:  # rclpy's RCLError and taking a message fail while a signal shuts it down

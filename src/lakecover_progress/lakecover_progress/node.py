@@ -60,7 +60,7 @@ def _topic(name: str) -> str:
     return name.lstrip('/')
 
 
-REPLAN_STOP_WAIT = 30.0  # s the node's teardown waits for a running replan to give up
+REPLAN_STOP_WAIT = 3.0  # s the node's teardown waits for a running replan to give up (launch: SIGTERM at 5 s)
 
 
 class _Stopping(Exception):
@@ -157,8 +157,12 @@ class ProgressNode(Node):
             with self._lock:
                 request = self._progress.replan_request()
             plan = request.run(Reporter(self._say, self.get_logger().warning))  # counted steps: a line every few s
-            if not self.context.ok():
-                raise _Stopping
+            poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
+            with self._lock:
+                if not self.context.ok():
+                    raise _Stopping
+                self._progress.follow(poses)
+                self._dirty = True
         except _Stopping:
             self.get_logger().info('replan abandoned: the node is stopping')
             return False, 'the node is stopping: replan abandoned'
@@ -168,13 +172,10 @@ class ProgressNode(Node):
             with self._lock:
                 self._replanning = False
                 self._replan_done.notify_all()
-        poses = [Pose2D(float(x), float(y), 0.0) for x, y in plan.map_route]
-        with self._lock:
-            self._progress.follow(poses)
-            self._dirty = True
         text = f'replanned {plan.coverage.surveyed_cells} unseen cells: {plan.summary()}, {plan.survey_time_s:.0f} s'
         self.get_logger().info(text)
-        self._publish()
+        with ros.unless_shut_down(self):
+            self._publish()
         return True, text
 
     def _say(self, text: str) -> None:
@@ -184,7 +185,14 @@ class ProgressNode(Node):
         self.get_logger().info(text)
 
     def _on_replan(self, _request: Any, response: Any) -> Any:
-        response.success, response.message = self._replan()
+        """~/replan: the replan runs in a thread of its own, so that a stop answers at once
+        instead of waiting the replan out (it gives up at its next progress line)."""
+        answer: list[tuple[bool, str]] = []
+        worker = threading.Thread(target=lambda: answer.append(self._replan()), name='replan', daemon=True)
+        worker.start()
+        while worker.is_alive() and self.context.ok():
+            worker.join(0.1)
+        response.success, response.message = answer[0] if answer else (False, 'the node is stopping: replan abandoned')
         return response
 
     def _changed(self) -> None:
@@ -216,9 +224,10 @@ class ProgressNode(Node):
         self._write_failed = False
 
     def destroy_node(self) -> None:
+        self._save(final=True)  # first: ros2 launch sends SIGTERM 5 s after SIGINT and SIGKILL 5 s later
         with self._lock:  # a replan sees the shut-down context at its next progress line
             self._replan_done.wait_for(lambda: not self._replanning, timeout=REPLAN_STOP_WAIT)
-        self._save(final=True)
+        self._save()  # again if a replan was followed meanwhile
         super().destroy_node()
 
     def _publish(self) -> None:

@@ -154,9 +154,9 @@ def test_trigger_replans_the_rest_as_survey_lines_in_lines_mode():
 
 
 def test_a_node_stopped_during_a_replan_abandons_it_and_exits_clean(tmp_path):
-    """SIGINT while ~/replan runs: the replan gives up at its next progress line, the final state
-    is written after it, and the node exits 0 with no traceback (the teardown once ran under
-    the replan, and the process then waited for the whole replan)."""
+    """SIGINT while ~/replan runs: the final state is written at once, the replan is not followed,
+    and the node exits 0 with no traceback well before ros2 launch's SIGKILL, 10 s after its
+    SIGINT (the teardown once ran under the replan, and the process then waited it out)."""
     state = tmp_path / 'progress_state.npz'
     params = {**PARAMS, 'mode': 'lines', 'turn_radius': 4.0}
     node_params = {**params, **RELIABLE_FIXES, 'replan_on_skip': False, 'publish_period': 0.2}
@@ -167,11 +167,8 @@ def test_a_node_stopped_during_a_replan_abandons_it_and_exits_clean(tmp_path):
         assert probe.spin_until(client.service_is_ready), node.output
         client.call_async(Trigger.Request())
         assert probe.spin_until(lambda: 'cells to survey' in node.output, timeout=30.0), node.output
-        assert node.stop() == 0, node.output
-        assert node.wait_for_output('replan abandoned: the node is stopping', timeout=1.0), node.output
-        written = node.output.index('progress state written')
-        assert written > node.output.index('replan abandoned'), node.output
-        assert 'replanned' not in node.output
+        assert node.stop(timeout=9.0) == 0, node.output
+        assert 'progress state written' in node.output and 'replanned' not in node.output, node.output
     assert read(state)[0]['format']  # whole: its format is read back
 
 

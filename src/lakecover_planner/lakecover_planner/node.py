@@ -27,6 +27,9 @@ from lakecover_planner.messages import DIAGNOSTIC_NAME, plan_datum, plan_diagnos
 NODE_NAME = 'lakecover_planner'
 
 
+PLAN_STOP_WAIT = 3.0  # s the teardown waits for a plan to give up (ros2 launch: SIGTERM at 5 s, SIGKILL at 10 s)
+
+
 class _Abandoned(Exception):
     """Raised inside a plan whose parameters changed meanwhile, or whose node is stopping."""
 
@@ -114,7 +117,7 @@ class PlannerNode(Node):
     def destroy_node(self) -> None:
         self._stopping.set()
         if self._worker is not None:
-            self._worker.join(30.0)
+            self._worker.join(PLAN_STOP_WAIT)  # a daemon: one still planning goes with the process
         super().destroy_node()
 
 

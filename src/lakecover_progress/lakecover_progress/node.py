@@ -192,7 +192,12 @@ class ProgressNode(Node):
         worker.start()
         while worker.is_alive() and self.context.ok():
             worker.join(0.1)
-        response.success, response.message = answer[0] if answer else (False, 'the node is stopping: replan abandoned')
+        if answer:
+            response.success, response.message = answer[0]
+        else:  # still running as the node stops, or raised (its traceback is in the log)
+            stopping = not self.context.ok()
+            response.success = False
+            response.message = 'the node is stopping: replan abandoned' if stopping else 'the replan failed'
         return response
 
     def _changed(self) -> None:

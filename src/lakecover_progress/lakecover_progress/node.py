@@ -79,6 +79,7 @@ class ProgressNode(Node):
         self._frame = values['frame_id']
         self._grid: MapGrid | None = None
         self._lock = threading.Lock()
+        self._write_lock = threading.Lock()  # the state file's writes, in the order of their snapshots
         self._replanning = False
         self._replan_done = threading.Condition(self._lock)  # notified when a replan ends
         self._published: tuple[Any, ...] | None = None
@@ -210,20 +211,23 @@ class ProgressNode(Node):
 
     def _save(self, final: bool = False) -> None:
         """Write the state file if something changed (taken under the lock, written outside it);
-        never before the file was looked at for a resume (it would be lost)."""
-        with self._lock:
-            if self._state is None or not self._state.tried or not (self._dirty or final):
+        never before the file was looked at for a resume (it would be lost). One write at a time,
+        each of a snapshot taken after the one before: the timer's write (its own thread) and the
+        final one could otherwise finish in the other order and leave the older on disk."""
+        with self._write_lock:
+            with self._lock:
+                if self._state is None or not self._state.tried or not (self._dirty or final):
+                    return
+                snap = capture(self._progress)
+                self._dirty = False
+            try:
+                write(self._state.path, snap)
+            except LakecoverError as exc:
+                self._dirty = True
+                if not self._write_failed:
+                    self.get_logger().warning(f'{exc} (the progress goes on; tried again every state_period)')
+                self._write_failed = True
                 return
-            snap = capture(self._progress)
-            self._dirty = False
-        try:
-            write(self._state.path, snap)
-        except LakecoverError as exc:
-            self._dirty = True
-            if not self._write_failed:
-                self.get_logger().warning(f'{exc} (the progress goes on; tried again every state_period)')
-            self._write_failed = True
-            return
         if self._write_failed or final:
             self.get_logger().info(f'progress state written to {self._state.path}')
         self._write_failed = False

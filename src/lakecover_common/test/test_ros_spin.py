@@ -14,6 +14,8 @@ import subprocess
 import sys
 import time
 
+import pytest
+
 NODE = """
 import sys, time
 from rclpy.node import Node
@@ -95,31 +97,21 @@ def _run(mode: str, signals: list[tuple[str, int]], args: tuple[str, ...] = ()) 
             proc.communicate()
 
 
-def test_a_sigint_lets_the_running_callback_finish_then_exits_0():
-    code, out = _run('work', [('busy', signal.SIGINT)])
+@pytest.mark.parametrize(
+    ('mode', 'signals', 'ends'),
+    [
+        ('work', [('busy', signal.SIGINT)], 'finished'),  # a SIGINT lets the running callback finish
+        ('work', [('busy', signal.SIGTERM)], 'finished'),  # a SIGTERM does the same
+        ('stuck', [('busy', signal.SIGINT), ('busy', signal.SIGINT)], 'interrupted'),  # a second one interrupts it
+        ('sleep', [('busy', signal.SIGINT)], 'interrupted'),  # blocked past the grace (else 30 s: past the 20)
+    ],
+    ids=['sigint-finishes', 'sigterm-finishes', 'second-sigint-interrupts', 'blocked-past-grace-interrupted'],
+)
+def test_a_stop_signal_while_a_callback_runs_ends_it_as_due_then_exits_0(mode, signals, ends):
+    code, out = _run(mode, signals)
     assert code == 0, out
-    assert 'finished' in out and 'interrupted' not in out and 'destroyed' in out, out
-    assert 'Traceback' not in out, out
-
-
-def test_a_sigterm_does_the_same():
-    code, out = _run('work', [('busy', signal.SIGTERM)])
-    assert code == 0, out
-    assert 'finished' in out and 'interrupted' not in out and 'destroyed' in out, out
-    assert 'Traceback' not in out, out
-
-
-def test_a_second_sigint_interrupts_the_callback():
-    code, out = _run('stuck', [('busy', signal.SIGINT), ('busy', signal.SIGINT)])
-    assert code == 0, out
-    assert 'interrupted' in out and 'finished' not in out and 'destroyed' in out, out
-    assert 'Traceback' not in out, out
-
-
-def test_a_callback_blocked_past_the_grace_is_interrupted():
-    code, out = _run('sleep', [('busy', signal.SIGINT)])  # else asleep for 30 s: past communicate's 20
-    assert code == 0, out
-    assert 'interrupted' in out and 'finished' not in out and 'destroyed' in out, out
+    other = {'finished': 'interrupted', 'interrupted': 'finished'}[ends]
+    assert ends in out and other not in out and 'destroyed' in out, out
     assert 'Traceback' not in out, out
 
 
